@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.25)
+project(asmv VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(ASMV_BUILD_TESTS "Build the tests" ON)
+option(ASMV_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+# Results must be bit-identical across runs and thread counts: no fused multiply-add
+# contraction, no fast-math anywhere.
+set(ASMV_COMPILE_OPTIONS -Wall -Wextra -Wpedantic -ffp-contract=off)
+
+find_package(PkgConfig REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+pkg_check_modules(GMPXX REQUIRED IMPORTED_TARGET gmpxx)
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+find_package(assimp REQUIRED CONFIG)
+find_package(urdfdom REQUIRED)
+
+# asmv_add_library(NAME SOURCES ... [PUBLIC_LIBS ...] [PRIVATE_LIBS ...])
+# Defines asmv_NAME with the alias asmv::NAME, includes rooted at the repository.
+function(asmv_add_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_LIBS;PRIVATE_LIBS" ${ARGN})
+  add_library(asmv_${name} STATIC ${ARG_SOURCES})
+  add_library(asmv::${name} ALIAS asmv_${name})
+  target_include_directories(asmv_${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_compile_options(asmv_${name} PRIVATE ${ASMV_COMPILE_OPTIONS})
+  target_link_libraries(asmv_${name} PUBLIC ${ARG_PUBLIC_LIBS} PRIVATE ${ARG_PRIVATE_LIBS})
+endfunction()
+
+add_subdirectory(planner)
+add_subdirectory(parts)
+add_subdirectory(robots)
+add_subdirectory(sim)
+add_subdirectory(tools)
+
+if(ASMV_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

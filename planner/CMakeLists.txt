@@ -1,0 +1,6 @@
+asmv_add_library(planner
+  SOURCES
+    base.cc
+    yaml_input.cc
+  PUBLIC_LIBS yaml-cpp
+)

@@ -1,0 +1,1 @@
+# Benchmarks: Google Benchmark executables, built but not run by CTest.

@@ -1,0 +1,1 @@
+# Tests of robots: asmv_add_test(...) per *_test.cc.

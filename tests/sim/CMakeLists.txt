@@ -1,0 +1,1 @@
+# Tests of sim: asmv_add_test(...) per *_test.cc.

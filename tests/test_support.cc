@@ -1,0 +1,86 @@
+#include "tests/test_support.h"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace asmv::testing {
+namespace fs = std::filesystem;
+
+namespace {
+std::string ReadAll(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string ShellQuote(const std::string& arg) {
+  std::string quoted = "'";
+  for (char c : arg) {
+    if (c == '\'') {
+      quoted += "'\\''";
+    } else {
+      quoted += c;
+    }
+  }
+  return quoted + "'";
+}
+
+struct TempDirs {
+  std::vector<fs::path> dirs;
+  ~TempDirs() {
+    std::error_code ignored;
+    for (const auto& d : dirs) fs::remove_all(d, ignored);
+  }
+};
+TempDirs& AllTempDirs() {
+  static TempDirs dirs;
+  return dirs;
+}
+}  // namespace
+
+std::string SourceDir() { return ASMV_SOURCE_DIR; }
+
+std::string SharedDataDir() {
+  const fs::path data = fs::path(ASMV_SOURCE_DIR).parent_path() / "shared" / "data";
+  return fs::is_directory(data) ? data.string() : std::string();
+}
+
+bool SharedDataRequired() {
+  const char* value = std::getenv("ASMV_REQUIRE_SHARED_DATA");
+  return value != nullptr && std::string(value) != "0" && std::string(value) != "";
+}
+
+std::string MakeTempDir() {
+  std::string pattern = (fs::temp_directory_path() / "asmv-test-XXXXXX").string();
+  if (mkdtemp(pattern.data()) == nullptr) std::abort();
+  AllTempDirs().dirs.push_back(pattern);
+  return pattern;
+}
+
+std::string WriteFile(const std::string& path, const std::string& text) {
+  fs::create_directories(fs::path(path).parent_path());
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+CommandResult RunAsmv(const std::vector<std::string>& args) {
+  const std::string dir = MakeTempDir();
+  std::string command = ShellQuote(ASMV_BINARY);
+  for (const auto& a : args) command += " " + ShellQuote(a);
+  command += " >" + ShellQuote(dir + "/out") + " 2>" + ShellQuote(dir + "/err") + " </dev/null";
+  const int status = std::system(command.c_str());
+  CommandResult result;
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  result.out = ReadAll(dir + "/out");
+  result.err = ReadAll(dir + "/err");
+  return result;
+}
+
+}  // namespace asmv::testing

@@ -1,0 +1,1 @@
+# Tests of tools: asmv_add_test(...) per *_test.cc.

@@ -1,0 +1,44 @@
+// asmv: the command line. Parses arguments and dispatches to the command families.
+
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+
+#include "planner/error.h"
+#include "planner/log.h"
+#include "tools/asmv/commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "asmv: physics-backed assembly verifier. From one taught assembly it extracts\n"
+      "precedence constraints, generates every feasible sequence and validates them."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "asmv 0.1.0");
+  bool verbose = false;
+  app.add_flag("-v,--verbose", verbose, "Print progress and debug messages on stderr");
+  app.parse_complete_callback([&verbose] {
+    asmv::log::SetSink(
+        [](asmv::log::Level level, std::string_view message) {
+          const char* prefix = level == asmv::log::Level::kWarning ? "asmv: warning: " : "asmv: ";
+          std::cerr << prefix << message << '\n';
+        },
+        verbose ? asmv::log::Level::kDebug : asmv::log::Level::kWarning);
+  });
+
+  asmv::cli::AddPlannerCommands(app);
+  asmv::cli::AddRobotCommands(app);
+  asmv::cli::AddSceneCommands(app);
+  asmv::cli::AddTraceCommands(app);
+  asmv::cli::AddPlanCommand(app);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const asmv::Error& e) {
+    std::cout.flush();
+    std::cerr << "asmv: error: " << e.what() << '\n';
+    return 1;
+  }
+  return 0;
+}

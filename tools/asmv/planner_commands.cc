@@ -1,0 +1,7 @@
+#include "tools/asmv/commands.h"
+
+namespace asmv::cli {
+
+void AddPlannerCommands(CLI::App& /*app*/) {}
+
+}  // namespace asmv::cli
