@@ -7,7 +7,6 @@ target_link_libraries(asmv_test_support PUBLIC GTest::gtest GTest::gmock)
 target_compile_definitions(asmv_test_support PRIVATE
   ASMV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ASMV_BINARY="$<TARGET_FILE:asmv>")
-add_dependencies(asmv_test_support asmv)
 
 # asmv_add_test(NAME SOURCES ... LIBS ...): one test executable, each case a CTest test.
 function(asmv_add_test name)

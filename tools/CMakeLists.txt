@@ -3,6 +3,7 @@ add_executable(asmv
   asmv/main.cc
   asmv/output.cc
   asmv/planner_commands.cc
+  asmv/planner_report.cc
   asmv/robot_commands.cc
   asmv/scene_commands.cc
   asmv/trace_commands.cc

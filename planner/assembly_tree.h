@@ -1,0 +1,70 @@
+#pragma once
+// The assembly tree: the prefix tree of all feasible sequences, walked lazily.
+
+#include <gmpxx.h>
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "planner/precedence_graph.h"
+#include "planner/sequence_count.h"
+
+namespace asmv::planner {
+
+/// The assembly tree of an acyclic precedence graph. A node is a feasible prefix; its
+/// children are the parts whose every predecessor is already on the path. Child order
+/// follows the paper's Fig. 2: a node's inherited siblings first, in their order, then the
+/// parts its own part newly enables, by index. Tree order is the depth-first order of the
+/// leaves in that child order. Vertex k is part P(k+1).
+class AssemblyTree {
+ public:
+  explicit AssemblyTree(const PrecedenceGraph& graph);
+
+  int part_count() const { return part_count_; }
+
+  /// Walks the leaves (complete sequences) in tree order.
+  class Cursor {
+   public:
+    /// The current sequence (valid until the next call to Next()).
+    std::span<const int> sequence() const { return {path_.data(), path_.size()}; }
+    /// Moves to the next sequence; false when there is none.
+    bool Next();
+    bool done() const { return done_; }
+
+   private:
+    friend class AssemblyTree;
+    explicit Cursor(const AssemblyTree& tree);
+    void Place(int depth, int position);
+    void Unplace(int depth);
+    void DescendLeftmost(int depth);
+    int Children(int depth) const { return child_count_[depth]; }
+
+    const AssemblyTree* tree_;
+    int n_;
+    std::vector<int> children_;       // n_ rows of n_ slots: the child list at each depth
+    std::vector<int> child_count_;    // number of children at each depth
+    std::vector<int> position_;       // chosen child at each depth
+    std::vector<int> missing_preds_;  // per part: predecessors not yet placed
+    std::vector<int> path_;
+    bool done_ = false;
+  };
+
+  /// A cursor on the first sequence in tree order.
+  Cursor Begin() const;
+  /// A cursor on the sequence of rank `rank` (0-based) in tree order, located without
+  /// visiting the ones before it. `rank` must be below `index.total()`; done() when not.
+  Cursor At(const SequenceIndex& index, const mpz_class& rank) const;
+  /// The sequence of rank `rank` in tree order.
+  std::vector<int> Sequence(const SequenceIndex& index, const mpz_class& rank) const;
+  /// `count` sequences drawn uniformly at random (with replacement) from a generator
+  /// seeded with `seed`; the same seed gives the same sequences.
+  std::vector<std::vector<int>> Sample(const SequenceIndex& index, int count, uint64_t seed) const;
+
+ private:
+  int part_count_;
+  std::vector<std::vector<int>> successors_;  // of the transitive reduction, sorted
+  std::vector<int> predecessor_count_;        // in the transitive reduction
+};
+
+}  // namespace asmv::planner

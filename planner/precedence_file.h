@@ -1,0 +1,56 @@
+#pragma once
+// Precedence files: parts in taught order and direct constraints stated by the user (or
+// exported by `asmv plan`).
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "planner/oracle.h"
+#include "planner/precedence_graph.h"
+
+namespace asmv::planner {
+
+/// One stated direct constraint PC(before, after) with indices in taught order (0 is the
+/// workstation), and where it was stated.
+struct StatedConstraint {
+  PartIndex before = 0;
+  PartIndex after = 0;
+  Reason reason = Reason::kGiven;
+  std::string detail;
+  std::string where;  ///< "file:line:column"
+};
+
+/// The contents of a precedence file.
+struct PrecedenceSpec {
+  std::vector<std::string> parts;  ///< P1..Pn in taught order
+  std::vector<StatedConstraint> direct;
+
+  /// The graph of the constraints between parts (vertex k is P(k+1)).
+  PrecedenceGraph Graph() const;
+  /// Throws asmv::Error naming the first constraint that puts a part before one taught
+  /// earlier: the deduction matrix needs the taught order to be a feasible sequence.
+  void RequireTaughtOrderFeasible() const;
+};
+
+/// Reads a precedence file. Throws asmv::Error with file:line:column for malformed YAML,
+/// an unknown or duplicate part, a part before itself, the workstation after a part, and a
+/// cycle (named part by part).
+PrecedenceSpec LoadPrecedenceFile(const std::string& path);
+/// The same from text, reported as file `name` (for tests).
+PrecedenceSpec ParsePrecedence(std::string_view text, const std::string& name);
+
+/// Writes `spec` in the precedence file format.
+std::string FormatPrecedence(const PrecedenceSpec& spec);
+
+/// An oracle that answers from stated constraints.
+class StatedOracle : public GeometricOracle {
+ public:
+  explicit StatedOracle(const PrecedenceSpec& spec) : spec_(spec) {}
+  DirectAnswer Check(PartIndex i, PartIndex j) override;
+
+ private:
+  const PrecedenceSpec& spec_;
+};
+
+}  // namespace asmv::planner
