@@ -7,7 +7,9 @@
 namespace asmv::planner {
 
 AssemblyTree::AssemblyTree(const PrecedenceGraph& graph)
-    : part_count_(graph.part_count()), successors_(graph.part_count()), predecessor_count_(graph.part_count(), 0) {
+    : part_count_(graph.part_count()),
+      successors_(graph.part_count()),
+      predecessor_count_(graph.part_count(), 0) {
   // The reduction enables each part at the same moment as the full graph, with fewer edges
   // to walk per step.
   for (const auto& [before, after] : graph.TransitiveReduction()) {

@@ -6,10 +6,14 @@ namespace asmv::planner {
 
 const char* ReasonName(Reason reason) {
   switch (reason) {
-    case Reason::kMate: return "mate";
-    case Reason::kPartSweep: return "part-sweep";
-    case Reason::kRobotSweep: return "robot-sweep";
-    case Reason::kGiven: return "given";
+    case Reason::kMate:
+      return "mate";
+    case Reason::kPartSweep:
+      return "part-sweep";
+    case Reason::kRobotSweep:
+      return "robot-sweep";
+    case Reason::kGiven:
+      return "given";
   }
   return "unknown";
 }

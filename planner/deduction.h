@@ -46,6 +46,7 @@ struct DeductionResult {
 /// u with i < u < j has m(i, u) and m(u, j) both non-zero; otherwise the oracle decides
 /// (kDirect or kNone). m(0, 1) is kDirect without a check: the first part stands on the
 /// workstation.
-DeductionResult Deduce(int part_count, GeometricOracle& oracle, const DeductionOptions& options = {});
+DeductionResult Deduce(int part_count, GeometricOracle& oracle,
+                       const DeductionOptions& options = {});
 
 }  // namespace asmv::planner

@@ -19,8 +19,8 @@ class Error : public std::runtime_error {
 
 /// Always-on invariant check: aborts with file:line and the failed condition. For internal
 /// logic errors only, never for bad input.
-#define ASMV_CHECK(condition)                                                  \
-  do {                                                                         \
+#define ASMV_CHECK(condition)                                                        \
+  do {                                                                               \
     if (!(condition)) ::asmv::internal::CheckFailed(__FILE__, __LINE__, #condition); \
   } while (false)
 

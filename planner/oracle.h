@@ -24,11 +24,11 @@ const char* ReasonName(Reason reason);
 
 /// Where a sweep found the overlap behind a kPartSweep or kRobotSweep constraint.
 struct SweepHit {
-  int sample = -1;                 ///< index of the trace sample where the overlap starts
-  double time_s = 0;               ///< time of that sample, seconds
-  std::array<double, 3> point_W{}; ///< contact point in the world frame, metres
-  double depth_m = 0;              ///< penetration depth, metres
-  std::string moving_body;         ///< what moved: the part, "gripper" or a robot link name
+  int sample = -1;                  ///< index of the trace sample where the overlap starts
+  double time_s = 0;                ///< time of that sample, seconds
+  std::array<double, 3> point_W{};  ///< contact point in the world frame, metres
+  double depth_m = 0;               ///< penetration depth, metres
+  std::string moving_body;          ///< what moved: the part, "gripper" or a robot link name
 };
 
 /// The oracle's answer for one pair of parts.

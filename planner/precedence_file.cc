@@ -17,7 +17,8 @@ Reason ParseReason(const YamlFile& file, const YAML::Node& node) {
   for (Reason r : {Reason::kMate, Reason::kPartSweep, Reason::kRobotSweep, Reason::kGiven}) {
     if (name == ReasonName(r)) return r;
   }
-  file.Fail(node, "unknown reason '" + name + "' (expected mate, part-sweep, robot-sweep or given)");
+  file.Fail(node,
+            "unknown reason '" + name + "' (expected mate, part-sweep, robot-sweep or given)");
 }
 
 PrecedenceSpec ReadSpec(const YamlFile& file) {
@@ -29,12 +30,14 @@ PrecedenceSpec ReadSpec(const YamlFile& file) {
   }
   PrecedenceSpec spec;
   const YAML::Node parts = file.Required(root, "parts");
-  if (!parts.IsSequence() || parts.size() == 0) file.Fail(parts, "expected a non-empty list of part names");
+  if (!parts.IsSequence() || parts.size() == 0)
+    file.Fail(parts, "expected a non-empty list of part names");
   std::map<std::string, PartIndex> index;
   for (const YAML::Node& part : parts) {
     const std::string name = file.As<std::string>(part, "a part name");
     if (name.empty()) file.Fail(part, "empty part name");
-    if (name == kWorkstation) file.Fail(part, "'workstation' is reserved for P0 and cannot be a part");
+    if (name == kWorkstation)
+      file.Fail(part, "'workstation' is reserved for P0 and cannot be a part");
     if (!index.emplace(name, static_cast<PartIndex>(spec.parts.size()) + 1).second) {
       file.Fail(part, "duplicate part '" + name + "'");
     }
@@ -44,7 +47,8 @@ PrecedenceSpec ReadSpec(const YamlFile& file) {
   auto lookup = [&](const YAML::Node& node, bool allow_workstation) -> PartIndex {
     const std::string name = file.As<std::string>(node, "a part name");
     if (name == kWorkstation) {
-      if (!allow_workstation) file.Fail(node, "the workstation can only come first in a constraint");
+      if (!allow_workstation)
+        file.Fail(node, "the workstation can only come first in a constraint");
       return 0;
     }
     const auto found = index.find(name);
@@ -75,7 +79,8 @@ PrecedenceSpec ReadSpec(const YamlFile& file) {
       }
       c.before = lookup(before, true);
       c.after = lookup(after, false);
-      if (c.before == c.after) file.Fail(entry, "part '" + spec.parts[c.after - 1] + "' cannot come before itself");
+      if (c.before == c.after)
+        file.Fail(entry, "part '" + spec.parts[c.after - 1] + "' cannot come before itself");
       spec.direct.push_back(std::move(c));
     }
   }
@@ -108,7 +113,9 @@ void PrecedenceSpec::RequireTaughtOrderFeasible() const {
   }
 }
 
-PrecedenceSpec LoadPrecedenceFile(const std::string& path) { return ReadSpec(YamlFile::Load(path)); }
+PrecedenceSpec LoadPrecedenceFile(const std::string& path) {
+  return ReadSpec(YamlFile::Load(path));
+}
 
 PrecedenceSpec ParsePrecedence(std::string_view text, const std::string& name) {
   return ReadSpec(YamlFile::Parse(text, name));

@@ -84,7 +84,8 @@ SequenceIndex::SequenceIndex(const PrecedenceGraph& graph, const LatticeOptions&
   std::vector<int> sizes;
   total_ = 1;
   for (const std::vector<int>& parts : graph.Components()) {
-    std::optional<SubassemblyLattice> lattice = SubassemblyLattice::Build(graph.Subgraph(parts), options);
+    std::optional<SubassemblyLattice> lattice =
+        SubassemblyLattice::Build(graph.Subgraph(parts), options);
     if (!lattice) {
       throw Error("the lattice of subassemblies of a group of " + std::to_string(parts.size()) +
                   " parts exceeds the memory budget of " +

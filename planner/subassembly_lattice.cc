@@ -1,7 +1,6 @@
 #include "planner/subassembly_lattice.h"
 
 #include <algorithm>
-#include <cstring>
 
 #include "planner/error.h"
 
@@ -20,7 +19,8 @@ uint64_t HashWords(const uint64_t* words, size_t count) {
 
 // Bytes a node costs beyond its words: a hash slot at load <= 1/2, a transition offset, and
 // two arbitrary-precision counts (one limb each, at least).
-constexpr size_t kNodeOverheadBytes = 2 * sizeof(uint32_t) + sizeof(size_t) + 2 * (sizeof(mpz_class) + 8);
+constexpr size_t kNodeOverheadBytes =
+    2 * sizeof(uint32_t) + sizeof(size_t) + 2 * (sizeof(mpz_class) + 8);
 
 }  // namespace
 
@@ -35,7 +35,8 @@ std::optional<SubassemblyLattice> SubassemblyLattice::Build(const PrecedenceGrap
 
   std::vector<uint64_t> predecessor_words(n * words, 0);
   for (int p = 0; p < n; ++p) {
-    for (int q : graph.predecessors(p)) predecessor_words[p * words + (q >> 6)] |= uint64_t{1} << (q & 63);
+    for (int q : graph.predecessors(p))
+      predecessor_words[p * words + (q >> 6)] |= uint64_t{1} << (q & 63);
   }
   const size_t node_bytes = words * sizeof(uint64_t) + kNodeOverheadBytes;
   const size_t transition_bytes = sizeof(Transition);
@@ -121,22 +122,25 @@ std::optional<SubassemblyLattice::NodeId> SubassemblyLattice::Find(const PartSet
   return FindWords(words.data());
 }
 
-std::optional<SubassemblyLattice::NodeId> SubassemblyLattice::FindWords(const uint64_t* words) const {
+std::optional<SubassemblyLattice::NodeId> SubassemblyLattice::FindWords(
+    const uint64_t* words) const {
   const size_t mask = hash_slots_.size() - 1;
-  for (size_t s = HashWords(words, words_per_node_) & mask; hash_slots_[s] != 0; s = (s + 1) & mask) {
+  for (size_t s = HashWords(words, words_per_node_) & mask; hash_slots_[s] != 0;
+       s = (s + 1) & mask) {
     const NodeId id = hash_slots_[s] - 1;
-    if (std::memcmp(&node_words_[id * words_per_node_], words, words_per_node_ * sizeof(uint64_t)) == 0) {
-      return id;
-    }
+    const uint64_t* candidate = &node_words_[id * words_per_node_];
+    if (std::equal(candidate, candidate + words_per_node_, words)) return id;
   }
   return std::nullopt;
 }
 
 size_t SubassemblyLattice::memory_bytes() const {
   size_t bytes = node_words_.size() * sizeof(uint64_t) + hash_slots_.size() * sizeof(uint32_t) +
-                 transitions_begin_.size() * sizeof(size_t) + transitions_.size() * sizeof(Transition);
+                 transitions_begin_.size() * sizeof(size_t) +
+                 transitions_.size() * sizeof(Transition);
   for (const auto* counts : {&completions_, &arrivals_}) {
-    for (const mpz_class& c : *counts) bytes += sizeof(mpz_class) + mpz_size(c.get_mpz_t()) * sizeof(mp_limb_t);
+    for (const mpz_class& c : *counts)
+      bytes += sizeof(mpz_class) + mpz_size(c.get_mpz_t()) * sizeof(mp_limb_t);
   }
   return bytes;
 }

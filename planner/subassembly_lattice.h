@@ -68,9 +68,9 @@ class SubassemblyLattice {
 
   int part_count_ = 0;
   size_t words_per_node_ = 0;
-  std::vector<uint64_t> node_words_;        // words_per_node_ words per node
-  std::vector<uint32_t> hash_slots_;        // open addressing: node id + 1, 0 = empty
-  std::vector<size_t> transitions_begin_;   // size() + 1 offsets into transitions_
+  std::vector<uint64_t> node_words_;       // words_per_node_ words per node
+  std::vector<uint32_t> hash_slots_;       // open addressing: node id + 1, 0 = empty
+  std::vector<size_t> transitions_begin_;  // size() + 1 offsets into transitions_
   std::vector<Transition> transitions_;
   std::vector<mpz_class> completions_;
   std::vector<mpz_class> arrivals_;

@@ -75,8 +75,7 @@ void YamlFile::RejectUnknownKeys(const YAML::Node& map,
   }
 }
 
-std::string NearestWord(std::string_view word,
-                        std::initializer_list<std::string_view> candidates) {
+std::string NearestWord(std::string_view word, std::initializer_list<std::string_view> candidates) {
   std::string best;
   size_t best_distance = std::max<size_t>(1, word.size() / 2) + 1;
   for (std::string_view candidate : candidates) {

@@ -33,7 +33,8 @@ class YamlFile {
   template <typename T>
   T As(const YAML::Node& node, const char* what) const;
   /// Throws on a key of `map` that is not in `known`, suggesting the nearest known key.
-  void RejectUnknownKeys(const YAML::Node& map, std::initializer_list<std::string_view> known) const;
+  void RejectUnknownKeys(const YAML::Node& map,
+                         std::initializer_list<std::string_view> known) const;
 
  private:
   YamlFile(YAML::Node root, std::string path) : root_(std::move(root)), path_(std::move(path)) {}

@@ -38,12 +38,12 @@ bool SharedDataRequired();
 
 /// Skips the test (visibly) when ../shared/data is absent; fails it instead when the
 /// environment says the data is required (CI).
-#define ASMV_REQUIRE_SHARED_DATA()                                                   \
-  do {                                                                               \
-    if (::asmv::testing::SharedDataDir().empty()) {                                  \
-      if (::asmv::testing::SharedDataRequired()) {                                   \
-        FAIL() << "../shared/data is missing and ASMV_REQUIRE_SHARED_DATA is set";    \
-      }                                                                              \
-      GTEST_SKIP() << "../shared/data not found next to the repository: skipping";   \
-    }                                                                                \
+#define ASMV_REQUIRE_SHARED_DATA()                                                 \
+  do {                                                                             \
+    if (::asmv::testing::SharedDataDir().empty()) {                                \
+      if (::asmv::testing::SharedDataRequired()) {                                 \
+        FAIL() << "../shared/data is missing and ASMV_REQUIRE_SHARED_DATA is set"; \
+      }                                                                            \
+      GTEST_SKIP() << "../shared/data not found next to the repository: skipping"; \
+    }                                                                              \
   } while (false)

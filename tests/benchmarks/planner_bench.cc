@@ -58,7 +58,8 @@ PrecedenceGraph AssemblyLike(Shape shape, int n) {
 }
 
 void BM_ExactCount(benchmark::State& state) {
-  const PrecedenceGraph g = AssemblyLike(static_cast<Shape>(state.range(0)), static_cast<int>(state.range(1)));
+  const PrecedenceGraph g =
+      AssemblyLike(static_cast<Shape>(state.range(0)), static_cast<int>(state.range(1)));
   SequenceCount count;
   for (auto _ : state) {
     count = CountSequences(g);
@@ -77,8 +78,18 @@ BENCHMARK(BM_ExactCount)
 
 PrecedenceGraph Pendulum() {
   // Table 2's direct constraints between parts (P1 = vertex 0).
-  return PrecedenceGraph(9, {{0, 1}, {0, 2}, {0, 3}, {0, 4}, {0, 5}, {1, 6}, {2, 6}, {5, 7},
-                             {3, 8}, {4, 8}, {6, 8}, {7, 8}});
+  return PrecedenceGraph(9, {{0, 1},
+                             {0, 2},
+                             {0, 3},
+                             {0, 4},
+                             {0, 5},
+                             {1, 6},
+                             {2, 6},
+                             {5, 7},
+                             {3, 8},
+                             {4, 8},
+                             {6, 8},
+                             {7, 8}});
 }
 
 void BM_StreamPendulum(benchmark::State& state) {
@@ -96,7 +107,8 @@ void BM_StreamPendulum(benchmark::State& state) {
 BENCHMARK(BM_StreamPendulum);
 
 void BM_KthSequence(benchmark::State& state) {
-  const PrecedenceGraph g = AssemblyLike(static_cast<Shape>(state.range(0)), static_cast<int>(state.range(1)));
+  const PrecedenceGraph g =
+      AssemblyLike(static_cast<Shape>(state.range(0)), static_cast<int>(state.range(1)));
   const AssemblyTree tree(g);
   const SequenceIndex index(g);
   gmp_randclass random(gmp_randinit_mt);

@@ -44,7 +44,8 @@ std::vector<std::vector<int>> RecursiveTree(const PrecedenceGraph& g) {
       for (int v = 0; v < n; ++v) {
         if (placed[v] || std::find(next.begin(), next.end(), v) != next.end()) continue;
         const auto& preds = g.predecessors(v);
-        const bool ready = std::all_of(preds.begin(), preds.end(), [&](int p) { return placed[p]; });
+        const bool ready =
+            std::all_of(preds.begin(), preds.end(), [&](int p) { return placed[p]; });
         if (ready) next.push_back(v);
       }
       expand(next);

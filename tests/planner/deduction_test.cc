@@ -60,7 +60,8 @@ TEST(DeductionTest, PendulumGivesTable2With30Checks) {
 }
 
 TEST(DeductionTest, FromPrecedenceFilesMatchesTables) {
-  for (const auto& [file, table] : {std::pair{"die-set.yaml", &kTable1}, std::pair{"pendulum.yaml", &kTable2}}) {
+  for (const auto& [file, table] :
+       {std::pair{"die-set.yaml", &kTable1}, std::pair{"pendulum.yaml", &kTable2}}) {
     const PrecedenceSpec spec =
         LoadPrecedenceFile(asmv::testing::SourceDir() + "/tests/data/precedence/" + file);
     StatedOracle oracle(spec);

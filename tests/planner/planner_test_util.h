@@ -33,8 +33,9 @@ inline std::vector<std::vector<int>> BruteForceSequences(const PrecedenceGraph& 
   do {
     std::vector<int> position(perm.size());
     for (size_t k = 0; k < perm.size(); ++k) position[perm[k]] = static_cast<int>(k);
-    const bool ok = std::all_of(graph.edges().begin(), graph.edges().end(),
-                                [&](const Edge& e) { return position[e.first] < position[e.second]; });
+    const bool ok = std::all_of(graph.edges().begin(), graph.edges().end(), [&](const Edge& e) {
+      return position[e.first] < position[e.second];
+    });
     if (ok) feasible.push_back(perm);
   } while (std::next_permutation(perm.begin(), perm.end()));
   return feasible;

@@ -40,16 +40,21 @@ TEST(PrecedenceFileTest, ReadsPairsAndMaps) {
 }
 
 TEST(PrecedenceFileTest, BadInputNamesFileAndLine) {
-  EXPECT_THAT(ErrorOf("parts: [a, b]\ndirect:\n  - [a, c]\n"), HasSubstr("bad.yaml:3:9: unknown part 'c'"));
+  EXPECT_THAT(ErrorOf("parts: [a, b]\ndirect:\n  - [a, c]\n"),
+              HasSubstr("bad.yaml:3:9: unknown part 'c'"));
   EXPECT_THAT(ErrorOf("parts: [a, b, a]\n"), HasSubstr("bad.yaml:1:15: duplicate part 'a'"));
-  EXPECT_THAT(ErrorOf("parts: [a, b]\ndirect:\n  - [b, b]\n"), HasSubstr("bad.yaml:3:5: part 'b' cannot come before itself"));
+  EXPECT_THAT(ErrorOf("parts: [a, b]\ndirect:\n  - [b, b]\n"),
+              HasSubstr("bad.yaml:3:5: part 'b' cannot come before itself"));
   EXPECT_THAT(ErrorOf("parts: [a, b, c]\ndirect:\n  - [a, b]\n  - [b, c]\n  - [c, a]\n"),
               HasSubstr("bad.yaml:3:3: the constraints form a cycle: a -> b -> c -> a"));
   EXPECT_THAT(ErrorOf("parts: [a, b\ndirect: []\n"), HasSubstr("bad.yaml:2:"));
-  EXPECT_THAT(ErrorOf("parts: [a, b]\ndirect:\n  - [a, workstation]\n"), HasSubstr("bad.yaml:3:9: the workstation can only come first"));
-  EXPECT_THAT(ErrorOf("parts: [a]\ndirrect: []\n"), HasSubstr("unknown key 'dirrect' (did you mean 'direct'?)"));
+  EXPECT_THAT(ErrorOf("parts: [a, b]\ndirect:\n  - [a, workstation]\n"),
+              HasSubstr("bad.yaml:3:9: the workstation can only come first"));
+  EXPECT_THAT(ErrorOf("parts: [a]\ndirrect: []\n"),
+              HasSubstr("unknown key 'dirrect' (did you mean 'direct'?)"));
   EXPECT_THAT(ErrorOf("direct: []\n"), HasSubstr("missing key 'parts'"));
-  EXPECT_THAT(ErrorOf("parts: [a, b]\ndirect:\n  - [a]\n"), HasSubstr("bad.yaml:3:5: expected a pair"));
+  EXPECT_THAT(ErrorOf("parts: [a, b]\ndirect:\n  - [a]\n"),
+              HasSubstr("bad.yaml:3:5: expected a pair"));
 }
 
 TEST(PrecedenceFileTest, TaughtOrderMustBeFeasibleForTheMatrix) {

@@ -64,7 +64,8 @@ TEST(SequenceCountTest, BoundsBracketTheCountWhenTheBudgetIsExceeded) {
     EXPECT_GE(count.upper, exact);
     EXPECT_FALSE(count.note.empty());
   }
-  EXPECT_THROW(SequenceIndex(PrecedenceGraph(3, {{0, 1}, {1, 2}}), {.memory_budget_bytes = 1}), Error);
+  EXPECT_THROW(SequenceIndex(PrecedenceGraph(3, {{0, 1}, {1, 2}}), {.memory_budget_bytes = 1}),
+               Error);
 }
 
 }  // namespace

@@ -46,13 +46,15 @@ TEST(SubassemblyLatticeTest, NodesAreExactlyTheFeasibleSubassemblies) {
     EXPECT_TRUE(lattice->Parts(lattice->empty_node()).empty());
     EXPECT_EQ(lattice->Parts(lattice->full_node()).count(), n);
     const auto brute = testing::BruteForceSequences(g);
-    EXPECT_EQ(lattice->Completions(lattice->empty_node()), mpz_class(static_cast<unsigned long>(brute.size())));
+    EXPECT_EQ(lattice->Completions(lattice->empty_node()),
+              mpz_class(static_cast<unsigned long>(brute.size())));
     EXPECT_EQ(lattice->Arrivals(lattice->full_node()), lattice->Completions(lattice->empty_node()));
   }
 }
 
 TEST(SubassemblyLatticeTest, GivesUpBeyondTheBudget) {
-  EXPECT_FALSE(SubassemblyLattice::Build(PrecedenceGraph(20, {}), {.memory_budget_bytes = 1 << 16}));
+  EXPECT_FALSE(
+      SubassemblyLattice::Build(PrecedenceGraph(20, {}), {.memory_budget_bytes = 1 << 16}));
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
 #include <nlohmann/json.hpp>
 
 #include "tests/test_support.h"
@@ -26,7 +27,8 @@ TEST(PlannerCommandsTest, MatrixJsonHasTheDocumentedKeys) {
   EXPECT_EQ(j["sequence_count"], "10");
   int direct = 0;
   for (const auto& c : j["constraints"]) {
-    ASSERT_TRUE(c.contains("before") && c.contains("after") && c.contains("kind") && c.contains("reason"));
+    ASSERT_TRUE(c.contains("before") && c.contains("after") && c.contains("kind") &&
+                c.contains("reason"));
     direct += c["kind"] == "direct";
   }
   EXPECT_EQ(direct, 7);  // the 1-cells of Table 1
@@ -41,11 +43,13 @@ TEST(PlannerCommandsTest, MatrixTableLooksLikeThePaper) {
 }
 
 TEST(PlannerCommandsTest, SequencesStreamWithOffsetAndLimit) {
-  const auto all = RunAsmv({"sequences", "--precedence", Data("pendulum.yaml"), "--limit", "0", "--json"});
+  const auto all =
+      RunAsmv({"sequences", "--precedence", Data("pendulum.yaml"), "--limit", "0", "--json"});
   ASSERT_EQ(all.exit_code, 0) << all.err;
   const auto every = nlohmann::json::parse(all.out)["sequences"];
   ASSERT_EQ(every.size(), 840u);
-  const auto part = RunAsmv({"sequences", "--precedence", Data("pendulum.yaml"), "--offset", "500", "--limit", "7", "--json"});
+  const auto part = RunAsmv({"sequences", "--precedence", Data("pendulum.yaml"), "--offset", "500",
+                             "--limit", "7", "--json"});
   ASSERT_EQ(part.exit_code, 0) << part.err;
   const auto some = nlohmann::json::parse(part.out)["sequences"];
   ASSERT_EQ(some.size(), 7u);
@@ -61,7 +65,8 @@ TEST(PlannerCommandsTest, DieSetFirstSequenceAndCount) {
 }
 
 TEST(PlannerCommandsTest, SamplesAreSeeded) {
-  const std::vector<std::string> args = {"sequences", "--precedence", Data("pendulum.yaml"), "--sample", "5", "--seed", "3"};
+  const std::vector<std::string> args = {
+      "sequences", "--precedence", Data("pendulum.yaml"), "--sample", "5", "--seed", "3"};
   const auto a = RunAsmv(args);
   ASSERT_EQ(a.exit_code, 0) << a.err;
   EXPECT_EQ(a.out, RunAsmv(args).out);
@@ -93,7 +98,8 @@ TEST(PlannerCommandsTest, BadInputExitsNonZeroNamingFileAndLine) {
   const auto missing = RunAsmv({"matrix", "--precedence", dir + "/none.yaml"});
   EXPECT_EQ(missing.exit_code, 2);  // a usage error: the file does not exist
   EXPECT_THAT(missing.err, HasSubstr("none.yaml"));
-  const auto offset = RunAsmv({"sequences", "--precedence", Data("die-set.yaml"), "--offset", "-3"});
+  const auto offset =
+      RunAsmv({"sequences", "--precedence", Data("die-set.yaml"), "--offset", "-3"});
   EXPECT_EQ(offset.exit_code, 1);
   EXPECT_THAT(offset.err, HasSubstr("--offset"));
 }

@@ -1,7 +1,6 @@
 // asmv: the command line. Parses arguments and dispatches to the command families.
 
 #include <CLI/CLI.hpp>
-
 #include <iostream>
 
 #include "planner/error.h"

@@ -27,7 +27,8 @@ struct SequencesOptions {
 
 mpz_class ParseRank(const std::string& text) {
   mpz_class rank;
-  if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos || rank.set_str(text, 10) != 0) {
+  if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos ||
+      rank.set_str(text, 10) != 0) {
     throw Error("--offset: expected a non-negative integer, got '" + text + "'");
   }
   return rank;
@@ -65,8 +66,8 @@ void RunSequences(const SequencesOptions& o) {
       if (o.sample > 0) {
         sequences = tree.Sample(index, o.sample, o.seed);
       } else {
-        for (auto cursor = tree.At(index, offset); !cursor.done() && (o.limit == 0 || sequences.size() < o.limit);
-             cursor.Next()) {
+        for (auto cursor = tree.At(index, offset);
+             !cursor.done() && (o.limit == 0 || sequences.size() < o.limit); cursor.Next()) {
           sequences.emplace_back(cursor.sequence().begin(), cursor.sequence().end());
         }
       }
@@ -116,37 +117,46 @@ void RunMatrix(const std::string& path, bool json) {
     return;
   }
   std::cout << MatrixTable(p.deduction, p.spec.parts) << "\nconstraints:\n"
-            << ConstraintList(p.deduction, p.spec.parts) << "\nfeasible sequences: " << CountText(count) << '\n';
+            << ConstraintList(p.deduction, p.spec.parts)
+            << "\nfeasible sequences: " << CountText(count) << '\n';
 }
 
 }  // namespace
 
 void AddPlannerCommands(CLI::App& app) {
   auto options = std::make_shared<SequencesOptions>();
-  CLI::App* sequences = app.add_subcommand(
-      "sequences",
-      "Every feasible assembly sequence of a precedence file, in assembly-tree order, with the exact count");
-  sequences->add_option("--precedence", options->precedence, "Precedence file (YAML, docs/formats.md)")
+  CLI::App* sequences = app.add_subcommand("sequences",
+                                           "Every feasible assembly sequence of a precedence file, "
+                                           "in assembly-tree order, with the exact count");
+  sequences
+      ->add_option("--precedence", options->precedence, "Precedence file (YAML, docs/formats.md)")
       ->required()
       ->check(CLI::ExistingFile);
-  sequences->add_flag("--count", options->count_only, "Print only the number of feasible sequences");
-  sequences->add_option("--offset", options->offset, "Start at this rank in tree order (0-based, any size)")
+  sequences->add_flag("--count", options->count_only,
+                      "Print only the number of feasible sequences");
+  sequences
+      ->add_option("--offset", options->offset,
+                   "Start at this rank in tree order (0-based, any size)")
       ->capture_default_str();
   sequences->add_option("--limit", options->limit, "Print at most this many sequences (0: all)")
       ->capture_default_str();
-  sequences->add_option("--sample", options->sample, "Draw this many sequences uniformly at random instead")
+  sequences
+      ->add_option("--sample", options->sample,
+                   "Draw this many sequences uniformly at random instead")
       ->check(CLI::NonNegativeNumber);
   sequences->add_option("--seed", options->seed, "Seed of --sample")->capture_default_str();
   sequences->add_flag("--json", options->json, "Print JSON (keys in docs/cli.md)");
-  sequences->add_option("--memory-budget", options->memory_budget_mib,
-                        "MiB the subassembly lattice may take; beyond it counts become bounds")
+  sequences
+      ->add_option("--memory-budget", options->memory_budget_mib,
+                   "MiB the subassembly lattice may take; beyond it counts become bounds")
       ->capture_default_str();
   sequences->callback([options] { RunSequences(*options); });
 
   auto matrix_file = std::make_shared<std::string>();
   auto matrix_json = std::make_shared<bool>(false);
   CLI::App* matrix = app.add_subcommand(
-      "matrix", "The deduction matrix of a precedence file, in the layout of the paper's Tables 1 and 2");
+      "matrix",
+      "The deduction matrix of a precedence file, in the layout of the paper's Tables 1 and 2");
   matrix->add_option("--precedence", *matrix_file, "Precedence file (YAML, docs/formats.md)")
       ->required()
       ->check(CLI::ExistingFile);

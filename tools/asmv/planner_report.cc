@@ -26,10 +26,10 @@ std::string EvidenceText(const planner::DirectAnswer& answer) {
   std::string text = planner::ReasonName(answer.reason);
   if (answer.hit) {
     const planner::SweepHit& hit = *answer.hit;
-    text += ": " + hit.moving_body + " at sample " + std::to_string(hit.sample) + " (t = " +
-            Format("%.3f", hit.time_s) + " s), depth " + Format("%.2f", hit.depth_m * 1e3) +
-            " mm at (" + Format("%.4f", hit.point_W[0]) + ", " + Format("%.4f", hit.point_W[1]) +
-            ", " + Format("%.4f", hit.point_W[2]) + ") m";
+    text += ": " + hit.moving_body + " at sample " + std::to_string(hit.sample) +
+            " (t = " + Format("%.3f", hit.time_s) + " s), depth " +
+            Format("%.2f", hit.depth_m * 1e3) + " mm at (" + Format("%.4f", hit.point_W[0]) + ", " +
+            Format("%.4f", hit.point_W[1]) + ", " + Format("%.4f", hit.point_W[2]) + ") m";
   }
   if (!answer.detail.empty()) text += (answer.hit ? "; " : ": ") + answer.detail;
   return text;
@@ -73,7 +73,8 @@ std::string ConstraintList(const DeductionResult& d, const std::vector<std::stri
       out << "  " << PartName(parts, i) << " before " << PartName(parts, j);
       if (v == kDirect) {
         const planner::DirectAnswer* answer = AnswerOf(d, i, j);
-        out << "  direct, " << (answer ? EvidenceText(*answer) : "workstation: the first part stands on it");
+        out << "  direct, "
+            << (answer ? EvidenceText(*answer) : "workstation: the first part stands on it");
       } else if (v == kImplied) {
         out << "  implied via " << PartName(parts, d.implied_via.at({i, j}));
       }
@@ -85,7 +86,8 @@ std::string ConstraintList(const DeductionResult& d, const std::vector<std::stri
 
 std::string CountText(const planner::SequenceCount& count) {
   if (count.exact) return count.lower.get_str();
-  return "between " + count.lower.get_str() + " and " + count.upper.get_str() + " (" + count.note + ")";
+  return "between " + count.lower.get_str() + " and " + count.upper.get_str() + " (" + count.note +
+         ")";
 }
 
 std::string SequenceText(std::span<const int> sequence, const std::vector<std::string>& parts) {

@@ -4,7 +4,6 @@
 // sequence_count, sequences). Shared by `asmv matrix`, `asmv sequences` and `asmv plan`.
 
 #include <nlohmann/json.hpp>
-
 #include <span>
 #include <string>
 #include <vector>
@@ -18,17 +17,20 @@ using Json = nlohmann::ordered_json;
 
 /// The deduction matrix as in the paper's Tables 1 and 2 (rows P0..P(n-1), columns
 /// P1..Pn), followed by the legend Pk = part name and the check and inference counts.
-std::string MatrixTable(const planner::DeductionResult& deduction, const std::vector<std::string>& parts);
+std::string MatrixTable(const planner::DeductionResult& deduction,
+                        const std::vector<std::string>& parts);
 /// One line per constraint: direct ones with reason and evidence, implied ones with the
 /// part they go through.
-std::string ConstraintList(const planner::DeductionResult& deduction, const std::vector<std::string>& parts);
+std::string ConstraintList(const planner::DeductionResult& deduction,
+                           const std::vector<std::string>& parts);
 /// "10" or "between 1200 and 4500 (the lattice ... exceeds ...)".
 std::string CountText(const planner::SequenceCount& count);
 /// A sequence as part names separated by spaces.
 std::string SequenceText(std::span<const int> sequence, const std::vector<std::string>& parts);
 
 /// `parts`, `matrix`, `geometric_checks`, `inferred`, `constraints`.
-Json DeductionJson(const planner::DeductionResult& deduction, const std::vector<std::string>& parts);
+Json DeductionJson(const planner::DeductionResult& deduction,
+                   const std::vector<std::string>& parts);
 /// Adds `sequence_count` (decimal string, or null when only bounds are known) and, when
 /// not exact, `sequence_count_bounds` [lower, upper] and `sequence_count_note`.
 void AddCountJson(const planner::SequenceCount& count, Json& out);
