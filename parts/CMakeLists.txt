@@ -1,1 +1,16 @@
 # The parts module: see parts/README.md. Targets are added with asmv_add_library().
+asmv_add_library(parts
+  SOURCES
+    convex_decomposition.cc
+    convex_hull.cc
+    decomposition_cache.cc
+    mass_properties.cc
+    mesh_check.cc
+    mesh_clip.cc
+    mesh_import.cc
+    mesh_repair.cc
+    shapes.cc
+    surface_distance.cc
+  PUBLIC_LIBS Eigen3::Eigen asmv::planner
+  PRIVATE_LIBS assimp::assimp
+)

@@ -1,7 +1,309 @@
+// asmv scene init|check: author a scene from mesh files, and check a scene before use.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <set>
+#include <sstream>
+
+#include "parts/convex_decomposition.h"
+#include "parts/mass_properties.h"
+#include "parts/mesh_check.h"
+#include "parts/mesh_import.h"
+#include "planner/error.h"
+#include "sim/scene.h"
 #include "tools/asmv/commands.h"
+#include "tools/asmv/output.h"
 
 namespace asmv::cli {
+namespace {
 
-void AddSceneCommands(CLI::App& /*app*/) {}
+namespace fs = std::filesystem;
+using Eigen::Vector3d;
+
+struct InitOptions {
+  std::vector<std::string> inputs;
+  std::string output;
+  std::string units = "m";
+  bool assembled = false;
+  double density_kg_m3 = sim::kDefaultDensity_kg_m3;
+};
+
+// Parts on the table keep this gap between their footprints, and this margin to its edge.
+constexpr double kLayoutGap_m = 0.03;
+constexpr double kTableMargin_m = 0.05;
+// Tables are at least this wide; rows of parts wrap at this width.
+constexpr double kMinTableWidth_m = 1.0;
+constexpr double kTableThickness_m = 0.05;
+
+bool IsMeshFile(const fs::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext == ".stl" || ext == ".obj" || ext == ".ply" || ext == ".dae" || ext == ".gltf" ||
+         ext == ".glb";
+}
+
+bool HasOwnUnit(const fs::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext == ".dae" || ext == ".gltf" || ext == ".glb";
+}
+
+// A part id from a file name: letters, digits, '_' and '-' kept, anything else '_'.
+std::string IdFromFile(const fs::path& path) {
+  std::string id = path.stem().string();
+  for (char& c : id) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-') c = '_';
+  }
+  return id;
+}
+
+std::vector<fs::path> MeshFiles(const std::vector<std::string>& inputs) {
+  std::vector<fs::path> files;
+  if (inputs.size() == 1 && fs::is_directory(inputs[0])) {
+    for (const auto& entry : fs::directory_iterator(inputs[0])) {
+      if (entry.is_regular_file() && IsMeshFile(entry.path())) files.push_back(entry.path());
+    }
+    std::sort(files.begin(), files.end());
+    if (files.empty()) throw Error(inputs[0] + ": no mesh files (stl, obj, ply, dae, gltf, glb)");
+    return files;
+  }
+  for (const std::string& input : inputs) {
+    if (fs::is_directory(input)) throw Error(input + ": give one folder, or mesh files");
+    if (!fs::is_regular_file(input)) throw Error(input + ": mesh file not found");
+    files.push_back(input);
+  }
+  return files;
+}
+
+std::string Num(double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.6g", value);
+  std::string s = buffer;
+  if (s == "-0") s = "0";
+  return s;
+}
+
+// A length in the scene's unit, to a micrometre, without trailing zeros.
+std::string Length(double metres, double metres_per_unit) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", static_cast<int>(std::lround(6 + std::log10(metres_per_unit))),
+                metres / metres_per_unit);
+  std::string s = buffer;
+  if (s.find('.') != std::string::npos) {
+    while (s.back() == '0') s.pop_back();
+    if (s.back() == '.') s.pop_back();
+  }
+  if (s == "-0") s = "0";
+  return s;
+}
+
+// A pose without rotation, position in the scene's unit.
+std::string Position(const Vector3d& p_m, double metres_per_unit) {
+  return "{position: [" + Length(p_m.x(), metres_per_unit) + ", " + Length(p_m.y(), metres_per_unit) + ", " +
+         Length(p_m.z(), metres_per_unit) + "], rpy_deg: [0, 0, 0]}";
+}
+
+struct AuthoredPart {
+  std::string id;
+  std::string mesh_relative;  // to the scene file's folder
+  parts::MeshReport report;
+  parts::MassProperties mass;
+  Vector3d start_m = Vector3d::Zero();  // X_WP translation at the start
+};
+
+void RunInit(const InitOptions& options) {
+  sim::LengthUnit unit;
+  if (options.units == "m") unit = sim::LengthUnit::kMetre;
+  else if (options.units == "cm") unit = sim::LengthUnit::kCentimetre;
+  else if (options.units == "mm") unit = sim::LengthUnit::kMillimetre;
+  else throw Error("--units: unknown unit '" + options.units + "' (expected m, cm or mm)");
+  const double metres_per_unit = sim::MetresPer(unit);
+  if (!(options.density_kg_m3 > 0) || !std::isfinite(options.density_kg_m3)) {
+    throw Error("--density: expected a positive density in kg/m^3");
+  }
+  const fs::path output_dir = fs::absolute(options.output).parent_path();
+
+  std::vector<AuthoredPart> authored;
+  std::set<std::string> ids;
+  Vector3d assembly_lo = Vector3d::Constant(1e300), assembly_hi = Vector3d::Constant(-1e300);
+  for (const fs::path& file : MeshFiles(options.inputs)) {
+    AuthoredPart part;
+    part.id = IdFromFile(file);
+    if (!ids.insert(part.id).second) {
+      throw Error(file.string() + ": duplicate part id '" + part.id + "' (two files with that name)");
+    }
+    parts::MeshImportOptions import;
+    import.scale = HasOwnUnit(file) ? 1.0 : metres_per_unit;
+    const parts::ImportedMesh mesh = parts::ImportMesh(file.string(), import);
+    for (const std::string& warning : mesh.warnings) std::cerr << "asmv: warning: " << warning << '\n';
+    part.report = parts::CheckMesh(mesh.mesh);
+    if (!part.report.usable_for_dynamics()) {
+      std::string message = file.string() + ": cannot be used as a part:";
+      for (const std::string& problem : part.report.problems) message += " " + problem + ";";
+      message.pop_back();
+      throw Error(message);
+    }
+    part.mass = parts::ComputeMassProperties(mesh.mesh, options.density_kg_m3);
+    part.mesh_relative = fs::absolute(file).lexically_relative(output_dir).string();
+    assembly_lo = assembly_lo.cwiseMin(part.report.min_corner_m);
+    assembly_hi = assembly_hi.cwiseMax(part.report.max_corner_m);
+    authored.push_back(std::move(part));
+  }
+
+  // Shelf layout in rows along x, from the table's front left corner. With --assembled the
+  // assembly (all meshes in their common frame) takes the first place; every part follows.
+  struct Footprint {
+    Vector3d lo, hi;
+  };
+  std::vector<Footprint> footprints;
+  if (options.assembled) footprints.push_back({assembly_lo, assembly_hi});
+  for (const AuthoredPart& part : authored) footprints.push_back({part.report.min_corner_m, part.report.max_corner_m});
+  double widest = 0;
+  for (const Footprint& f : footprints) widest = std::max(widest, f.hi.x() - f.lo.x());
+  const double row_width = std::max(kMinTableWidth_m - 2 * kTableMargin_m, widest);
+  std::vector<Vector3d> spots;  // where each footprint's min corner goes (x, y), z = -lo.z
+  double x = 0, y = 0, row_depth = 0;
+  for (const Footprint& f : footprints) {
+    const Vector3d size = f.hi - f.lo;
+    if (x > 0 && x + size.x() > row_width) {
+      x = 0;
+      y += row_depth + kLayoutGap_m;
+      row_depth = 0;
+    }
+    spots.push_back(Vector3d(x, y, 0));
+    x += size.x() + kLayoutGap_m;
+    row_depth = std::max(row_depth, size.y());
+  }
+  const Vector3d table_size(row_width + 2 * kTableMargin_m, y + row_depth + 2 * kTableMargin_m,
+                            kTableThickness_m);
+  // World: table top at z = 0, centred on the origin.
+  const Vector3d front_left(-table_size.x() / 2 + kTableMargin_m, -table_size.y() / 2 + kTableMargin_m, 0);
+  auto placement = [&](size_t k) {  // translation putting footprint k on its spot
+    const Footprint& f = footprints[k];
+    return Vector3d(front_left.x() + spots[k].x() - f.lo.x(), front_left.y() + spots[k].y() - f.lo.y(), -f.lo.z());
+  };
+  const size_t first_part = options.assembled ? 1 : 0;
+  for (size_t i = 0; i < authored.size(); ++i) authored[i].start_m = placement(first_part + i);
+
+  std::ostringstream out;
+  out << "# Scene authored by `asmv scene init` from " << authored.size() << " mesh files.\n"
+      << "# Part frames are the mesh files' frames. Add mate frames, a robot and a trace as needed.\n"
+      << "version: 1\n"
+      << "units: " << sim::LengthUnitName(unit) << "\n"
+      << "workstation:\n"
+      << "  table:\n"
+      << "    size: [" << Length(table_size.x(), metres_per_unit) << ", " << Length(table_size.y(), metres_per_unit)
+      << ", " << Length(table_size.z(), metres_per_unit) << "]\n"
+      << "    pose: " << Position(Vector3d(0, 0, -table_size.z() / 2), metres_per_unit) << "\n"
+      << "parts:\n";
+  for (const AuthoredPart& part : authored) {
+    out << "  # " << part.report.triangle_count << " triangles, volume " << Num(part.mass.volume_m3)
+        << " m^3, mass " << Num(part.mass.mass_kg) << " kg\n"
+        << "  - id: " << part.id << "\n"
+        << "    mesh: " << part.mesh_relative << "\n"
+        << "    density: " << Num(options.density_kg_m3) << "\n"
+        << "    start_pose: " << Position(part.start_m, metres_per_unit) << "\n";
+    if (options.assembled) out << "    assembled_pose: " << Position(placement(0), metres_per_unit) << "\n";
+  }
+  if (options.assembled) {
+    // Meshes that share an origin and a size were probably not exported in assembly
+    // coordinates (each in its own frame): their assembled poses would overlap.
+    for (size_t i = 0; i < authored.size(); ++i) {
+      for (size_t j = i + 1; j < authored.size(); ++j) {
+        const auto& a = authored[i].report;
+        const auto& b = authored[j].report;
+        const double tolerance = 0.01 * std::max(a.largest_size_m, b.largest_size_m);
+        if ((a.min_corner_m - b.min_corner_m).norm() < tolerance && (a.max_corner_m - b.max_corner_m).norm() < tolerance) {
+          std::cerr << "asmv: warning: " << authored[i].id << " and " << authored[j].id
+                    << " occupy the same box in their files: were the meshes exported in "
+                       "assembly coordinates (--assembled)?\n";
+        }
+      }
+    }
+  }
+  WriteFileAtomically(options.output, out.str());
+  std::cout << "wrote " << options.output << ": " << authored.size() << " parts, table "
+            << Num(table_size.x()) << " x " << Num(table_size.y()) << " m\n";
+}
+
+struct CheckOptions {
+  std::string scene;
+  bool decompose = true;
+};
+
+std::string Cell(const std::string& text, size_t width) {
+  return text.size() >= width ? text + " " : text + std::string(width - text.size(), ' ');
+}
+
+void RunCheck(const CheckOptions& options) {
+  const sim::Scene scene = sim::LoadScene(options.scene);
+  std::cout << "scene " << scene.path << ": " << scene.parts.size() << " parts, units "
+            << sim::LengthUnitName(scene.units) << "\n";
+  std::cout << Cell("part", 18) << Cell("triangles", 10) << Cell("volume_cm3", 12) << Cell("mass_kg", 10)
+            << Cell("collision", 11) << Cell("pieces", 7) << Cell("frames", 7) << "warnings\n";
+  int warning_count = 0;
+  for (const sim::ScenePart& part : scene.parts) {
+    std::vector<std::string> warnings = part.import_warnings;
+    warnings.insert(warnings.end(), part.mesh_report.warnings.begin(), part.mesh_report.warnings.end());
+    std::string pieces = "-";
+    if (part.collision_source != sim::CollisionSource::kDecompose) {
+      pieces = std::to_string(part.collision_shapes.size());
+    } else if (options.decompose) {
+      parts::DecompositionOptions decomposition;
+      decomposition.mesh_name = part.mesh_path;
+      const parts::Decomposition result = parts::Decompose(part.mesh_P, decomposition);
+      pieces = std::to_string(result.pieces.size());
+      if (!result.fidelity.threshold_met) {
+        warnings.push_back("decomposition did not reach its concavity threshold (volume error " +
+                           Num(100 * result.fidelity.volume_error) + "%)");
+      }
+    }
+    std::cout << Cell(part.id, 18) << Cell(std::to_string(part.mesh_report.triangle_count), 10)
+              << Cell(Num(part.mass.volume_m3 * 1e6), 12) << Cell(Num(part.mass.mass_kg), 10)
+              << Cell(sim::CollisionSourceName(part.collision_source), 11) << Cell(pieces, 7)
+              << Cell(std::to_string(part.frames.size()), 7) << (warnings.empty() ? "-" : std::to_string(warnings.size()))
+              << "\n";
+    for (const std::string& w : warnings) std::cout << "  warning: " << part.id << ": " << w << "\n";
+    warning_count += static_cast<int>(warnings.size());
+  }
+  if (scene.robot) {
+    std::cout << "robot " << scene.robot->urdf_path << " (tcp " << scene.robot->tcp_link << ")\n";
+  }
+  if (!scene.keyframes_path.empty()) std::cout << "keyframes " << scene.keyframes_path << "\n";
+  if (!scene.trace_path.empty()) {
+    std::cout << "trace " << scene.trace_path
+              << (fs::exists(scene.trace_path) ? "" : " (not there yet: make it with `asmv trace synth`)") << "\n";
+  }
+  std::cout << "usable: yes (" << warning_count << " warnings)\n";
+}
+
+}  // namespace
+
+void AddSceneCommands(CLI::App& app) {
+  CLI::App* scene = app.add_subcommand("scene", "Author and check scene files");
+  scene->require_subcommand(1);
+
+  auto init_options = std::make_shared<InitOptions>();
+  CLI::App* init = scene->add_subcommand("init", "Write a scene with one part per mesh file");
+  init->add_option("MESH", init_options->inputs, "Mesh files, or one folder of them")->required();
+  init->add_option("-o,--output", init_options->output, "Scene file to write")->required();
+  init->add_option("--units", init_options->units, "Unit of the mesh files and the scene: m, cm, mm")
+      ->capture_default_str();
+  init->add_flag("--assembled", init_options->assembled,
+                 "The meshes are in assembly coordinates: record each part's assembled pose");
+  init->add_option("--density", init_options->density_kg_m3, "Density of every part, kg/m^3 (steel)")
+      ->capture_default_str();
+  init->callback([init_options] { RunInit(*init_options); });
+
+  auto check_options = std::make_shared<CheckOptions>();
+  CLI::App* check = scene->add_subcommand("check", "Load a scene and report on every part");
+  check->add_option("SCENE", check_options->scene, "scene.yaml")->required();
+  check->add_flag("!--no-decompose", check_options->decompose,
+                  "Skip the convex decomposition of parts (faster; pieces shown as -)");
+  check->callback([check_options] { RunCheck(*check_options); });
+}
 
 }  // namespace asmv::cli

@@ -1,7 +1,62 @@
+// asmv trace synth: teaching traces from keyframes.
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "planner/error.h"
+#include "sim/trace.h"
+#include "sim/trace_synth.h"
 #include "tools/asmv/commands.h"
+#include "tools/asmv/output.h"
 
 namespace asmv::cli {
+namespace {
 
-void AddTraceCommands(CLI::App& /*app*/) {}
+struct SynthArguments {
+  std::string keyframes;
+  std::string output;
+  std::optional<std::uint64_t> seed;
+  std::optional<double> rate_hz;
+};
+
+void RunSynth(const SynthArguments& args) {
+  const sim::KeyframeFile keyframes = sim::LoadKeyframes(args.keyframes);
+  sim::SynthOptions options;
+  options.seed = args.seed;
+  options.rate_hz = args.rate_hz;
+  const std::filesystem::path output(args.output);
+  // CSVs beside the trace, named after it: trace.yaml -> trace_<part>.csv.
+  options.csv_prefix = output.stem().string() + "_";
+  const sim::Trace trace = sim::SynthesizeTrace(keyframes, options);
+  const std::filesystem::path folder = output.parent_path();
+  // The CSVs first, the YAML that points at them last: a failed run leaves no trace.yaml
+  // naming missing or stale samples.
+  for (const sim::TraceTask& task : trace.tasks) {
+    WriteFileAtomically((folder / task.samples_file).string(), sim::FormatTraceCsv(task));
+  }
+  WriteFileAtomically(args.output, sim::FormatTraceYaml(trace));
+}
+
+}  // namespace
+
+void AddTraceCommands(CLI::App& app) {
+  CLI::App* trace = app.add_subcommand("trace", "Teaching traces");
+  trace->require_subcommand(1);
+  auto args = std::make_shared<SynthArguments>();
+  CLI::App* synth = trace->add_subcommand(
+      "synth",
+      "Make a teaching trace from keyframes: smooth motions sampled at the tracker rate, with\n"
+      "seeded hand noise (tremor, a release a little off the goal). Writes the trace YAML and\n"
+      "one CSV per task beside it (<output stem>_<part>.csv).");
+  synth->add_option("KEYFRAMES", args->keyframes, "Keyframe file (YAML)")->required();
+  synth->add_option("-o,--output", args->output, "Trace file to write (YAML)")->required();
+  synth->add_option("--seed", args->seed, "Noise seed (default: the keyframe file's)");
+  synth->add_option("--rate", args->rate_hz, "Sample rate in Hz (default: the keyframe file's)")
+      ->check(CLI::PositiveNumber);
+  synth->callback([args] { RunSynth(*args); });
+}
 
 }  // namespace asmv::cli

@@ -1,0 +1,727 @@
+#include "parts/convex_decomposition.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <limits>
+#include <numeric>
+#include <sstream>
+#include <unordered_map>
+#include <utility>
+
+#include <Eigen/Geometry>
+
+#include "parts/convex_hull.h"
+#include "parts/decomposition_cache.h"
+#include "parts/mesh_clip.h"
+#include "parts/surface_distance.h"
+#include "planner/error.h"
+#include "planner/log.h"
+
+namespace asmv::parts {
+namespace {
+
+using Eigen::Vector3d;
+using Eigen::Vector3i;
+using internal::Plane;
+
+std::uint64_t EdgeKey(int a, int b) {
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
+         static_cast<std::uint32_t>(b);
+}
+
+std::string Millimetres(const Vector3d& p) {
+  std::ostringstream out;
+  out.precision(6);
+  out << "(" << 1e3 * p.x() << ", " << 1e3 * p.y() << ", " << 1e3 * p.z() << ") mm";
+  return out.str();
+}
+
+double Diagonal(const std::vector<Vector3d>& points) {
+  if (points.empty()) return 0.0;
+  Vector3d lo = points.front(), hi = points.front();
+  for (const Vector3d& p : points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  return (hi - lo).norm();
+}
+
+// ---------------------------------------------------------------------------------------
+// Input preparation: join identical vertices, drop degenerate triangles, close
+// T-junctions, and insist on a closed outward mesh.
+
+struct PreparedMesh {
+  TriangleMesh mesh;
+  int t_junctions = 0;
+  int degenerate = 0;
+};
+
+// Directed edges whose reverse is missing (net count over the mesh), in triangle order.
+std::vector<std::pair<int, int>> OpenEdges(const TriangleMesh& mesh) {
+  std::unordered_map<std::uint64_t, int> net;
+  for (const Vector3i& t : mesh.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      ++net[EdgeKey(t[k], t[(k + 1) % 3])];
+      --net[EdgeKey(t[(k + 1) % 3], t[k])];
+    }
+  }
+  std::vector<std::pair<int, int>> open;
+  for (const Vector3i& t : mesh.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      if (net[EdgeKey(t[k], t[(k + 1) % 3])] > 0) open.emplace_back(t[k], t[(k + 1) % 3]);
+    }
+  }
+  return open;
+}
+
+// Splits every open edge at the vertices of other open edges lying on it (a T-junction:
+// the neighbouring triangles have a vertex in the middle of this edge). Returns the
+// number of triangles split.
+int RepairTJunctions(TriangleMesh& mesh, double tolerance) {
+  int repaired = 0;
+  for (int pass = 0; pass < 4; ++pass) {
+    const std::vector<std::pair<int, int>> open = OpenEdges(mesh);
+    if (open.empty()) break;
+    std::vector<int> ends;
+    for (const auto& [a, b] : open) ends.push_back(a), ends.push_back(b);
+    std::sort(ends.begin(), ends.end());
+    ends.erase(std::unique(ends.begin(), ends.end()), ends.end());
+    std::unordered_map<std::uint64_t, char> is_open;
+    for (const auto& [a, b] : open) is_open[EdgeKey(a, b)] = 1;
+    std::vector<Vector3i> triangles;
+    int split_now = 0;
+    for (const Vector3i& t : mesh.triangles) {
+      std::vector<int> polygon;
+      bool split = false;
+      for (int k = 0; k < 3; ++k) {
+        const int a = t[k], b = t[(k + 1) % 3];
+        polygon.push_back(a);
+        if (!is_open.count(EdgeKey(a, b))) continue;
+        const Vector3d pa = mesh.vertices[a], ab = mesh.vertices[b] - pa;
+        const double len2 = ab.squaredNorm();
+        std::vector<std::pair<double, int>> on_edge;
+        for (int v : ends) {
+          if (v == a || v == b) continue;
+          const double s = (mesh.vertices[v] - pa).dot(ab) / len2;
+          if (s <= 0.0 || s >= 1.0) continue;
+          if ((pa + s * ab - mesh.vertices[v]).norm() <= tolerance) on_edge.emplace_back(s, v);
+        }
+        std::sort(on_edge.begin(), on_edge.end());
+        for (const auto& [s, v] : on_edge) polygon.push_back(v);
+        split = split || !on_edge.empty();
+      }
+      if (!split) {
+        triangles.push_back(t);
+        continue;
+      }
+      // Fan from the centroid: the polygon is the triangle with extra points on its edges.
+      const int centre = static_cast<int>(mesh.vertices.size());
+      mesh.vertices.push_back((mesh.vertices[t[0]] + mesh.vertices[t[1]] + mesh.vertices[t[2]]) / 3.0);
+      for (std::size_t i = 0; i < polygon.size(); ++i) {
+        triangles.emplace_back(centre, polygon[i], polygon[(i + 1) % polygon.size()]);
+      }
+      ++split_now;
+    }
+    mesh.triangles = std::move(triangles);
+    repaired += split_now;
+    if (split_now == 0) break;
+  }
+  return repaired;
+}
+
+PreparedMesh PrepareMesh(const TriangleMesh& input, const std::string& name) {
+  if (input.triangles.empty()) {
+    throw Error(name + ": convex decomposition needs a closed mesh; this one has no triangles");
+  }
+  const int n = static_cast<int>(input.vertices.size());
+  for (int i = 0; i < n; ++i) {
+    if (!input.vertices[i].allFinite()) {
+      throw Error(name + ": vertex " + std::to_string(i) + " has a non-finite coordinate");
+    }
+  }
+  for (std::size_t i = 0; i < input.triangles.size(); ++i) {
+    for (int k = 0; k < 3; ++k) {
+      if (input.triangles[i][k] < 0 || input.triangles[i][k] >= n) {
+        throw Error(name + ": triangle " + std::to_string(i) + " refers to vertex " +
+                    std::to_string(input.triangles[i][k]) + ", but there are " +
+                    std::to_string(n) + " vertices");
+      }
+    }
+  }
+  // Join identical vertices (the lowest index represents them; -0 equals 0).
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  auto less = [&](int a, int b) {
+    const Vector3d& p = input.vertices[a];
+    const Vector3d& q = input.vertices[b];
+    if (p.x() != q.x()) return p.x() < q.x();
+    if (p.y() != q.y()) return p.y() < q.y();
+    if (p.z() != q.z()) return p.z() < q.z();
+    return a < b;
+  };
+  std::sort(order.begin(), order.end(), less);
+  std::vector<int> representative(n);
+  for (int k = 0; k < n; ++k) {
+    const int i = order[k];
+    representative[i] =
+        (k > 0 && input.vertices[order[k - 1]] == input.vertices[i]) ? representative[order[k - 1]] : i;
+  }
+  PreparedMesh prepared;
+  std::vector<int> remap(n, -1);
+  for (int i = 0; i < n; ++i) {
+    if (representative[i] != i) continue;
+    remap[i] = static_cast<int>(prepared.mesh.vertices.size());
+    prepared.mesh.vertices.push_back(input.vertices[i]);
+  }
+  for (const Vector3i& t : input.triangles) {
+    const Vector3i u(remap[representative[t[0]]], remap[representative[t[1]]],
+                     remap[representative[t[2]]]);
+    if (u[0] == u[1] || u[1] == u[2] || u[2] == u[0]) {
+      ++prepared.degenerate;
+      continue;
+    }
+    prepared.mesh.triangles.push_back(u);
+  }
+  if (!OpenEdges(prepared.mesh).empty()) {
+    prepared.t_junctions =
+        RepairTJunctions(prepared.mesh, 1e-7 * Diagonal(prepared.mesh.vertices));
+  }
+  const std::vector<std::pair<int, int>> open = OpenEdges(prepared.mesh);
+  if (!open.empty()) {
+    const auto& [a, b] = open.front();
+    throw Error(name + ": convex decomposition needs a closed mesh, but " +
+                std::to_string(open.size()) + " edges have no matching opposite edge, e.g. " +
+                Millimetres(prepared.mesh.vertices[a]) + " to " +
+                Millimetres(prepared.mesh.vertices[b]));
+  }
+  const double volume = internal::MeshVolume(prepared.mesh);
+  if (!(volume > 0.0)) {
+    throw Error(name + ": convex decomposition needs a mesh enclosing a positive volume "
+                       "with outward triangles; its signed volume is " +
+                std::to_string(volume * 1e9) + " mm^3" +
+                (volume < 0.0 ? " (inward-oriented triangles?)" : ""));
+  }
+  return prepared;
+}
+
+// ---------------------------------------------------------------------------------------
+// Concavity of a piece: the largest distance from a point of its surface to its hull's
+// surface, f(p) = min_i (d_i - n_i . p) over the hull's face planes. f is concave and
+// 1-Lipschitz. On a triangle it is at most min_i max_vertex (d_i - n_i . v), which is
+// exact on hull faces; where that bound is too weak the triangle is subdivided.
+
+struct HullPlanes {
+  std::vector<Vector3d> normal;
+  std::vector<double> offset;
+
+  double Depth(const Vector3d& p) const {
+    double depth = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < normal.size(); ++i) {
+      depth = std::min(depth, offset[i] - normal[i].dot(p));
+    }
+    return depth;
+  }
+  double TriangleBound(const Vector3d& a, const Vector3d& b, const Vector3d& c) const {
+    double bound = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < normal.size(); ++i) {
+      const double da = offset[i] - normal[i].dot(a);
+      const double db = offset[i] - normal[i].dot(b);
+      const double dc = offset[i] - normal[i].dot(c);
+      bound = std::min(bound, std::max({da, db, dc}));
+    }
+    return bound;
+  }
+};
+
+HullPlanes PlanesOf(const ConvexHull& hull) {
+  HullPlanes planes;
+  for (const Vector3i& t : hull.triangles) {
+    const Vector3d n = (hull.vertices[t[1]] - hull.vertices[t[0]])
+                           .cross(hull.vertices[t[2]] - hull.vertices[t[0]]);
+    const double len = n.norm();
+    if (len == 0.0) continue;
+    planes.normal.push_back(n / len);
+    planes.offset.push_back(planes.normal.back().dot(hull.vertices[t[0]]));
+  }
+  return planes;
+}
+
+struct ConcavityCheck {
+  bool exceeded = false;  // a sampled point is deeper than the threshold
+  double bound = 0.0;     // certified upper bound (meaningful when !exceeded)
+  Vector3d deepest = Vector3d::Zero();  // where the threshold was exceeded
+};
+
+// Refines one triangle; returns true when a sample exceeds `threshold`.
+bool RefineTriangle(const HullPlanes& planes, const Vector3d& a, const Vector3d& b,
+                    const Vector3d& c, double threshold, double resolution, int level,
+                    ConcavityCheck& check) {
+  const double bound = planes.TriangleBound(a, b, c);
+  if (bound <= threshold) {
+    check.bound = std::max(check.bound, bound);
+    return false;
+  }
+  const Vector3d centre = (a + b + c) / 3.0;
+  const double depth = planes.Depth(centre);
+  if (depth > threshold) {
+    check.exceeded = true;
+    check.deepest = centre;
+    return true;
+  }
+  const double radius =
+      std::max({(a - centre).norm(), (b - centre).norm(), (c - centre).norm()});
+  if (depth + radius <= threshold) {
+    check.bound = std::max(check.bound, depth + radius);
+    return false;
+  }
+  if (2.0 * radius <= resolution || level >= 24) {
+    // Resolution reached: the 1-Lipschitz bound is within `resolution` of the samples.
+    check.bound = std::max(check.bound, depth + radius);
+    return false;
+  }
+  const Vector3d ab = 0.5 * (a + b), bc = 0.5 * (b + c), ca = 0.5 * (c + a);
+  return RefineTriangle(planes, a, ab, ca, threshold, resolution, level + 1, check) ||
+         RefineTriangle(planes, ab, b, bc, threshold, resolution, level + 1, check) ||
+         RefineTriangle(planes, ca, bc, c, threshold, resolution, level + 1, check) ||
+         RefineTriangle(planes, ab, bc, ca, threshold, resolution, level + 1, check);
+}
+
+// ---------------------------------------------------------------------------------------
+// Pieces and cut candidates.
+
+struct ReflexEdge {
+  int a, b;
+  Vector3d n1, n2;  // outward normals of the faces on either side
+  double depth;     // concavity at the edge midpoint
+};
+
+struct Piece {
+  TriangleMesh mesh;
+  int level = 0;
+};
+
+std::vector<ReflexEdge> FindReflexEdges(const TriangleMesh& mesh, const HullPlanes& planes,
+                                        double tolerance) {
+  std::unordered_map<std::uint64_t, int> face_of;  // directed edge -> triangle
+  std::vector<Vector3d> normal(mesh.triangles.size());
+  for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
+    const Vector3i& t = mesh.triangles[i];
+    const Vector3d n = (mesh.vertices[t[1]] - mesh.vertices[t[0]])
+                           .cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]);
+    const double len = n.norm();
+    normal[i] = len > 0.0 ? Vector3d(n / len) : Vector3d::Zero();
+    for (int k = 0; k < 3; ++k) {
+      auto [it, inserted] = face_of.emplace(EdgeKey(t[k], t[(k + 1) % 3]), static_cast<int>(i));
+      if (!inserted) it->second = -1;  // non-manifold edge: not a candidate
+    }
+  }
+  std::vector<ReflexEdge> edges;
+  for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
+    const Vector3i& t = mesh.triangles[i];
+    for (int k = 0; k < 3; ++k) {
+      const int a = t[k], b = t[(k + 1) % 3];
+      if (a > b) continue;  // each undirected edge once
+      auto other = face_of.find(EdgeKey(b, a));
+      if (other == face_of.end() || other->second < 0 || face_of[EdgeKey(a, b)] < 0) continue;
+      const int j = other->second;
+      // Faces at a negligible angle (cap triangles, rounding) do not make a reflex edge.
+      if (normal[i].isZero() || normal[j].isZero() || (normal[i] - normal[j]).norm() < 1e-6) {
+        continue;
+      }
+      const Vector3i& u = mesh.triangles[j];
+      const int opposite = u[0] != a && u[0] != b ? u[0] : (u[1] != a && u[1] != b ? u[1] : u[2]);
+      // Reflex: the neighbour's far vertex lies above this face's plane.
+      if (normal[i].dot(mesh.vertices[opposite] - mesh.vertices[a]) <= tolerance) continue;
+      const Vector3d mid = 0.5 * (mesh.vertices[a] + mesh.vertices[b]);
+      edges.push_back({a, b, normal[i], normal[j], planes.Depth(mid)});
+    }
+  }
+  return edges;
+}
+
+// The connected parts of a mesh (triangles sharing a vertex belong together), each with
+// only its own vertices, in order of their first triangle.
+std::vector<TriangleMesh> SplitComponents(TriangleMesh mesh) {
+  std::vector<int> parent(mesh.vertices.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](int v) {
+    while (parent[v] != v) v = parent[v] = parent[parent[v]];
+    return v;
+  };
+  for (const Vector3i& t : mesh.triangles) {
+    for (int k = 1; k < 3; ++k) {
+      const int a = find(t[0]), b = find(t[k]);
+      if (a != b) parent[std::max(a, b)] = std::min(a, b);
+    }
+  }
+  std::unordered_map<int, int> component_of_root;
+  std::vector<std::vector<Vector3i>> triangles;
+  for (const Vector3i& t : mesh.triangles) {
+    auto [it, inserted] = component_of_root.emplace(find(t[0]), static_cast<int>(triangles.size()));
+    if (inserted) triangles.emplace_back();
+    triangles[it->second].push_back(t);
+  }
+  if (triangles.size() == 1) return {std::move(mesh)};
+  std::vector<TriangleMesh> parts;
+  std::vector<int> remap(mesh.vertices.size(), -1);
+  for (std::vector<Vector3i>& tris : triangles) {
+    TriangleMesh part;
+    for (Vector3i& t : tris) {
+      for (int k = 0; k < 3; ++k) {
+        if (remap[t[k]] < 0) {
+          remap[t[k]] = static_cast<int>(part.vertices.size());
+          part.vertices.push_back(mesh.vertices[t[k]]);
+        }
+        t[k] = remap[t[k]];
+      }
+    }
+    part.triangles = std::move(tris);
+    parts.push_back(std::move(part));
+  }
+  return parts;
+}
+
+struct SideStats {
+  std::vector<Vector3d> points;
+  double volume = 0.0;
+};
+
+// The two sides' points and volumes for a cut, without building the meshes.
+std::array<SideStats, 2> MeasureCut(const TriangleMesh& mesh, const Plane& plane,
+                                    double tolerance) {
+  const int n = static_cast<int>(mesh.vertices.size());
+  std::vector<double> s(n);
+  std::vector<int> side(n);
+  std::array<SideStats, 2> result;  // [0] below, [1] above
+  for (int i = 0; i < n; ++i) {
+    s[i] = plane.normal.dot(mesh.vertices[i]) - plane.offset;
+    side[i] = std::abs(s[i]) <= tolerance ? 0 : (s[i] < 0.0 ? -1 : 1);
+    if (side[i] <= 0) result[0].points.push_back(mesh.vertices[i]);
+    if (side[i] >= 0) result[1].points.push_back(mesh.vertices[i]);
+  }
+  // Volumes from tetrahedra on a point of the plane: the caps add nothing.
+  const Vector3d o = plane.offset * plane.normal;
+  double six[2] = {0.0, 0.0};
+  auto add = [&](int which, const Vector3d& a, const Vector3d& b, const Vector3d& c) {
+    six[which] += (a - o).dot((b - o).cross(c - o));
+  };
+  for (const Vector3i& t : mesh.triangles) {
+    const int lo = std::min({side[t[0]], side[t[1]], side[t[2]]});
+    const int hi = std::max({side[t[0]], side[t[1]], side[t[2]]});
+    const Vector3d& p0 = mesh.vertices[t[0]];
+    const Vector3d& p1 = mesh.vertices[t[1]];
+    const Vector3d& p2 = mesh.vertices[t[2]];
+    if (hi <= 0 && lo < 0) {
+      add(0, p0, p1, p2);
+      continue;
+    }
+    if (lo >= 0 && hi > 0) {
+      add(1, p0, p1, p2);
+      continue;
+    }
+    if (lo == 0 && hi == 0) continue;  // in the plane: no volume about o
+    Vector3d below[4], above[4];
+    int nb = 0, na = 0;
+    for (int k = 0; k < 3; ++k) {
+      const int a = t[k], b = t[(k + 1) % 3];
+      if (side[a] <= 0) below[nb++] = mesh.vertices[a];
+      if (side[a] >= 0) above[na++] = mesh.vertices[a];
+      if (side[a] * side[b] < 0) {
+        const int lo_index = std::min(a, b), hi_index = std::max(a, b);
+        const double u = s[lo_index] / (s[lo_index] - s[hi_index]);
+        const Vector3d x = mesh.vertices[lo_index] +
+                           u * (mesh.vertices[hi_index] - mesh.vertices[lo_index]);
+        below[nb++] = x;
+        above[na++] = x;
+        if (a < b) result[0].points.push_back(x), result[1].points.push_back(x);
+      }
+    }
+    for (int k = 1; k + 1 < nb; ++k) add(0, below[0], below[k], below[k + 1]);
+    for (int k = 1; k + 1 < na; ++k) add(1, above[0], above[k], above[k + 1]);
+  }
+  result[0].volume = six[0] / 6.0;
+  result[1].volume = six[1] / 6.0;
+  return result;
+}
+
+class Decomposer {
+ public:
+  Decomposer(const DecompositionOptions& options, std::string name, double diagonal)
+      : options_(options),
+        name_(std::move(name)),
+        plane_tolerance_(std::max(1e-9 * diagonal, 1e-12)),
+        reflex_tolerance_(std::max(1e-9 * diagonal, 1e-12)) {}
+
+  Decomposition Run(const TriangleMesh& mesh) {
+    Decomposition result;
+    const double mesh_volume = internal::MeshVolume(mesh);
+    std::vector<Piece> queue;  // depth-first: last in, first out
+    std::vector<TriangleMesh> shells = SplitComponents(mesh);
+    for (auto it = shells.rbegin(); it != shells.rend(); ++it) queue.push_back({std::move(*it), 0});
+    int open_count = static_cast<int>(queue.size());  // pieces accepted or still to process
+    double max_bound = 0.0, max_excess = 0.0;
+    bool met = true;
+    while (!queue.empty()) {
+      Piece piece = std::move(queue.back());
+      queue.pop_back();
+      const ConvexHull hull = ComputeConvexHull(piece.mesh.vertices);
+      if (hull.triangles.empty()) {
+        --open_count;  // a flat sliver: no volume to collide with
+        continue;
+      }
+      const HullPlanes planes = PlanesOf(hull);
+      std::vector<ReflexEdge> reflex = FindReflexEdges(piece.mesh, planes, reflex_tolerance_);
+      ConcavityCheck check = Check(piece.mesh, planes, reflex);
+      // The other direction: how far the hull's surface lies from the piece's (a thin
+      // slab with a hole passes the first test, not this one).
+      double excess = 0.0;
+      if (!check.exceeded) {
+        const internal::TriangleTree tree(piece.mesh);
+        excess = internal::MaxDistanceFromHull(hull, tree, ExcessStep(), options_.max_concavity_m);
+        if (excess > options_.max_concavity_m) check.exceeded = true;
+      }
+      bool accept = !check.exceeded;
+      std::array<TriangleMesh, 2> sides;
+      if (!accept) {
+        if (open_count >= options_.max_pieces || piece.level >= kMaxLevel ||
+            !Split(piece.mesh, reflex, sides)) {
+          accept = true;
+          met = false;
+          log::Debug(name_ + ": a convex piece over the concavity threshold could not be split "
+                     "further (level " + std::to_string(piece.level) + ", " +
+                     std::to_string(piece.mesh.triangles.size()) + " triangles, " +
+                     std::to_string(reflex.size()) + " reflex edges)");
+        }
+      }
+      if (accept) {
+        max_bound = std::max(max_bound, check.exceeded ? CoarseBound(piece.mesh, planes) : check.bound);
+        if (check.exceeded) {
+          const internal::TriangleTree tree(piece.mesh);
+          excess = internal::MaxDistanceFromHull(hull, tree, ExcessStep());
+        }
+        max_excess = std::max(max_excess, excess);
+        result.pieces.push_back({hull.vertices});
+        result.fidelity.hull_volume_m3 += ConvexHullVolume(hull);
+        continue;
+      }
+      // Each side may fall apart into several components; each is its own piece. Pushed
+      // in reverse so that they are processed in order (below side first).
+      std::vector<TriangleMesh> parts = SplitComponents(std::move(sides[0]));
+      for (TriangleMesh& part : SplitComponents(std::move(sides[1]))) parts.push_back(std::move(part));
+      open_count += static_cast<int>(parts.size()) - 1;
+      for (auto it = parts.rbegin(); it != parts.rend(); ++it) queue.push_back({std::move(*it), piece.level + 1});
+    }
+    DecompositionFidelity& f = result.fidelity;
+    f.piece_count = static_cast<int>(result.pieces.size());
+    f.mesh_volume_m3 = mesh_volume;
+    f.volume_error = (f.hull_volume_m3 - mesh_volume) / mesh_volume;
+    f.max_concavity_m = max_bound;
+    f.max_excess_m = max_excess;
+    f.excess_sample_step_m = ExcessStep();
+    f.threshold_met = met;
+    return result;
+  }
+
+ private:
+  static constexpr int kMaxLevel = 64;
+
+  // Upper bound of the concavity without refinement (for pieces accepted over the
+  // threshold).
+  static double CoarseBound(const TriangleMesh& mesh, const HullPlanes& planes) {
+    double bound = 0.0;
+    for (const Vector3i& t : mesh.triangles) {
+      bound = std::max(bound, planes.TriangleBound(mesh.vertices[t[0]], mesh.vertices[t[1]],
+                                                   mesh.vertices[t[2]]));
+    }
+    return bound;
+  }
+
+  // Resolution of the hull-to-piece distance (the second test, for features thinner than
+  // twice the threshold that the certified depth test cannot see): the threshold itself,
+  // which keeps its cost low on large faces.
+  double ExcessStep() const {
+    return std::max(options_.concavity_resolution_m, options_.max_concavity_m);
+  }
+
+  ConcavityCheck Check(const TriangleMesh& mesh, const HullPlanes& planes,
+                       const std::vector<ReflexEdge>& reflex) const {
+    ConcavityCheck check;
+    const double threshold = options_.max_concavity_m;
+    for (const ReflexEdge& e : reflex) {
+      if (e.depth > threshold) {
+        check.exceeded = true;
+        check.deepest = 0.5 * (mesh.vertices[e.a] + mesh.vertices[e.b]);
+        return check;
+      }
+    }
+    for (const Vector3i& t : mesh.triangles) {
+      if (RefineTriangle(planes, mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]],
+                         threshold, options_.concavity_resolution_m, 0, check)) {
+        return check;
+      }
+    }
+    return check;
+  }
+
+  // Picks the best cut and clips; false when no candidate splits the piece usefully.
+  bool Split(const TriangleMesh& mesh, std::vector<ReflexEdge>& reflex,
+             std::array<TriangleMesh, 2>& sides) const {
+    std::vector<Plane> candidates;
+    auto add = [&](Vector3d normal, const Vector3d& point) {
+      const double len = normal.norm();
+      if (!(len > 1e-9)) return;
+      normal /= len;
+      // Canonical orientation, so that the same plane is recognised as a duplicate.
+      for (int k = 0; k < 3; ++k) {
+        if (normal[k] != 0.0) {
+          if (normal[k] < 0.0) normal = -normal;
+          break;
+        }
+      }
+      const Plane plane{normal, normal.dot(point)};
+      for (const Plane& q : candidates) {
+        if (q.normal.dot(plane.normal) > 1.0 - 1e-9 &&
+            std::abs(q.offset - plane.offset) <= plane_tolerance_) {
+          return;
+        }
+      }
+      candidates.push_back(plane);
+    };
+    std::stable_sort(reflex.begin(), reflex.end(),
+                     [](const ReflexEdge& x, const ReflexEdge& y) { return x.depth > y.depth; });
+    const int k_edges = std::min<int>(options_.reflex_edge_candidates, static_cast<int>(reflex.size()));
+    for (int i = 0; i < k_edges; ++i) add(reflex[i].n1 - reflex[i].n2, mesh.vertices[reflex[i].a]);
+    for (int i = 0; i < k_edges; ++i) {
+      add(reflex[i].n1, mesh.vertices[reflex[i].a]);
+      add(reflex[i].n2, mesh.vertices[reflex[i].a]);
+    }
+    // Axis-aligned planes of the part frame through the deepest reflex edge, when they
+    // contain it (a plane crossing a reflex edge cuts across the concavity, not into it).
+    if (!reflex.empty()) {
+      const ReflexEdge& e = reflex.front();
+      const Vector3d dir = (mesh.vertices[e.b] - mesh.vertices[e.a]).normalized();
+      for (int k = 0; k < 3; ++k) {
+        if (std::abs(dir[k]) <= 1e-9) add(Vector3d::Unit(k), mesh.vertices[e.a]);
+      }
+    }
+    const double volume = internal::MeshVolume(mesh);
+    const double min_side = 1e-4 * volume;
+    struct Scored {
+      int index;
+      double sum, worst;
+    };
+    std::vector<Scored> valid;
+    auto evaluate = [&](std::size_t first) {
+      for (std::size_t i = first; i < candidates.size(); ++i) {
+        const std::array<SideStats, 2> cut = MeasureCut(mesh, candidates[i], plane_tolerance_);
+        if (cut[0].volume <= min_side || cut[1].volume <= min_side) continue;
+        double excess[2];
+        for (int s = 0; s < 2; ++s) {
+          excess[s] =
+              std::max(0.0, ConvexHullVolume(ComputeConvexHull(cut[s].points)) - cut[s].volume);
+        }
+        valid.push_back({static_cast<int>(i), excess[0] + excess[1], std::max(excess[0], excess[1])});
+      }
+    };
+    evaluate(0);
+    if (valid.empty()) {
+      // No plane through a reflex edge splits the piece: halve it across each axis of its
+      // bounding box instead.
+      const std::size_t first = candidates.size();
+      Vector3d lo = mesh.vertices.front(), hi = lo;
+      for (const Vector3d& v : mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+      for (int k = 0; k < 3; ++k) add(Vector3d::Unit(k), 0.5 * (lo + hi));
+      evaluate(first);
+    }
+    // Least hull-minus-piece volume left on both sides together, then on the worse side;
+    // earlier candidates (through deeper reflex edges) win near-ties. A clip whose cap
+    // could not be closed (near-degenerate cross-sections) is skipped for the next best.
+    std::vector<char> tried(valid.size(), 0);
+    for (std::size_t attempt = 0; attempt < valid.size(); ++attempt) {
+      int best = -1;
+      for (std::size_t i = 0; i < valid.size(); ++i) {
+        if (tried[i]) continue;
+        const Scored& v = valid[i];
+        if (best < 0 || v.sum < valid[best].sum * (1.0 - kTie) ||
+            (v.sum <= valid[best].sum * (1.0 + kTie) && v.worst < valid[best].worst * (1.0 - kTie))) {
+          best = static_cast<int>(i);
+        }
+      }
+      tried[best] = 1;
+      internal::ClipResult clip =
+          internal::ClipMesh(mesh, candidates[valid[best].index], plane_tolerance_);
+      if (clip.below.triangles.empty() || clip.above.triangles.empty()) continue;
+      const double v0 = internal::MeshVolume(clip.below), v1 = internal::MeshVolume(clip.above);
+      if (std::abs(v0 + v1 - volume) > 1e-6 * volume) {
+        log::Debug(name_ + ": skipped a cut whose cross-section could not be capped (volume " +
+                   std::to_string(1e9 * volume) + " mm^3 -> " + std::to_string(1e9 * v0) +
+                   " + " + std::to_string(1e9 * v1) + ")");
+        continue;
+      }
+      sides[0] = std::move(clip.below);
+      sides[1] = std::move(clip.above);
+      return true;
+    }
+    return false;
+  }
+
+  static constexpr double kTie = 1e-3;  // relative score difference treated as a tie
+
+  const DecompositionOptions& options_;
+  const std::string name_;
+  const double plane_tolerance_;
+  const double reflex_tolerance_;
+};
+
+void ValidateOptions(const DecompositionOptions& options, const std::string& name) {
+  auto bad = [&](const std::string& what) {
+    throw Error(name + ": invalid decomposition option: " + what);
+  };
+  if (!(options.max_concavity_m > 0.0) || !std::isfinite(options.max_concavity_m)) {
+    bad("max_concavity_m must be a positive length in metres");
+  }
+  if (!(options.concavity_resolution_m > 0.0) || !std::isfinite(options.concavity_resolution_m)) {
+    bad("concavity_resolution_m must be a positive length in metres");
+  }
+  if (options.max_pieces < 1) bad("max_pieces must be at least 1");
+  if (options.reflex_edge_candidates < 1) bad("reflex_edge_candidates must be at least 1");
+}
+
+}  // namespace
+
+std::string DefaultDecompositionCacheDir() {
+  if (const char* dir = std::getenv("ASMV_CACHE_DIR"); dir && *dir) return dir;
+  if (const char* dir = std::getenv("XDG_CACHE_HOME"); dir && *dir) return std::string(dir) + "/asmv";
+  if (const char* home = std::getenv("HOME"); home && *home) return std::string(home) + "/.cache/asmv";
+  return "";
+}
+
+Decomposition Decompose(const TriangleMesh& mesh, const DecompositionOptions& options) {
+  const std::string name = options.mesh_name.empty() ? std::string("mesh") : options.mesh_name;
+  ValidateOptions(options, name);
+  const std::string cache_dir =
+      options.use_cache ? (options.cache_dir.empty() ? DefaultDecompositionCacheDir() : options.cache_dir)
+                        : std::string();
+  const internal::CacheKey key = internal::MakeCacheKey(mesh, options);
+  if (!cache_dir.empty()) {
+    if (std::optional<Decomposition> cached = internal::LoadCachedDecomposition(cache_dir, key)) {
+      cached->loaded_from_cache = true;
+      return *std::move(cached);
+    }
+  }
+  PreparedMesh prepared = PrepareMesh(mesh, name);
+  Decomposer decomposer(options, name, Diagonal(prepared.mesh.vertices));
+  Decomposition result = decomposer.Run(prepared.mesh);
+  result.fidelity.t_junctions_repaired = prepared.t_junctions;
+  result.fidelity.degenerate_triangles_dropped = prepared.degenerate;
+  if (!cache_dir.empty()) {
+    try {
+      internal::StoreCachedDecomposition(cache_dir, key, result);
+    } catch (const Error& e) {
+      log::Warning(e.what());
+    }
+  }
+  return result;
+}
+
+}  // namespace asmv::parts

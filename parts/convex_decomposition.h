@@ -1,0 +1,103 @@
+#pragma once
+// Convex decomposition of a closed part mesh for collision, keeping holes and clearances
+// open: the mesh itself is cut by planes (no voxels), so a piece never reaches into free
+// space by more than the concavity threshold.
+//
+// Method. Each connected piece (at first, each shell of the mesh) is accepted when two
+// distances are at most `max_concavity_m`: its concavity, the largest distance from a
+// point of the piece's surface (cut faces included) to the surface of its convex hull,
+// certified by a branch-and-bound over the piece's triangles refined down to
+// `concavity_resolution_m`; and the largest distance from a point of the hull's surface
+// to the piece's surface, sampled (this one sees features thinner than twice the
+// threshold, such as a hole in a thin sheet). Otherwise the piece is cut by the plane
+// that leaves the least hull-minus-piece volume on its two sides together (then on the
+// worse side), among planes through its deepest reflex edges (the bisector of the edge's
+// two faces, each face's plane, and the axis-aligned planes of the part frame that
+// contain the edge). The cut is an exact clip of the closed triangle mesh with the
+// cross-section capped (holes included), so both sides stay closed. Everything is
+// single-threaded and deterministic: same mesh and options, same pieces, bit for bit.
+//
+// Results are cached on disk, keyed by the mesh's bytes and the options that change the
+// result; a second run loads them. A cache file that is unreadable, of another format
+// version or fails its checksum is ignored and rewritten.
+
+#include <string>
+#include <vector>
+
+#include "parts/collision_shape.h"
+#include "parts/mesh.h"
+
+namespace asmv::parts {
+
+/// Options of Decompose. Lengths in metres. All but cache_dir, use_cache and mesh_name
+/// are part of the cache key.
+struct DecompositionOptions {
+  /// Largest accepted concavity of a piece (see the file comment). A piece's hull reaches
+  /// at most about this far into space the mesh leaves free, so choose at most half the
+  /// smallest radial clearance the part must keep open (0.05 mm suits clearances of
+  /// 0.1 mm and more).
+  double max_concavity_m = 0.05e-3;
+  /// Resolution of the concavity bound: triangles are subdivided down to this size before
+  /// sampled values are trusted (the distance is 1-Lipschitz, so the sampled bound is off
+  /// by less than this).
+  double concavity_resolution_m = 0.005e-3;
+  /// Stop splitting at this many pieces (the fidelity then says the threshold was not met).
+  int max_pieces = 2048;
+  /// Reflex edges tried as cut planes per split (the deepest ones).
+  int reflex_edge_candidates = 8;
+  /// Read and write the cache.
+  bool use_cache = true;
+  /// Cache directory; empty: DefaultDecompositionCacheDir(). Not part of the cache key.
+  std::string cache_dir;
+  /// Name of the mesh (e.g. its file) used in error messages. Not part of the cache key.
+  std::string mesh_name;
+};
+
+/// How well the pieces represent the mesh.
+struct DecompositionFidelity {
+  int piece_count = 0;
+  double mesh_volume_m3 = 0.0;        ///< volume of the closed input mesh
+  double hull_volume_m3 = 0.0;        ///< sum of the pieces' hull volumes
+  /// (hull_volume - mesh_volume) / mesh_volume. The pieces are cut from the mesh, so
+  /// this is the relative volume the hulls add to the part (overlaps of hulls counted
+  /// twice, so it is an upper bound of the union's error).
+  double volume_error = 0.0;
+  /// Certified upper bound over all pieces of the distance from the piece's surface to its
+  /// hull's surface (how far the collision surface departs from the mesh surface).
+  double max_concavity_m = 0.0;
+  /// Largest distance from a point on a piece hull's surface to its piece's surface,
+  /// sampled to a resolution of `excess_sample_step_m` (the true value exceeds it by at
+  /// most that much): an upper bound of how far the collision geometry reaches into free
+  /// space.
+  double max_excess_m = 0.0;
+  double excess_sample_step_m = 0.0;
+  /// Every piece met max_concavity_m (false when max_pieces stopped the splitting or a
+  /// piece could not be split further).
+  bool threshold_met = true;
+  /// T-junctions of the input (a vertex lying on another triangle's edge) that were closed
+  /// by splitting that edge before decomposing.
+  int t_junctions_repaired = 0;
+  /// Degenerate input triangles (a repeated vertex) that were dropped.
+  int degenerate_triangles_dropped = 0;
+};
+
+/// Convex pieces of a mesh and their fidelity.
+struct Decomposition {
+  std::vector<ConvexPiece> pieces;  ///< hull vertices in the mesh's frame (part frame P)
+  DecompositionFidelity fidelity;
+  bool loaded_from_cache = false;   ///< true when read from the cache instead of computed
+};
+
+/// Decomposes the closed, outward-oriented `mesh` (part frame P, metres) into convex
+/// pieces. Identical vertices are joined, degenerate triangles dropped and T-junctions
+/// closed first. Throws asmv::Error naming `options.mesh_name` when the mesh has no
+/// triangles, has non-finite or out-of-range data, is not closed (the message gives an
+/// open edge in millimetres), is inward-oriented or has no volume, or when the options
+/// are invalid. A cache that cannot be written is not an error (the result is returned).
+Decomposition Decompose(const TriangleMesh& mesh, const DecompositionOptions& options = {});
+
+/// The default cache directory: $ASMV_CACHE_DIR, else $XDG_CACHE_HOME/asmv, else
+/// $HOME/.cache/asmv, else "" (no cache).
+std::string DefaultDecompositionCacheDir();
+
+}  // namespace asmv::parts

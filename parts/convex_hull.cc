@@ -1,0 +1,251 @@
+#include "parts/convex_hull.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+#include <Eigen/Geometry>
+
+namespace asmv::parts {
+namespace {
+
+using Eigen::Vector3d;
+
+struct Face {
+  std::array<int, 3> v;   // input point indices, counter-clockwise seen from outside
+  std::array<int, 3> nb;  // nb[i]: face across edge v[i] -> v[(i + 1) % 3]
+  Vector3d normal;
+  double offset = 0.0;    // plane: normal . x = offset
+  std::vector<int> outside;  // points farther than the tolerance above this face
+  bool alive = true;
+  int visit = -1;            // iteration at which it was found visible
+};
+
+class Quickhull {
+ public:
+  Quickhull(const std::vector<Vector3d>& points, double tolerance)
+      : p_(points), eps_(tolerance) {}
+
+  ConvexHull Run() {
+    if (!BuildSimplex()) return {};
+    std::vector<int> stack;
+    for (int f = 0; f < static_cast<int>(faces_.size()); ++f) stack.push_back(f);
+    int iteration = 0;
+    while (!stack.empty()) {
+      const int f = stack.back();
+      stack.pop_back();
+      if (!faces_[f].alive || faces_[f].outside.empty()) continue;
+      AddPoint(f, iteration++, stack);
+      if (faces_[f].alive && !faces_[f].outside.empty()) stack.push_back(f);
+    }
+    return Collect();
+  }
+
+ private:
+  double Distance(const Face& f, int i) const { return f.normal.dot(p_[i]) - f.offset; }
+
+  int NewFace(int a, int b, int c) {
+    Face f;
+    f.v = {a, b, c};
+    f.nb = {-1, -1, -1};
+    const Vector3d n = (p_[b] - p_[a]).cross(p_[c] - p_[a]);
+    const double len = n.norm();
+    f.normal = len > 0.0 ? Vector3d(n / len) : Vector3d::Zero();
+    f.offset = f.normal.dot(p_[a]);
+    faces_.push_back(std::move(f));
+    return static_cast<int>(faces_.size()) - 1;
+  }
+
+  // The first extreme point along `direction` (lowest index among ties).
+  bool BuildSimplex() {
+    const int n = static_cast<int>(p_.size());
+    if (n < 4) return false;
+    std::array<int, 6> extreme{0, 0, 0, 0, 0, 0};
+    for (int i = 1; i < n; ++i) {
+      for (int k = 0; k < 3; ++k) {
+        if (p_[i][k] < p_[extreme[2 * k]][k]) extreme[2 * k] = i;
+        if (p_[i][k] > p_[extreme[2 * k + 1]][k]) extreme[2 * k + 1] = i;
+      }
+    }
+    int a = extreme[0], b = extreme[1];
+    double best = -1.0;
+    for (int i = 0; i < 6; ++i) {
+      for (int j = i + 1; j < 6; ++j) {
+        const double d = (p_[extreme[i]] - p_[extreme[j]]).squaredNorm();
+        if (d > best) best = d, a = extreme[i], b = extreme[j];
+      }
+    }
+    if (std::sqrt(best) <= eps_) return false;
+    const Vector3d ab = (p_[b] - p_[a]).normalized();
+    int c = -1;
+    best = eps_;
+    for (int i = 0; i < n; ++i) {
+      const Vector3d ap = p_[i] - p_[a];
+      const double d = (ap - ab * ab.dot(ap)).norm();
+      if (d > best) best = d, c = i;
+    }
+    if (c < 0) return false;
+    const Vector3d normal = (p_[b] - p_[a]).cross(p_[c] - p_[a]).normalized();
+    int d = -1;
+    best = eps_;
+    for (int i = 0; i < n; ++i) {
+      const double dist = std::abs(normal.dot(p_[i] - p_[a]));
+      if (dist > best) best = dist, d = i;
+    }
+    if (d < 0) return false;
+    // Orient so that d lies below face (a, b, c).
+    if (normal.dot(p_[d] - p_[a]) > 0.0) std::swap(b, c);
+    const int f0 = NewFace(a, b, c);
+    const int f1 = NewFace(a, d, b);
+    const int f2 = NewFace(b, d, c);
+    const int f3 = NewFace(c, d, a);
+    // Neighbours across each edge (v[i] -> v[i+1]).
+    faces_[f0].nb = {f1, f2, f3};  // ab, bc, ca
+    faces_[f1].nb = {f3, f2, f0};  // ad, db, ba
+    faces_[f2].nb = {f1, f3, f0};  // bd, dc, cb
+    faces_[f3].nb = {f2, f1, f0};  // cd, da, ac
+    for (int i = 0; i < n; ++i) {
+      if (i == a || i == b || i == c || i == d) continue;
+      for (int f = f0; f <= f3; ++f) {
+        if (Distance(faces_[f], i) > eps_) {
+          faces_[f].outside.push_back(i);
+          break;
+        }
+      }
+    }
+    return true;
+  }
+
+  void AddPoint(int start, int iteration, std::vector<int>& stack) {
+    Face& sf = faces_[start];
+    int eye = sf.outside.front();
+    double best = Distance(sf, eye);
+    for (int i : sf.outside) {
+      const double d = Distance(sf, i);
+      if (d > best) best = d, eye = i;
+    }
+    // Visible faces: connected region around `start` seeing the eye.
+    std::vector<int> visible{start};
+    faces_[start].visit = iteration;
+    struct HorizonEdge {
+      int a, b, outer;
+    };
+    std::vector<HorizonEdge> horizon;
+    for (std::size_t k = 0; k < visible.size(); ++k) {
+      const Face& f = faces_[visible[k]];
+      for (int e = 0; e < 3; ++e) {
+        const int g = f.nb[e];
+        if (faces_[g].visit == iteration) continue;
+        if (Distance(faces_[g], eye) > eps_) {
+          faces_[g].visit = iteration;
+          visible.push_back(g);
+        }
+      }
+    }
+    for (int fi : visible) {
+      const Face& f = faces_[fi];
+      for (int e = 0; e < 3; ++e) {
+        const int g = f.nb[e];
+        if (faces_[g].visit != iteration) horizon.push_back({f.v[e], f.v[(e + 1) % 3], g});
+      }
+    }
+    // The horizon must be one simple loop; with near-degenerate input it can fail to be.
+    // The eye is then dropped: it lies within a few tolerances of the hull.
+    std::vector<int> starts;
+    for (const HorizonEdge& h : horizon) starts.push_back(h.a);
+    std::sort(starts.begin(), starts.end());
+    if (std::adjacent_find(starts.begin(), starts.end()) != starts.end()) {
+      std::vector<int>& out = faces_[start].outside;
+      out.erase(std::find(out.begin(), out.end(), eye));
+      for (int fi : visible) faces_[fi].visit = -1;
+      return;
+    }
+    std::vector<int> created;
+    for (const HorizonEdge& h : horizon) {
+      const int nf = NewFace(h.a, h.b, eye);
+      faces_[nf].nb[0] = h.outer;
+      Face& outer = faces_[h.outer];
+      for (int e = 0; e < 3; ++e) {
+        if (outer.v[e] == h.b && outer.v[(e + 1) % 3] == h.a) outer.nb[e] = nf;
+      }
+      created.push_back(nf);
+    }
+    for (std::size_t i = 0; i < horizon.size(); ++i) {
+      for (std::size_t j = 0; j < horizon.size(); ++j) {
+        if (horizon[j].a == horizon[i].b) faces_[created[i]].nb[1] = created[j];
+        if (horizon[j].b == horizon[i].a) faces_[created[i]].nb[2] = created[j];
+      }
+    }
+    std::vector<int> orphans;
+    for (int fi : visible) {
+      Face& f = faces_[fi];
+      f.alive = false;
+      for (int i : f.outside) {
+        if (i != eye) orphans.push_back(i);
+      }
+      f.outside.clear();
+      f.outside.shrink_to_fit();
+    }
+    std::sort(orphans.begin(), orphans.end());
+    for (int i : orphans) {
+      for (int nf : created) {
+        if (Distance(faces_[nf], i) > eps_) {
+          faces_[nf].outside.push_back(i);
+          break;
+        }
+      }
+    }
+    for (int nf : created) stack.push_back(nf);
+  }
+
+  ConvexHull Collect() const {
+    std::vector<int> used;
+    for (const Face& f : faces_) {
+      if (f.alive) used.insert(used.end(), f.v.begin(), f.v.end());
+    }
+    std::sort(used.begin(), used.end());
+    used.erase(std::unique(used.begin(), used.end()), used.end());
+    std::vector<int> remap(p_.size(), -1);
+    ConvexHull hull;
+    for (int i : used) {
+      remap[i] = static_cast<int>(hull.vertices.size());
+      hull.vertices.push_back(p_[i]);
+    }
+    for (const Face& f : faces_) {
+      if (f.alive) hull.triangles.emplace_back(remap[f.v[0]], remap[f.v[1]], remap[f.v[2]]);
+    }
+    return hull;
+  }
+
+  const std::vector<Vector3d>& p_;
+  const double eps_;
+  std::vector<Face> faces_;
+};
+
+}  // namespace
+
+ConvexHull ComputeConvexHull(const std::vector<Eigen::Vector3d>& points, double tolerance_m) {
+  if (points.empty()) return {};
+  double tolerance = tolerance_m;
+  if (!(tolerance > 0.0)) {
+    Vector3d lo = points.front(), hi = points.front();
+    for (const Vector3d& p : points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    tolerance = std::max(1e-8 * (hi - lo).norm(), 1e-15);
+  }
+  return Quickhull(points, tolerance).Run();
+}
+
+double ConvexHullVolume(const ConvexHull& hull) {
+  if (hull.triangles.empty()) return 0.0;
+  const Vector3d& o = hull.vertices.front();
+  double six_volume = 0.0;
+  for (const Eigen::Vector3i& t : hull.triangles) {
+    six_volume += (hull.vertices[t[0]] - o)
+                      .dot((hull.vertices[t[1]] - o).cross(hull.vertices[t[2]] - o));
+  }
+  return six_volume / 6.0;
+}
+
+}  // namespace asmv::parts

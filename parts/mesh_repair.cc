@@ -1,0 +1,184 @@
+#include "parts/mesh_repair.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <unordered_map>
+
+namespace asmv::parts {
+namespace {
+
+struct BoundaryEdge {
+  int triangle;
+  int corner;
+};
+
+// Edges used by exactly one valid triangle (three distinct indices in range), in
+// triangle order.
+std::vector<BoundaryEdge> BoundaryEdges(const TriangleMesh& mesh) {
+  struct DirectedEdge {
+    std::uint64_t key;
+    int triangle, corner;
+  };
+  std::vector<DirectedEdge> edges;
+  const int n = static_cast<int>(mesh.vertices.size());
+  for (int t = 0; t < static_cast<int>(mesh.triangles.size()); ++t) {
+    const Eigen::Vector3i& tri = mesh.triangles[t];
+    if ((tri.array() < 0).any() || (tri.array() >= n).any()) continue;
+    if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2]) continue;
+    for (int k = 0; k < 3; ++k) {
+      const auto u = static_cast<std::uint64_t>(tri[k]),
+                 w = static_cast<std::uint64_t>(tri[(k + 1) % 3]);
+      edges.push_back({std::min(u, w) << 32 | std::max(u, w), t, k});
+    }
+  }
+  std::sort(edges.begin(), edges.end(), [](const DirectedEdge& a, const DirectedEdge& b) {
+    return a.key < b.key || (a.key == b.key && (a.triangle < b.triangle ||
+                                                (a.triangle == b.triangle && a.corner < b.corner)));
+  });
+  std::vector<BoundaryEdge> boundary;
+  for (size_t i = 0; i < edges.size();) {
+    size_t j = i;
+    while (j < edges.size() && edges[j].key == edges[i].key) ++j;
+    if (j - i == 1) boundary.push_back({edges[i].triangle, edges[i].corner});
+    i = j;
+  }
+  std::sort(boundary.begin(), boundary.end(), [](const BoundaryEdge& a, const BoundaryEdge& b) {
+    return a.triangle < b.triangle || (a.triangle == b.triangle && a.corner < b.corner);
+  });
+  return boundary;
+}
+
+struct Cell {
+  std::int64_t x, y, z;
+  bool operator==(const Cell&) const = default;
+};
+struct CellHash {
+  size_t operator()(const Cell& c) const {
+    std::uint64_t h = static_cast<std::uint64_t>(c.x) * 0x9e3779b97f4a7c15ull;
+    h ^= static_cast<std::uint64_t>(c.y) * 0xc2b2ae3d27d4eb4full + (h << 6) + (h >> 2);
+    h ^= static_cast<std::uint64_t>(c.z) * 0x165667b19e3779f9ull + (h << 6) + (h >> 2);
+    return h;
+  }
+};
+
+}  // namespace
+
+std::vector<TJunction> FindTJunctions(const TriangleMesh& mesh, double tolerance_m) {
+  const std::vector<BoundaryEdge> boundary = BoundaryEdges(mesh);
+  if (boundary.empty()) return {};
+  auto endpoints = [&](const BoundaryEdge& e) {
+    const Eigen::Vector3i& t = mesh.triangles[e.triangle];
+    return std::pair<int, int>(t[e.corner], t[(e.corner + 1) % 3]);
+  };
+
+  // Boundary vertices in a uniform grid whose cells are as large as a mean boundary edge,
+  // so that an edge meets a handful of cells.
+  std::vector<int> boundary_vertices;
+  double total_length = 0.0;
+  for (const BoundaryEdge& e : boundary) {
+    const auto [a, b] = endpoints(e);
+    boundary_vertices.push_back(a);
+    boundary_vertices.push_back(b);
+    total_length += (mesh.vertices[b] - mesh.vertices[a]).norm();
+  }
+  std::sort(boundary_vertices.begin(), boundary_vertices.end());
+  boundary_vertices.erase(std::unique(boundary_vertices.begin(), boundary_vertices.end()),
+                          boundary_vertices.end());
+  const double cell = std::max(total_length / boundary.size(), 1e-12);
+  auto cell_of = [&](const Eigen::Vector3d& p) {
+    return Cell{static_cast<std::int64_t>(std::floor(p.x() / cell)),
+                static_cast<std::int64_t>(std::floor(p.y() / cell)),
+                static_cast<std::int64_t>(std::floor(p.z() / cell))};
+  };
+  std::unordered_map<Cell, std::vector<int>, CellHash> grid;
+  for (int v : boundary_vertices) {
+    if (mesh.vertices[v].allFinite()) grid[cell_of(mesh.vertices[v])].push_back(v);
+  }
+
+  std::vector<TJunction> junctions;
+  for (const BoundaryEdge& e : boundary) {
+    const auto [ia, ib] = endpoints(e);
+    const Eigen::Vector3d a = mesh.vertices[ia], d = mesh.vertices[ib] - a;
+    const double length_squared = d.squaredNorm();
+    if (!(length_squared > 0.0) || !std::isfinite(length_squared)) continue;
+    const Eigen::Vector3d margin = Eigen::Vector3d::Constant(tolerance_m);
+    const Cell lo = cell_of(a.cwiseMin(a + d) - margin), hi = cell_of(a.cwiseMax(a + d) + margin);
+    std::vector<std::pair<double, int>> on_edge;
+    auto test = [&](int v) {
+      if (v == ia || v == ib) return;
+      const Eigen::Vector3d p = mesh.vertices[v] - a;
+      const double s = p.dot(d) / length_squared;
+      if (s <= 0.0 || s >= 1.0) return;
+      if ((p - s * d).norm() > tolerance_m) return;
+      // Not at an endpoint either (a vertex duplicating an endpoint is no junction).
+      if (s * s * length_squared <= tolerance_m * tolerance_m ||
+          (1 - s) * (1 - s) * length_squared <= tolerance_m * tolerance_m) {
+        return;
+      }
+      on_edge.emplace_back(s, v);
+    };
+    const double cells =
+        double(hi.x - lo.x + 1) * double(hi.y - lo.y + 1) * double(hi.z - lo.z + 1);
+    if (cells > static_cast<double>(boundary_vertices.size())) {
+      // An edge much longer than the others: testing every vertex is cheaper.
+      for (int v : boundary_vertices) {
+        if (mesh.vertices[v].allFinite()) test(v);
+      }
+    } else {
+      for (std::int64_t x = lo.x; x <= hi.x; ++x) {
+        for (std::int64_t y = lo.y; y <= hi.y; ++y) {
+          for (std::int64_t z = lo.z; z <= hi.z; ++z) {
+            const auto it = grid.find(Cell{x, y, z});
+            if (it == grid.end()) continue;
+            for (int v : it->second) test(v);
+          }
+        }
+      }
+    }
+    if (on_edge.empty()) continue;
+    std::sort(on_edge.begin(), on_edge.end());
+    TJunction junction{e.triangle, e.corner, {}};
+    for (const auto& [s, v] : on_edge) junction.on_edge.push_back(v);
+    junctions.push_back(std::move(junction));
+  }
+  return junctions;
+}
+
+TJunctionRepair SplitTJunctions(const TriangleMesh& mesh, double tolerance_m) {
+  TJunctionRepair repair;
+  repair.mesh = mesh;
+  // Each pass splits at most one edge per triangle; the fans it makes keep the
+  // triangle's other two edges, so a later pass finds those.
+  constexpr int kMaxPasses = 3 * 4;
+  for (int pass = 0; pass < kMaxPasses; ++pass) {
+    const std::vector<TJunction> junctions = FindTJunctions(repair.mesh, tolerance_m);
+    if (junctions.empty()) break;
+    std::vector<Eigen::Vector3i> triangles;
+    triangles.reserve(repair.mesh.triangles.size() + 2 * junctions.size());
+    size_t next = 0;
+    for (int t = 0; t < static_cast<int>(repair.mesh.triangles.size()); ++t) {
+      const Eigen::Vector3i& tri = repair.mesh.triangles[t];
+      if (next == junctions.size() || junctions[next].triangle != t) {
+        triangles.push_back(tri);
+        continue;
+      }
+      const TJunction& j = junctions[next];
+      const int a = tri[j.corner], b = tri[(j.corner + 1) % 3], c = tri[(j.corner + 2) % 3];
+      int from = a;
+      for (int v : j.on_edge) {
+        triangles.emplace_back(from, v, c);
+        from = v;
+      }
+      triangles.emplace_back(from, b, c);
+      ++repair.split_edges;
+      repair.added_triangles += j.on_edge.size();
+      while (next < junctions.size() && junctions[next].triangle == t) ++next;  // next pass
+    }
+    repair.mesh.triangles = std::move(triangles);
+  }
+  return repair;
+}
+
+}  // namespace asmv::parts

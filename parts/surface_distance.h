@@ -1,0 +1,59 @@
+#pragma once
+// Internal to the convex decomposition: unsigned distance from points to a triangle
+// surface (bounding-volume tree), used to measure how far piece hulls reach beyond
+// their pieces.
+
+#include <Eigen/Core>
+
+#include <limits>
+#include <vector>
+
+#include "parts/convex_hull.h"
+#include "parts/mesh.h"
+
+namespace asmv::parts::internal {
+
+/// Closest point to `p` on the triangle (a, b, c) (any shape, degenerate included).
+Eigen::Vector3d ClosestPointOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                                       const Eigen::Vector3d& b, const Eigen::Vector3d& c);
+
+/// Axis-aligned bounding-box tree over a mesh's triangles for distance queries.
+class TriangleTree {
+ public:
+  /// Keeps a reference to `mesh`, which must outlive the tree.
+  explicit TriangleTree(const TriangleMesh& mesh);
+  /// Distance (metres) from `p` to the nearest point of the surface.
+  double Distance(const Eigen::Vector3d& p) const { return Nearest(p).distance; }
+  struct Hit {
+    double distance;
+    int triangle;  ///< index into the mesh's triangles
+  };
+  /// The nearest triangle to `p` and the distance to it (-1 and infinity when empty).
+  Hit Nearest(const Eigen::Vector3d& p) const;
+  const TriangleMesh& mesh() const { return mesh_; }
+
+ private:
+  struct Node {
+    Eigen::Vector3d lo, hi;
+    int first = 0, count = 0;  // leaf: triangles order_[first, first + count)
+    int left = -1, right = -1;
+  };
+  int Build(int first, int count);
+  const TriangleMesh& mesh_;
+  std::vector<int> order_;
+  std::vector<Node> nodes_;
+};
+
+/// Largest distance from the surface of `hull` to the surface in `tree`, by
+/// branch-and-bound over the hull triangles: a triangle is subdivided while an upper
+/// bound of the distance on it (the 1-Lipschitz bound, or the largest corner distance to
+/// one triangle of the surface; zero where the triangle lies inside a flat region of the
+/// surface) exceeds the largest sampled value by more than `resolution_m`, down to
+/// triangles of that size. The result is a sampled value; the true maximum exceeds it by
+/// at most `resolution_m`. Stops early, with some value above `stop_above_m`, as soon as
+/// one is found.
+double MaxDistanceFromHull(const ConvexHull& hull, const TriangleTree& tree,
+                           double resolution_m,
+                           double stop_above_m = std::numeric_limits<double>::infinity());
+
+}  // namespace asmv::parts::internal

@@ -1,0 +1,413 @@
+#include "sim/scene.h"
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <numbers>
+
+#include "parts/mesh_import.h"
+#include "parts/shapes.h"
+#include "planner/error.h"
+#include "planner/yaml_input.h"
+
+#ifdef ASMV_SIM_HAVE_ROBOTS
+#include "robots/robot_model.h"
+#endif
+
+namespace asmv::sim {
+namespace {
+
+namespace fs = std::filesystem;
+using Eigen::Isometry3d;
+using Eigen::Vector3d;
+
+// A quaternion written with a few digits is unit to about 1e-4; farther off is a typo.
+constexpr double kQuaternionNormTolerance = 1e-3;
+
+class SceneReader {
+ public:
+  SceneReader(const YamlFile& file, const SceneLoadOptions& options)
+      : file_(file), options_(options) {}
+
+  Scene Read() {
+    const YAML::Node& root = file_.root();
+    if (!root.IsMap()) file_.Fail(root, "expected a scene (a map with version, parts, ...)");
+    file_.RejectUnknownKeys(root, {"version", "units", "workstation", "parts", "robot", "trace",
+                                   "keyframes", "physics"});
+    Scene scene;
+    scene.path = file_.path();
+    scene.directory = fs::path(file_.path()).parent_path().string();
+    scene_dir_ = scene.directory;
+    const YAML::Node version = file_.Required(root, "version");
+    scene.version = file_.As<int>(version, "an integer version");
+    if (scene.version != 1) file_.Fail(version, "unsupported scene version (this build reads 1)");
+    if (root["units"]) scene.units = ReadUnit(root["units"]);
+    length_scale_ = MetresPer(scene.units);
+    if (root["physics"]) scene.physics = ReadPhysics(root["physics"]);
+    scene.workstation = ReadWorkstation(file_.Required(root, "workstation"));
+    const YAML::Node parts = file_.Required(root, "parts");
+    if (!parts.IsSequence() || parts.size() == 0) file_.Fail(parts, "expected a list of parts");
+    std::map<std::string, YAML::Node> seen;
+    for (const YAML::Node& node : parts) {
+      ScenePart part = ReadPart(node);
+      const auto [it, inserted] = seen.emplace(part.id, node);
+      if (!inserted) {
+        file_.Fail(node["id"], "duplicate part id '" + part.id + "' (first at " +
+                                   file_.Where(it->second) + ")");
+      }
+      scene.parts.push_back(std::move(part));
+    }
+    if (root["robot"]) scene.robot = ReadRobot(root["robot"]);
+    if (root["trace"]) scene.trace_path = Resolve(root["trace"], "a trace file name");
+    if (root["keyframes"]) {
+      scene.keyframes_path = Resolve(root["keyframes"], "a keyframe file name");
+      RequireFile(root["keyframes"], scene.keyframes_path, "keyframe file");
+    }
+    return scene;
+  }
+
+ private:
+  LengthUnit ReadUnit(const YAML::Node& node) const {
+    const std::string name = file_.As<std::string>(node, "a unit name");
+    if (name == "m") return LengthUnit::kMetre;
+    if (name == "cm") return LengthUnit::kCentimetre;
+    if (name == "mm") return LengthUnit::kMillimetre;
+    file_.Fail(node, "unknown unit '" + name + "' (expected m, cm or mm)");
+  }
+
+  double Number(const YAML::Node& node, const char* what) const {
+    const double value = file_.As<double>(node, what);
+    if (!std::isfinite(value)) file_.Fail(node, std::string("expected ") + what + ", got a non-finite number");
+    return value;
+  }
+  double Positive(const YAML::Node& node, const char* what) const {
+    const double value = Number(node, what);
+    if (!(value > 0)) file_.Fail(node, std::string("expected ") + what + " (positive)");
+    return value;
+  }
+  double NonNegative(const YAML::Node& node, const char* what) const {
+    const double value = Number(node, what);
+    if (value < 0) file_.Fail(node, std::string("expected ") + what + " (zero or more)");
+    return value;
+  }
+
+  Vector3d Triple(const YAML::Node& node, const char* what) const {
+    if (!node.IsSequence() || node.size() != 3) {
+      file_.Fail(node, std::string("expected ") + what + " as a list of 3 numbers");
+    }
+    return Vector3d(Number(node[0], what), Number(node[1], what), Number(node[2], what));
+  }
+
+  // {position: [x, y, z], rpy_deg: [r, p, y]} or {position, quaternion: [w, x, y, z]}.
+  Isometry3d Pose(const YAML::Node& node) const {
+    if (!node.IsMap()) file_.Fail(node, "expected a pose {position: [x, y, z], rpy_deg: [r, p, y]}");
+    file_.RejectUnknownKeys(node, {"position", "rpy_deg", "quaternion"});
+    Isometry3d X = Isometry3d::Identity();
+    X.translation() = Triple(file_.Required(node, "position"), "a position") * length_scale_;
+    if (node["rpy_deg"] && node["quaternion"]) {
+      file_.Fail(node, "give either rpy_deg or quaternion, not both");
+    }
+    if (node["rpy_deg"]) {
+      const Vector3d rpy = Triple(node["rpy_deg"], "roll, pitch, yaw in degrees") *
+                           (std::numbers::pi / 180.0);
+      X.linear() = (Eigen::AngleAxisd(rpy.z(), Vector3d::UnitZ()) *
+                    Eigen::AngleAxisd(rpy.y(), Vector3d::UnitY()) *
+                    Eigen::AngleAxisd(rpy.x(), Vector3d::UnitX()))
+                       .toRotationMatrix();
+    } else if (node["quaternion"]) {
+      const YAML::Node q = node["quaternion"];
+      if (!q.IsSequence() || q.size() != 4) file_.Fail(q, "expected a quaternion [w, x, y, z]");
+      Eigen::Quaterniond quaternion(Number(q[0], "a quaternion"), Number(q[1], "a quaternion"),
+                                    Number(q[2], "a quaternion"), Number(q[3], "a quaternion"));
+      if (std::abs(quaternion.norm() - 1.0) > kQuaternionNormTolerance) {
+        file_.Fail(q, "quaternion is not of unit length (norm " + std::to_string(quaternion.norm()) + ")");
+      }
+      X.linear() = quaternion.normalized().toRotationMatrix();
+    }
+    return X;
+  }
+
+  std::string Resolve(const YAML::Node& node, const char* what) const {
+    const std::string name = file_.As<std::string>(node, what);
+    if (name.empty()) file_.Fail(node, std::string("expected ") + what);
+    const fs::path path(name);
+    return (path.is_absolute() ? path : fs::path(scene_dir_) / path).lexically_normal().string();
+  }
+
+  void RequireFile(const YAML::Node& node, const std::string& path, const char* what) const {
+    std::error_code error;
+    if (!fs::is_regular_file(path, error)) file_.Fail(node, std::string(what) + " not found: " + path);
+  }
+
+  std::vector<parts::MateFrame> Frames(const YAML::Node& node) const {
+    if (!node.IsSequence()) file_.Fail(node, "expected a list of frames");
+    std::vector<parts::MateFrame> frames;
+    for (const YAML::Node& entry : node) {
+      if (!entry.IsMap()) file_.Fail(entry, "expected a frame {name, role, pose}");
+      file_.RejectUnknownKeys(entry, {"name", "role", "pose"});
+      parts::MateFrame frame;
+      frame.name = file_.As<std::string>(file_.Required(entry, "name"), "a frame name");
+      const YAML::Node role = file_.Required(entry, "role");
+      const auto parsed = parts::ParseFrameRole(file_.As<std::string>(role, "a frame role"));
+      if (!parsed) file_.Fail(role, "unknown frame role (expected reference or alignment)");
+      frame.role = *parsed;
+      frame.X_PF = Pose(file_.Required(entry, "pose"));
+      for (const parts::MateFrame& other : frames) {
+        if (other.name == frame.name) file_.Fail(entry["name"], "duplicate frame name '" + frame.name + "'");
+      }
+      frames.push_back(std::move(frame));
+    }
+    return frames;
+  }
+
+  PhysicsSettings ReadPhysics(const YAML::Node& node) const {
+    file_.RejectUnknownKeys(node, {"time_step", "gravity", "touch_tolerance", "alignment_distance",
+                                   "alignment_angle_deg"});
+    PhysicsSettings physics;
+    if (node["time_step"]) physics.time_step_s = Positive(node["time_step"], "a time step in seconds");
+    if (node["gravity"]) physics.gravity_m_s2 = Triple(node["gravity"], "gravity in m/s^2");
+    if (node["touch_tolerance"]) {
+      physics.touch_tolerance_m = NonNegative(node["touch_tolerance"], "a touch tolerance") * length_scale_;
+    }
+    if (node["alignment_distance"]) {
+      physics.alignment_distance_m = Positive(node["alignment_distance"], "an alignment distance") * length_scale_;
+    }
+    if (node["alignment_angle_deg"]) {
+      physics.alignment_angle_rad =
+          Positive(node["alignment_angle_deg"], "an alignment angle in degrees") * std::numbers::pi / 180.0;
+    }
+    return physics;
+  }
+
+  parts::TriangleMesh ImportMesh(const YAML::Node& node, const std::string& path,
+                                 std::vector<std::string>* warnings) const {
+    RequireFile(node, path, "mesh file");
+    // STL, OBJ and PLY carry no unit: they are in the scene's unit. COLLADA and glTF carry
+    // their own, which the importer applies.
+    const std::string extension = fs::path(path).extension().string();
+    const bool has_own_unit = extension == ".dae" || extension == ".DAE" || extension == ".gltf" ||
+                              extension == ".glb";
+    parts::MeshImportOptions import;
+    import.scale = has_own_unit ? 1.0 : length_scale_;
+    try {
+      parts::ImportedMesh imported = parts::ImportMesh(path, import);
+      if (warnings) *warnings = imported.warnings;
+      return std::move(imported.mesh);
+    } catch (const Error& e) {
+      file_.Fail(node, e.what());
+    }
+  }
+
+  Workstation ReadWorkstation(const YAML::Node& node) {
+    if (!node.IsMap()) file_.Fail(node, "expected a workstation {table: ..., frames: ...}");
+    file_.RejectUnknownKeys(node, {"table", "mesh", "pose", "friction", "frames"});
+    Workstation ws;
+    if (node["table"] && node["mesh"]) file_.Fail(node, "give either table or mesh, not both");
+    if (node["table"]) {
+      const YAML::Node table = node["table"];
+      if (!table.IsMap()) file_.Fail(table, "expected a table {size: [x, y, z], pose: ...}");
+      file_.RejectUnknownKeys(table, {"size", "pose"});
+      if (node["pose"]) file_.Fail(node["pose"], "the table's pose goes inside table:");
+      const YAML::Node size = file_.Required(table, "size");
+      ws.table_size_m = Triple(size, "the table size") * length_scale_;
+      if (!(ws.table_size_m.minCoeff() > 0)) file_.Fail(size, "table size must be positive");
+      if (table["pose"]) ws.X_WT = Pose(table["pose"]);
+      ws.mesh_T = parts::MakeBox(ws.table_size_m);
+    } else if (node["mesh"]) {
+      ws.mesh_path = Resolve(node["mesh"], "a mesh file name");
+      // The workstation is static: an open mesh is fine (it is used as a triangle mesh).
+      if (options_.load_meshes) ws.mesh_T = ImportMesh(node["mesh"], ws.mesh_path, nullptr);
+      else RequireFile(node["mesh"], ws.mesh_path, "mesh file");
+      if (node["pose"]) ws.X_WT = Pose(node["pose"]);
+    } else {
+      file_.Fail(node, "the workstation needs a table or a mesh");
+    }
+    ws.friction = node["friction"] ? NonNegative(node["friction"], "a friction coefficient")
+                                   : kDefaultFriction;
+    if (node["frames"]) ws.frames = Frames(node["frames"]);
+    return ws;
+  }
+
+  std::vector<parts::CollisionShape> Primitives(const YAML::Node& list) const {
+    if (!list.IsSequence() || list.size() == 0) file_.Fail(list, "expected a list of primitives");
+    std::vector<parts::CollisionShape> shapes;
+    for (const YAML::Node& entry : list) {
+      if (!entry.IsMap() || entry.size() != 1) {
+        file_.Fail(entry, "expected one of {box: ...}, {cylinder: ...}, {sphere: ...}");
+      }
+      file_.RejectUnknownKeys(entry, {"box", "cylinder", "sphere"});
+      const std::string kind = entry.begin()->first.Scalar();
+      const YAML::Node spec = entry.begin()->second;
+      if (!spec.IsMap()) file_.Fail(spec, "expected the " + kind + "'s size and pose");
+      const Isometry3d X_PS = spec["pose"] ? Pose(spec["pose"]) : Isometry3d::Identity();
+      if (kind == "box") {
+        file_.RejectUnknownKeys(spec, {"size", "pose"});
+        const Vector3d size = Triple(file_.Required(spec, "size"), "a box size") * length_scale_;
+        if (!(size.minCoeff() > 0)) file_.Fail(spec["size"], "box size must be positive");
+        shapes.push_back(parts::BoxShape{size / 2, X_PS});
+      } else if (kind == "cylinder") {
+        file_.RejectUnknownKeys(spec, {"radius", "length", "pose"});
+        shapes.push_back(parts::CylinderShape{
+            Positive(file_.Required(spec, "radius"), "a radius") * length_scale_,
+            Positive(file_.Required(spec, "length"), "a length") * length_scale_, X_PS});
+      } else {
+        file_.RejectUnknownKeys(spec, {"radius", "pose"});
+        shapes.push_back(parts::SphereShape{
+            Positive(file_.Required(spec, "radius"), "a radius") * length_scale_, X_PS});
+      }
+    }
+    return shapes;
+  }
+
+  std::vector<parts::CollisionShape> Pieces(const YAML::Node& list) const {
+    if (!list.IsSequence() || list.size() == 0) file_.Fail(list, "expected a list of convex pieces");
+    std::vector<parts::CollisionShape> shapes;
+    for (const YAML::Node& piece : list) {
+      if (!piece.IsSequence() || piece.size() < 4) {
+        file_.Fail(piece, "expected a convex piece as a list of at least 4 points");
+      }
+      parts::ConvexPiece convex;
+      for (const YAML::Node& point : piece) convex.points_P.push_back(Triple(point, "a point") * length_scale_);
+      shapes.push_back(std::move(convex));
+    }
+    return shapes;
+  }
+
+  ScenePart ReadPart(const YAML::Node& node) const {
+    if (!node.IsMap()) file_.Fail(node, "expected a part {id, mesh, ...}");
+    file_.RejectUnknownKeys(node, {"id", "mesh", "collision", "density", "mass", "friction",
+                                   "start_pose", "assembled_pose", "frames"});
+    ScenePart part;
+    part.id = file_.As<std::string>(file_.Required(node, "id"), "a part id");
+    if (part.id.empty()) file_.Fail(node["id"], "expected a non-empty part id");
+    const std::string where = "part '" + part.id + "': ";
+    if (node["collision"]) {
+      const YAML::Node collision = node["collision"];
+      if (collision.IsScalar()) {
+        if (collision.Scalar() != "decompose") {
+          file_.Fail(collision, where + "collision must be decompose, {pieces: ...} or {primitives: ...}");
+        }
+      } else {
+        if (!collision.IsMap() || collision.size() != 1) {
+          file_.Fail(collision, where + "collision must be decompose, {pieces: ...} or {primitives: ...}");
+        }
+        file_.RejectUnknownKeys(collision, {"pieces", "primitives"});
+        if (collision["pieces"]) {
+          part.collision_source = CollisionSource::kPieces;
+          part.collision_shapes = Pieces(collision["pieces"]);
+        } else {
+          part.collision_source = CollisionSource::kPrimitives;
+          part.collision_shapes = Primitives(collision["primitives"]);
+        }
+      }
+    }
+    if (node["density"] && node["mass"]) file_.Fail(node, where + "give either density or mass, not both");
+    if (node["density"]) part.density_kg_m3 = Positive(node["density"], "a density in kg/m^3");
+    if (node["mass"]) part.mass_kg = Positive(node["mass"], "a mass in kg");
+    part.friction = node["friction"] ? NonNegative(node["friction"], "a friction coefficient")
+                                     : kDefaultFriction;
+    part.X_WP_start = Pose(file_.Required(node, "start_pose"));
+    if (node["assembled_pose"]) part.X_WP_assembled = Pose(node["assembled_pose"]);
+    if (node["frames"]) part.frames = Frames(node["frames"]);
+
+    const YAML::Node mesh = file_.Required(node, "mesh");
+    part.mesh_path = Resolve(mesh, "a mesh file name");
+    if (!options_.load_meshes) {
+      RequireFile(mesh, part.mesh_path, "mesh file");
+      return part;
+    }
+    part.mesh_P = ImportMesh(mesh, part.mesh_path, &part.import_warnings);
+    part.mesh_report = parts::CheckMesh(part.mesh_P);
+    // Parts move: mass properties and collision need a closed solid.
+    if (!part.mesh_report.usable_for_dynamics()) {
+      std::string message = where + "mesh " + part.mesh_path + " cannot be used for dynamics:";
+      for (const std::string& problem : part.mesh_report.problems) message += " " + problem + ";";
+      message.pop_back();
+      file_.Fail(mesh, message);
+    }
+    try {
+      part.mass = part.mass_kg ? parts::ComputeMassPropertiesFromMass(part.mesh_P, *part.mass_kg)
+                               : parts::ComputeMassProperties(
+                                     part.mesh_P, part.density_kg_m3.value_or(kDefaultDensity_kg_m3));
+    } catch (const Error& e) {
+      file_.Fail(mesh, where + "mesh " + part.mesh_path + ": " + e.what());
+    }
+    return part;
+  }
+
+  SceneRobot ReadRobot(const YAML::Node& node) const {
+    if (!node.IsMap()) file_.Fail(node, "expected a robot {urdf, base_pose, tcp_link, gripper_opening}");
+    file_.RejectUnknownKeys(node, {"urdf", "base_pose", "tcp_link", "gripper_opening"});
+    SceneRobot robot;
+    const YAML::Node urdf = file_.Required(node, "urdf");
+    robot.urdf_path = Resolve(urdf, "a URDF file name");
+    RequireFile(urdf, robot.urdf_path, "URDF file");
+    if (node["base_pose"]) robot.X_WR = Pose(node["base_pose"]);
+    if (node["tcp_link"]) robot.tcp_link = file_.As<std::string>(node["tcp_link"], "a link name");
+    if (node["gripper_opening"]) {
+      robot.gripper_opening_m = Positive(node["gripper_opening"], "a gripper opening") * length_scale_;
+    }
+#ifdef ASMV_SIM_HAVE_ROBOTS
+    try {
+      const robots::RobotModel model = robots::RobotModel::LoadFile(robot.urdf_path);
+      if (model.FindLink(robot.tcp_link) < 0) {
+        file_.Fail(node["tcp_link"] ? node["tcp_link"] : node,
+                   "robot " + robot.urdf_path + " has no link '" + robot.tcp_link + "'");
+      }
+    } catch (const Error& e) {
+      const std::string message = e.what();
+      if (message.rfind(file_.path(), 0) == 0) throw;  // already names the scene file
+      file_.Fail(urdf, message);
+    }
+#endif
+    return robot;
+  }
+
+  const YamlFile& file_;
+  const SceneLoadOptions& options_;
+  std::string scene_dir_;
+  double length_scale_ = 1.0;
+};
+
+}  // namespace
+
+const char* LengthUnitName(LengthUnit unit) {
+  switch (unit) {
+    case LengthUnit::kMetre: return "m";
+    case LengthUnit::kCentimetre: return "cm";
+    case LengthUnit::kMillimetre: return "mm";
+  }
+  return "m";
+}
+
+double MetresPer(LengthUnit unit) {
+  switch (unit) {
+    case LengthUnit::kMetre: return 1.0;
+    case LengthUnit::kCentimetre: return 0.01;
+    case LengthUnit::kMillimetre: return 0.001;
+  }
+  return 1.0;
+}
+
+const char* CollisionSourceName(CollisionSource source) {
+  switch (source) {
+    case CollisionSource::kDecompose: return "decompose";
+    case CollisionSource::kPieces: return "pieces";
+    case CollisionSource::kPrimitives: return "primitives";
+  }
+  return "decompose";
+}
+
+int Scene::FindPart(const std::string& id) const {
+  for (size_t i = 0; i < parts.size(); ++i) {
+    if (parts[i].id == id) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+Scene LoadScene(const std::string& path, const SceneLoadOptions& options) {
+  const YamlFile file = YamlFile::Load(path);
+  return SceneReader(file, options).Read();
+}
+
+}  // namespace asmv::sim

@@ -1,0 +1,56 @@
+#pragma once
+// The precedence oracle from geometry: mates found at release, and swept convex casts of
+// each taught motion against the parts at their final poses.
+//
+// PC(Pi, Pj) holds directly when
+//   (a) mate: Pj was snapped onto a reference frame of Pi (i = 0: of the workstation);
+//   (b) part-sweep: Pi's swept path, from grasp to final pose, passes through Pj at Pj's
+//       final pose deeper than the touch tolerance (Pi could not be inserted once Pj is in
+//       place);
+//   (c) robot-sweep (when enabled): a moving robot link (arm or gripper) passes through Pj's
+//       final pose during Pi's task.
+// The first that holds is the answer; its evidence (the frames, or the sample, time,
+// contact point and depth of the sweep) comes with it.
+
+#include <map>
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "planner/oracle.h"
+#include "sim/replay.h"
+#include "sim/scene.h"
+
+namespace asmv::sim {
+
+struct SweepOracleOptions {
+  bool robot_sweeps = false;  ///< also (c)
+  /// Worker threads for the sweeps, each with a world of its own (0: hardware threads).
+  /// The answers do not depend on it.
+  int threads = 0;
+};
+
+/// Implements planner::GeometricOracle over a replay. All sweeps are made on construction
+/// (one per taught task, and one per task and robot link with robot sweeps), in parallel.
+class SweepOracle : public planner::GeometricOracle {
+ public:
+  SweepOracle(const Scene& scene, const ReplayResult& replay, const SweepOracleOptions& options = {});
+
+  planner::DirectAnswer Check(planner::PartIndex i, planner::PartIndex j) override;
+
+  /// Number of convex casts made (for reports and benchmarks).
+  long casts() const { return casts_; }
+  /// Number of sweeps made (paths swept against every later part).
+  int sweeps() const { return sweeps_; }
+
+ private:
+  const ReplayResult& replay_;
+  // First hit of Pj by Pi's motion (part) or by a robot link during Pi's task, keyed (i, j).
+  std::map<std::pair<int, int>, planner::SweepHit> part_hits_;
+  std::map<std::pair<int, int>, planner::SweepHit> robot_hits_;
+  bool robot_sweeps_ = false;
+  long casts_ = 0;
+  int sweeps_ = 0;
+};
+
+}  // namespace asmv::sim

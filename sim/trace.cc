@@ -1,0 +1,161 @@
+#include "sim/trace.h"
+
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "planner/error.h"
+#include "planner/yaml_input.h"
+
+namespace asmv::sim {
+namespace {
+
+constexpr const char* kCsvHeader = "t,x,y,z,qw,qx,qy,qz";
+
+std::string Shortest(double value) {
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
+  return std::string(buffer, result.ptr);
+}
+
+std::vector<TraceSample> ReadCsv(const std::string& path, double quaternion_tolerance) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path + ": cannot open trace samples file");
+  std::vector<TraceSample> samples;
+  std::string line;
+  int line_number = 0;
+  const auto fail = [&](const std::string& message) {
+    throw Error(path + ":" + std::to_string(line_number) + ": " + message);
+  };
+  while (std::getline(in, line)) {
+    ++line_number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line_number == 1) {
+      if (line != kCsvHeader) fail(std::string("expected the header '") + kCsvHeader + "'");
+      continue;
+    }
+    if (line.empty()) continue;
+    double v[8];
+    const char* p = line.data();
+    const char* end = line.data() + line.size();
+    for (int k = 0; k < 8; ++k) {
+      while (p < end && *p == ' ') ++p;
+      const auto parsed = std::from_chars(p, end, v[k]);
+      // from_chars reads "nan" and "inf" too; those are rejected below with a clear message.
+      if (parsed.ec != std::errc()) {
+        fail("expected 8 comma-separated numbers (t,x,y,z,qw,qx,qy,qz); value " +
+             std::to_string(k + 1) + " is not a number");
+      }
+      p = parsed.ptr;
+      while (p < end && *p == ' ') ++p;
+      if (k < 7) {
+        if (p >= end || *p != ',') fail("expected 8 comma-separated numbers, got " + std::to_string(k + 1));
+        ++p;
+      }
+    }
+    if (p != end) fail("expected 8 comma-separated numbers, got more");
+    for (int k = 0; k < 8; ++k) {
+      if (!std::isfinite(v[k])) fail(std::string("value ") + std::to_string(k + 1) + " is not finite");
+    }
+    if (!samples.empty() && !(v[0] > samples.back().t_s)) {
+      fail("time " + Shortest(v[0]) + " s is not after the previous sample's " +
+           Shortest(samples.back().t_s) + " s (times must increase)");
+    }
+    const Eigen::Quaterniond q(v[4], v[5], v[6], v[7]);
+    if (std::abs(q.norm() - 1) > quaternion_tolerance) {
+      fail("quaternion (qw,qx,qy,qz) has length " + Shortest(q.norm()) + ", expected 1");
+    }
+    TraceSample sample;
+    sample.t_s = v[0];
+    sample.X_WG.linear() = q.normalized().toRotationMatrix();
+    sample.X_WG.translation() = Eigen::Vector3d(v[1], v[2], v[3]);
+    samples.push_back(sample);
+  }
+  if (line_number == 0) fail("empty file (expected the header '" + std::string(kCsvHeader) + "')");
+  if (samples.empty()) fail("no samples");
+  return samples;
+}
+
+}  // namespace
+
+Trace LoadTrace(const std::string& path, const TraceLoadOptions& options) {
+  const YamlFile file = YamlFile::Load(path);
+  const YAML::Node& root = file.root();
+  file.RejectUnknownKeys(root, {"version", "tasks"});
+  const int version = file.As<int>(file.Required(root, "version"), "an integer version");
+  if (version != 1) file.Fail(root["version"], "unsupported trace version " + std::to_string(version) + " (expected 1)");
+  const YAML::Node tasks = file.Required(root, "tasks");
+  if (!tasks.IsSequence() || tasks.size() == 0) file.Fail(tasks, "expected a non-empty list of tasks");
+
+  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+  Trace trace;
+  trace.path = path;
+  std::set<std::string> seen;
+  for (const YAML::Node& node : tasks) {
+    file.RejectUnknownKeys(node, {"part", "samples", "grasp_sample", "release_sample"});
+    TraceTask task;
+    const YAML::Node part = file.Required(node, "part");
+    task.part = file.As<std::string>(part, "a part id");
+    if (!options.known_parts.empty()) {
+      bool known = false;
+      for (const std::string& id : options.known_parts) known = known || id == task.part;
+      if (!known) {
+        std::string list;
+        for (const std::string& id : options.known_parts) list += (list.empty() ? "" : ", ") + id;
+        file.Fail(part, "unknown part '" + task.part + "' (the scene has: " + list + ")");
+      }
+    }
+    if (!seen.insert(task.part).second) file.Fail(part, "part '" + task.part + "' is taught twice");
+    const YAML::Node samples = file.Required(node, "samples");
+    task.samples_file = file.As<std::string>(samples, "a CSV file name");
+    task.samples = ReadCsv((folder / task.samples_file).string(), options.quaternion_norm_tolerance);
+    const YAML::Node grasp = file.Required(node, "grasp_sample");
+    const YAML::Node release = file.Required(node, "release_sample");
+    task.grasp_sample = file.As<int>(grasp, "a sample index");
+    task.release_sample = file.As<int>(release, "a sample index");
+    const int count = static_cast<int>(task.samples.size());
+    if (task.grasp_sample < 0 || task.grasp_sample >= count) {
+      file.Fail(grasp, "grasp_sample " + std::to_string(task.grasp_sample) + " is outside 0.." +
+                           std::to_string(count - 1) + " (" + task.samples_file + " has " +
+                           std::to_string(count) + " samples)");
+    }
+    if (task.release_sample < task.grasp_sample || task.release_sample >= count) {
+      file.Fail(release, "release_sample " + std::to_string(task.release_sample) + " must lie in " +
+                             std::to_string(task.grasp_sample) + ".." + std::to_string(count - 1) +
+                             " (after the grasp, within " + task.samples_file + ")");
+    }
+    trace.tasks.push_back(std::move(task));
+  }
+  return trace;
+}
+
+std::string FormatTraceCsv(const TraceTask& task) {
+  std::string text = std::string(kCsvHeader) + "\n";
+  for (const TraceSample& s : task.samples) {
+    const Eigen::Quaterniond q(s.X_WG.linear());
+    const Eigen::Vector3d p = s.X_WG.translation();
+    for (double value : {s.t_s, p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z()}) {
+      text += Shortest(value + 0.0) + ",";  // + 0.0 turns -0 into 0
+    }
+    text.back() = '\n';
+  }
+  return text;
+}
+
+std::string FormatTraceYaml(const Trace& trace) {
+  std::ostringstream out;
+  out << "# Teaching trace: TCP poses in the world (metres, seconds), one CSV per task.\n";
+  out << "version: 1\ntasks:\n";
+  for (const TraceTask& task : trace.tasks) {
+    out << "  - part: " << task.part << "\n"
+        << "    samples: " << task.samples_file << "\n"
+        << "    grasp_sample: " << task.grasp_sample << "\n"
+        << "    release_sample: " << task.release_sample << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace asmv::sim

@@ -1,0 +1,322 @@
+#include "parts/convex_decomposition.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "parts/convex_hull.h"
+#include "parts/mesh_import.h"
+#include "parts/shapes.h"
+#include "planner/error.h"
+#include "tests/test_support.h"
+
+namespace asmv::parts {
+namespace {
+
+using Eigen::Vector2d;
+using Eigen::Vector3d;
+using ::testing::HasSubstr;
+
+// Touch tolerance of the contact checks: deeper contact than this is a collision.
+constexpr double kTouchTolerance = 0.02e-3;
+// Sample spacing on hull faces. The radial distance from an axis is 1-Lipschitz, so no
+// point of a face lies more than one spacing closer to (or farther from) the axis than
+// the nearest sample; the checks below add the spacing to their margin, which makes them
+// exact bounds rather than estimates.
+constexpr double kSampleStep = 20e-6;
+constexpr double kVolumeTarget = 0.01;  // the 1% volume-error target
+
+DecompositionOptions NoCache(double max_concavity_m = 0.05e-3) {
+  DecompositionOptions options;
+  options.use_cache = false;
+  options.max_concavity_m = max_concavity_m;
+  return options;
+}
+
+// Calls `visit` on sample points of every face of every piece's hull, spaced at most
+// kSampleStep, skipping faces that `far` says cannot come close enough to matter.
+void SampleHullFaces(const Decomposition& d,
+                     const std::function<bool(const Vector3d&, const Vector3d&,
+                                              const Vector3d&)>& far,
+                     const std::function<void(const Vector3d&)>& visit) {
+  for (const ConvexPiece& piece : d.pieces) {
+    const ConvexHull hull = ComputeConvexHull(piece.points_P);
+    for (const Eigen::Vector3i& t : hull.triangles) {
+      const Vector3d a = hull.vertices[t[0]], b = hull.vertices[t[1]], c = hull.vertices[t[2]];
+      if (far(a, b, c)) continue;
+      const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+      const int n = std::max(1, static_cast<int>(std::ceil(longest / kSampleStep)));
+      for (int i = 0; i <= n; ++i) {
+        for (int j = 0; i + j <= n; ++j) {
+          visit(a + (b - a) * (static_cast<double>(i) / n) + (c - a) * (static_cast<double>(j) / n));
+        }
+      }
+    }
+  }
+}
+
+double RadialDistance(const Vector3d& p, const Vector2d& axis_xy) {
+  return (Vector2d(p.x(), p.y()) - axis_xy).norm();
+}
+
+// Smallest distance of any hull-face point from the vertical axis through `axis_xy`
+// among faces reaching above `z_min` (exact up to kSampleStep, see above); faces whose
+// corners all lie farther than `ignore_beyond` from the axis are skipped (a face's
+// points are within its longest edge of a corner).
+double MinRadius(const Decomposition& d, const Vector2d& axis_xy, double z_min,
+                 double ignore_beyond) {
+  double smallest = std::numeric_limits<double>::infinity();
+  SampleHullFaces(
+      d,
+      [&](const Vector3d& a, const Vector3d& b, const Vector3d& c) {
+        const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+        const double nearest = std::min({RadialDistance(a, axis_xy), RadialDistance(b, axis_xy),
+                                         RadialDistance(c, axis_xy)});
+        return nearest - longest > ignore_beyond || std::max({a.z(), b.z(), c.z()}) <= z_min;
+      },
+      [&](const Vector3d& p) {
+        if (p.z() > z_min) smallest = std::min(smallest, RadialDistance(p, axis_xy));
+      });
+  return smallest;
+}
+
+// Largest distance of a hull-face point above `z_min` from the axis, among points within
+// `radius_of_interest` of it.
+double MaxRadiusAbove(const Decomposition& d, const Vector2d& axis_xy, double z_min,
+                      double radius_of_interest) {
+  double largest = 0.0;
+  SampleHullFaces(
+      d,
+      [&](const Vector3d& a, const Vector3d& b, const Vector3d& c) {
+        const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+        const double nearest = std::min({RadialDistance(a, axis_xy), RadialDistance(b, axis_xy),
+                                         RadialDistance(c, axis_xy)});
+        return nearest - longest > radius_of_interest ||
+               std::max({a.z(), b.z(), c.z()}) <= z_min;
+      },
+      [&](const Vector3d& p) {
+        const double r = RadialDistance(p, axis_xy);
+        if (p.z() > z_min && r <= radius_of_interest) largest = std::max(largest, r);
+      });
+  return largest;
+}
+
+void ExpectSamePieces(const Decomposition& a, const Decomposition& b) {
+  ASSERT_EQ(a.pieces.size(), b.pieces.size());
+  for (std::size_t i = 0; i < a.pieces.size(); ++i) {
+    ASSERT_EQ(a.pieces[i].points_P.size(), b.pieces[i].points_P.size());
+    for (std::size_t k = 0; k < a.pieces[i].points_P.size(); ++k) {
+      EXPECT_EQ(a.pieces[i].points_P[k], b.pieces[i].points_P[k]) << "piece " << i;
+    }
+  }
+}
+
+TEST(ConvexDecompositionTest, ConvexMeshGivesOnePiece) {
+  // A box has 8 corners; a 48-segment cylinder 2 x 48 rim vertices (its two cap centres
+  // are not hull vertices).
+  const std::vector<std::pair<TriangleMesh, std::size_t>> cases = {
+      {MakeBox({0.1, 0.05, 0.02}), 8}, {MakeCylinder(0.01, 0.05, 48), 96}};
+  for (const auto& [mesh, corners] : cases) {
+    const Decomposition d = Decompose(mesh, NoCache());
+    ASSERT_EQ(d.pieces.size(), 1u);
+    EXPECT_EQ(d.fidelity.piece_count, 1);
+    EXPECT_TRUE(d.fidelity.threshold_met);
+    EXPECT_LT(std::abs(d.fidelity.volume_error), 1e-9);
+    EXPECT_EQ(d.pieces[0].points_P.size(), corners);
+  }
+}
+
+TEST(ConvexDecompositionTest, TubeKeepsItsBoreAndMeetsTheVolumeTarget) {
+  // Tube 30 mm long, bore 20 mm, wall 5 mm, 64 segments: the bore's inscribed radius is
+  // r cos(pi / 64); no piece may reach into it by more than the threshold.
+  const double inner = 0.01, threshold = 0.05e-3;
+  const Decomposition d = Decompose(MakeTube(inner, 0.015, 0.03, 64), NoCache(threshold));
+  EXPECT_TRUE(d.fidelity.threshold_met);
+  EXPECT_GT(d.pieces.size(), 1u);
+  EXPECT_GE(d.fidelity.volume_error, 0.0);
+  EXPECT_LT(d.fidelity.volume_error, kVolumeTarget);
+  EXPECT_LE(d.fidelity.max_concavity_m, threshold + DecompositionOptions{}.concavity_resolution_m);
+  const double inscribed = inner * std::cos(M_PI / 64);
+  EXPECT_GE(MinRadius(d, Vector2d::Zero(), -1.0, inner), inscribed - threshold - kSampleStep);
+}
+
+TEST(ConvexDecompositionTest, PlateWithHolesKeepsEveryHoleOpen) {
+  // 80 x 60 x 10 mm plate with a 10 mm and an 8 mm hole (64 and 48 segments).
+  const Vector2d c1(0.02, 0.01), c2(-0.02, -0.005);
+  const double r1 = 0.005, r2 = 0.004, threshold = 0.05e-3;
+  const TriangleMesh plate = MakeExtrusion(
+      {{-0.04, -0.03}, {0.04, -0.03}, {0.04, 0.03}, {-0.04, 0.03}},
+      {MakeCirclePolygon(r1, 64, c1), MakeCirclePolygon(r2, 48, c2)}, 0.01);
+  const Decomposition d = Decompose(plate, NoCache(threshold));
+  EXPECT_TRUE(d.fidelity.threshold_met);
+  EXPECT_GE(d.fidelity.volume_error, 0.0);
+  EXPECT_LT(d.fidelity.volume_error, kVolumeTarget);
+  EXPECT_GE(MinRadius(d, c1, -1.0, r1), r1 * std::cos(M_PI / 64) - threshold - kSampleStep);
+  EXPECT_GE(MinRadius(d, c2, -1.0, r2), r2 * std::cos(M_PI / 48) - threshold - kSampleStep);
+}
+
+TEST(ConvexDecompositionTest, SameInputGivesTheSameBits) {
+  const TriangleMesh tube = MakeTube(0.01, 0.015, 0.03, 64);
+  ExpectSamePieces(Decompose(tube, NoCache()), Decompose(tube, NoCache()));
+}
+
+TEST(ConvexDecompositionTest, SecondRunLoadsTheCacheAndACorruptFileIsIgnored) {
+  DecompositionOptions options;
+  options.cache_dir = testing::MakeTempDir() + "/cache";
+  const TriangleMesh tube = MakeTube(0.01, 0.015, 0.03, 64);
+  const Decomposition first = Decompose(tube, options);
+  EXPECT_FALSE(first.loaded_from_cache);
+  const Decomposition second = Decompose(tube, options);
+  EXPECT_TRUE(second.loaded_from_cache);
+  ExpectSamePieces(first, second);
+  EXPECT_EQ(second.fidelity.volume_error, first.fidelity.volume_error);
+  EXPECT_EQ(second.fidelity.max_concavity_m, first.fidelity.max_concavity_m);
+
+  // Another threshold is another key.
+  DecompositionOptions coarser = options;
+  coarser.max_concavity_m = 0.2e-3;
+  EXPECT_FALSE(Decompose(tube, coarser).loaded_from_cache);
+
+  // Flip one byte of every cache file, then truncate them: each time recomputed.
+  std::vector<std::string> files;
+  for (const auto& entry : std::filesystem::directory_iterator(options.cache_dir)) {
+    files.push_back(entry.path().string());
+  }
+  ASSERT_EQ(files.size(), 2u);
+  for (const std::string& file : files) {
+    std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekg(100);
+    char byte = 0;
+    f.read(&byte, 1);
+    f.seekp(100);
+    byte = static_cast<char>(byte ^ 0x10);
+    f.write(&byte, 1);
+  }
+  const Decomposition third = Decompose(tube, options);
+  EXPECT_FALSE(third.loaded_from_cache);
+  ExpectSamePieces(first, third);
+  EXPECT_TRUE(Decompose(tube, options).loaded_from_cache);  // rewritten by the third run
+  for (const std::string& file : files) std::filesystem::resize_file(file, 40);
+  EXPECT_FALSE(Decompose(tube, options).loaded_from_cache);
+}
+
+TEST(ConvexDecompositionTest, BadMeshesAreClearErrors) {
+  DecompositionOptions options = NoCache();
+  options.mesh_name = "bracket.stl";
+  TriangleMesh open = MakeBox({0.01, 0.01, 0.01});
+  open.triangles.pop_back();
+  EXPECT_THAT([&] { Decompose(open, options); },
+              ::testing::ThrowsMessage<Error>(
+                  ::testing::AllOf(HasSubstr("bracket.stl"), HasSubstr("closed mesh"),
+                                   HasSubstr("mm"))));
+  EXPECT_THAT([&] { Decompose(TriangleMesh{}, options); },
+              ::testing::ThrowsMessage<Error>(HasSubstr("no triangles")));
+  TriangleMesh inward = MakeBox({0.01, 0.01, 0.01});
+  for (Eigen::Vector3i& t : inward.triangles) std::swap(t[1], t[2]);
+  EXPECT_THAT([&] { Decompose(inward, options); },
+              ::testing::ThrowsMessage<Error>(HasSubstr("inward")));
+  TriangleMesh nan = MakeBox({0.01, 0.01, 0.01});
+  nan.vertices[3].y() = std::nan("");
+  EXPECT_THAT([&] { Decompose(nan, options); },
+              ::testing::ThrowsMessage<Error>(HasSubstr("vertex 3")));
+  DecompositionOptions bad = options;
+  bad.max_concavity_m = 0.0;
+  EXPECT_THAT([&] { Decompose(MakeBox({0.01, 0.01, 0.01}), bad); },
+              ::testing::ThrowsMessage<Error>(HasSubstr("max_concavity_m")));
+}
+
+// The Factory round 8 mm peg (loose) through its hole, both at the identity (assembled)
+// pose: factory_asset_info_insertion.yaml gives hole diameter 8.1 mm, peg diameter
+// 7.986 mm, so 0.057 mm radial clearance; the peg is a cylinder about the z axis that
+// travels down along it. The threshold is half the clearance.
+TEST(ConvexDecompositionTest, FactoryRoundPegPassesThroughItsDecomposedHole) {
+  ASMV_REQUIRE_SHARED_DATA();
+  const std::string dir =
+      testing::SharedDataDir() + "/isaacgymenvs/assets/factory/mesh/factory_insertion/";
+  DecompositionOptions options = NoCache(0.5 * (0.0081 - 0.007986) / 2.0);
+  options.mesh_name = "factory_round_hole_8mm_subdiv_3x.obj";
+  const Decomposition d = Decompose(ImportMesh(dir + options.mesh_name).mesh, options);
+  EXPECT_TRUE(d.fidelity.threshold_met);
+  EXPECT_GT(d.fidelity.t_junctions_repaired, 0);  // the file has T-junctions on its top face
+  EXPECT_LT(d.fidelity.volume_error, kVolumeTarget);
+  const double peg_radius = 0.5 * 0.007986;
+  // The peg's own mesh agrees with the yaml (its vertices lie on that radius).
+  const TriangleMesh peg = ImportMesh(dir + "factory_round_peg_8mm_loose.obj").mesh;
+  double peg_max = 0.0;
+  for (const Vector3d& v : peg.vertices) peg_max = std::max(peg_max, RadialDistance(v, Vector2d::Zero()));
+  EXPECT_NEAR(peg_max, peg_radius, 0.01e-3);
+  // Over the whole travel (every height), no hull point lies inside the peg's cylinder
+  // by more than the touch tolerance.
+  EXPECT_GE(MinRadius(d, Vector2d::Zero(), -1.0, 2.0 * peg_radius),
+            peg_radius - kTouchTolerance + kSampleStep);
+}
+
+// IndustReal gears on the gear base, all at the identity (assembled) pose; each gear
+// moves down its shaft (z axis through the gear's centre). Bores are 10 mm, shafts 9 mm
+// (0.5 mm radial clearance, measured from the meshes below); threshold half of that.
+class IndustRealGearTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(IndustRealGearTest, GearSlidesDownItsShaft) {
+  ASMV_REQUIRE_SHARED_DATA();
+  const std::string dir =
+      testing::SharedDataDir() + "/isaacgymenvs/assets/industreal/mesh/industreal_gears/";
+  const TriangleMesh gear = ImportMesh(dir + GetParam() + ".obj").mesh;
+  const TriangleMesh base = ImportMesh(dir + "industreal_gear_base.obj").mesh;
+  Vector3d lo = gear.vertices.front(), hi = lo;
+  for (const Vector3d& v : gear.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  const Vector2d axis(0.5 * (lo.x() + hi.x()), 0.5 * (lo.y() + hi.y()));
+  double bore = std::numeric_limits<double>::infinity();
+  for (const Vector3d& v : gear.vertices) bore = std::min(bore, RadialDistance(v, axis));
+  double shaft = 0.0;  // the base's vertices above its plate near this axis
+  for (const Vector3d& v : base.vertices) {
+    const double r = RadialDistance(v, axis);
+    if (v.z() > lo.z() + 1e-4 && r < bore) shaft = std::max(shaft, r);
+  }
+  ASSERT_GT(shaft, 0.004);
+  ASSERT_GT(bore, shaft + 0.4e-3);
+  DecompositionOptions options = NoCache(0.5 * (bore - shaft));
+  options.mesh_name = GetParam() + ".obj";
+  const Decomposition d = Decompose(gear, options);
+  EXPECT_TRUE(d.fidelity.threshold_met);
+  EXPECT_LT(d.fidelity.max_concavity_m, options.max_concavity_m + options.concavity_resolution_m);
+  // Gear pieces keep out of the shaft's cylinder at every height of the travel.
+  EXPECT_GE(MinRadius(d, axis, -1.0, 2.0 * shaft), shaft - kTouchTolerance + kSampleStep);
+  RecordProperty("pieces", d.fidelity.piece_count);
+}
+
+INSTANTIATE_TEST_SUITE_P(Gears, IndustRealGearTest,
+                         ::testing::Values("industreal_gear_small", "industreal_gear_medium",
+                                           "industreal_gear_large"));
+
+TEST(ConvexDecompositionTest, IndustRealGearBaseShaftsStayInsideTheBores) {
+  ASMV_REQUIRE_SHARED_DATA();
+  const std::string dir =
+      testing::SharedDataDir() + "/isaacgymenvs/assets/industreal/mesh/industreal_gears/";
+  const TriangleMesh base = ImportMesh(dir + "industreal_gear_base.obj").mesh;
+  const double bore = 0.005 - 0.001e-3;  // smallest bore radius of the gear meshes (4.999 mm)
+  const double plate_top = 0.005;         // industreal_asset_info_gears.yaml: base height
+  DecompositionOptions options = NoCache(0.25e-3);
+  options.mesh_name = "industreal_gear_base.obj";
+  const Decomposition d = Decompose(base, options);
+  EXPECT_TRUE(d.fidelity.threshold_met);
+  EXPECT_LT(d.fidelity.volume_error, kVolumeTarget);
+  // Gear centres (x) from the gear meshes' bounding boxes; above the plate, base pieces
+  // within the gear's reach stay inside the bore.
+  for (const double x : {0.05075, 0.02025, -0.03025}) {
+    EXPECT_LE(MaxRadiusAbove(d, Vector2d(x, 0.0), plate_top + kTouchTolerance, 2.0 * bore),
+              bore + kTouchTolerance - kSampleStep)
+        << "shaft at x = " << x;
+  }
+}
+
+}  // namespace
+}  // namespace asmv::parts

@@ -1,0 +1,91 @@
+// Replay on the hand-built scene of tests/sim/hand_scene.h.
+
+#include "sim/replay.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "planner/error.h"
+#include "tests/sim/hand_scene.h"
+
+namespace asmv::sim {
+namespace {
+
+using ::testing::HasSubstr;
+using namespace ::asmv::sim::testing;
+
+// Sample times are reproduced exactly from k / rate.
+constexpr double kTimeTolerance = 1e-12;
+// Release distances are differences of metre-scale doubles.
+constexpr double kLengthTolerance = 1e-12;
+
+TEST(ReplayTest, MatesAreFoundAndPartsSnapped) {
+  const Scene scene = MakeScene();
+  const ReplayResult replay = Replay(scene, MakeTrace());
+  ASSERT_EQ(replay.tasks.size(), 3u);
+  const TaskReplay& block = replay.tasks[0];
+  const TaskReplay& pin = replay.tasks[1];
+  const TaskReplay& lid = replay.tasks[2];
+  ASSERT_TRUE(block.mate && pin.mate && lid.mate);
+  EXPECT_EQ(block.mate->reference_owner, 0);
+  EXPECT_EQ(block.mate->reference_frame, "seat");
+  EXPECT_EQ(pin.mate->reference_owner, 1);
+  EXPECT_EQ(pin.mate->reference_frame, "hole");
+  EXPECT_NEAR(pin.mate->distance_m, 0.002, kLengthTolerance);  // released 2 mm high
+  EXPECT_EQ(lid.mate->reference_frame, "top");
+  EXPECT_NEAR(lid.mate->distance_m, 0.002, kLengthTolerance);
+  // Snapped: pin bottom at the hole's bottom (block at the origin), lid on the block top.
+  EXPECT_TRUE(pin.X_WP_final.isApprox(At(0, 0, 0), 1e-15));
+  EXPECT_TRUE(lid.X_WP_final.isApprox(At(0, 0, 0.04), 1e-15));
+  // The swept path: every sample from grasp to release, then the final pose.
+  EXPECT_EQ(pin.X_WP.size(), pin.time_s.size());
+  EXPECT_EQ(pin.X_WP.size(), 62u);  // 3 legs of 20 segments: 61 samples, plus the snap
+  EXPECT_TRUE(pin.X_WP.back().isApprox(pin.X_WP_final));
+  EXPECT_NEAR(pin.time_s.back(), 6.0, kTimeTolerance);
+  // A clean trace collides with nothing.
+  for (const TaskReplay& task : replay.tasks) EXPECT_TRUE(task.collisions.empty()) << task.part;
+}
+
+TEST(ReplayTest, ReleaseFarFromAnyFrameNamesTheNearest) {
+  const Scene scene = MakeScene();
+  // The pin released 30 mm to the side of the hole, on the block's top face level.
+  Trace trace = MakeTrace({0.03, 0, 0.045});
+  const ReplayResult replay = Replay(scene, trace);
+  const TaskReplay& pin = replay.tasks[1];
+  EXPECT_FALSE(pin.mate);
+  ASSERT_TRUE(pin.miss);
+  // Nearest: the block's top frame at (0, 0, 0.04): sqrt(30^2 + 5^2) = 30.41 mm away.
+  EXPECT_EQ(pin.miss->reference_frame, "top");
+  EXPECT_NEAR(pin.miss->distance_m, std::hypot(0.03, 0.005), kLengthTolerance);
+}
+
+TEST(ReplayTest, CollisionsOnTheWayAreReported) {
+  const Scene scene = MakeScene();
+  Trace trace = MakeTrace();
+  // The pin carried at z = 0.02 m straight through the placed block on its way.
+  trace.tasks[1] = Task("pin", {{0.3, 0, 0}, {0.3, 0, 0.02}, {-0.1, 0, 0.02}, {0, 0, 0.2}, {0, 0, 0.002}});
+  const ReplayResult replay = Replay(scene, trace);
+  const TaskReplay& pin = replay.tasks[1];
+  ASSERT_FALSE(pin.collisions.empty());
+  EXPECT_EQ(pin.collisions[0].moving, "pin");
+  EXPECT_EQ(pin.collisions[0].obstacle, "block");
+  // Second leg: x from 0.3 to -0.1 in 20 steps of 20 mm from sample 20; the pin's face
+  // (x - 10 mm) meets the block's side (x = 50 mm) at x = 60 mm: 12 steps, sample 32;
+  // at the segment's end it is 20 mm in.
+  EXPECT_EQ(pin.collisions[0].sample, 32);  // contact exactly at sample 32, the tolerance just after
+  EXPECT_NEAR(pin.collisions[0].depth_m, 0.02, 1e-6);
+  EXPECT_THAT(replay.warnings, ::testing::Contains(HasSubstr("pin collides with block at sample 32")));
+}
+
+TEST(ReplayTest, TraceMustTeachEveryPartOnce) {
+  const Scene scene = MakeScene();
+  Trace trace = MakeTrace();
+  trace.tasks.pop_back();
+  EXPECT_THAT([&] { Replay(scene, trace); }, ::testing::ThrowsMessage<Error>(HasSubstr("part 'lid'")));
+  trace = MakeTrace();
+  trace.tasks[2].part = "cover";
+  EXPECT_THAT([&] { Replay(scene, trace); }, ::testing::ThrowsMessage<Error>(HasSubstr("unknown part 'cover'")));
+}
+
+}  // namespace
+}  // namespace asmv::sim

@@ -1,0 +1,168 @@
+// asmv scene init|check, run as the built command line.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "parts/shapes.h"
+#include "sim/scene.h"
+#include "tests/test_support.h"
+
+namespace asmv {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::RunAsmv;
+namespace fs = std::filesystem;
+using Eigen::Vector3d;
+
+// World-frame bounding box of a part's mesh at a pose.
+std::pair<Vector3d, Vector3d> WorldBox(const sim::ScenePart& part, const Eigen::Isometry3d& X_WP) {
+  Vector3d lo = Vector3d::Constant(1e300), hi = Vector3d::Constant(-1e300);
+  for (const Vector3d& v : part.mesh_P.vertices) {
+    lo = lo.cwiseMin(X_WP * v);
+    hi = hi.cwiseMax(X_WP * v);
+  }
+  return {lo, hi};
+}
+
+bool BoxesOverlap(const std::pair<Vector3d, Vector3d>& a, const std::pair<Vector3d, Vector3d>& b) {
+  return (a.first.array() < b.second.array()).all() && (b.first.array() < a.second.array()).all();
+}
+
+// Coordinates go through float32 STL and decimal text.
+constexpr double kFileRounding_m = 1e-6;
+
+TEST(SceneInitTest, AsapBeamMeshesGiveACheckedScene) {
+  ASMV_REQUIRE_SHARED_DATA();
+  const std::string dir = testing::MakeTempDir();
+  const std::string scene = dir + "/beam.yaml";
+  const auto init = RunAsmv({"scene", "init", testing::SharedDataDir() + "/asap/assets/beam_assembly/original",
+                             "--units", "cm", "--assembled", "-o", scene});
+  ASSERT_EQ(init.exit_code, 0) << init.err;
+  const auto check = RunAsmv({"scene", "check", scene, "--no-decompose"});
+  EXPECT_EQ(check.exit_code, 0) << check.err;
+  EXPECT_THAT(check.out, HasSubstr("usable: yes"));
+
+  const sim::Scene loaded = sim::LoadScene(scene);
+  ASSERT_EQ(loaded.parts.size(), 5u);
+  const std::vector<std::string> ids = {"0", "1", "2", "3", "6"};  // file names, sorted
+  for (size_t i = 0; i < ids.size(); ++i) {
+    EXPECT_EQ(loaded.parts[i].id, ids[i]);
+    EXPECT_TRUE(loaded.parts[i].X_WP_assembled.has_value());
+    // The beam parts are a few cm across (units cm): 6.obj, the base beam, is 15.24 cm long.
+    EXPECT_LT(loaded.parts[i].mesh_report.largest_size_m, 0.2);
+  }
+  EXPECT_NEAR(loaded.parts[4].mesh_report.largest_size_m, 0.1524, 1e-4);
+  // Start poses: on the table top (lowest point at z = 0), footprints apart, on the table.
+  for (size_t i = 0; i < loaded.parts.size(); ++i) {
+    const auto box = WorldBox(loaded.parts[i], loaded.parts[i].X_WP_start);
+    EXPECT_NEAR(box.first.z(), 0.0, kFileRounding_m);
+    const Vector3d half_table = loaded.workstation.table_size_m / 2;
+    EXPECT_TRUE((box.first.head<2>().array() >= -half_table.head<2>().array()).all());
+    EXPECT_TRUE((box.second.head<2>().array() <= half_table.head<2>().array()).all());
+    for (size_t j = i + 1; j < loaded.parts.size(); ++j) {
+      EXPECT_FALSE(BoxesOverlap(box, WorldBox(loaded.parts[j], loaded.parts[j].X_WP_start))) << i << " " << j;
+    }
+  }
+  // These OBJ files are each in their own frame, which init notices.
+  EXPECT_THAT(init.err, HasSubstr("assembly coordinates"));
+}
+
+TEST(SceneInitTest, AssembledMeshesKeepTheirRelativePlacement) {
+  // Two blocks exported in assembly coordinates (millimetres): a 20 mm cube about the origin
+  // (z in [-10, 10]) and a 10 x 10 x 20 block on top of it (z in [10, 30]).
+  const std::string dir = testing::MakeTempDir();
+  Eigen::Isometry3d up = Eigen::Isometry3d::Identity();
+  up.translation() = Vector3d(0, 0, 20);
+  parts::WriteBinaryStl(parts::MakeBox(Vector3d(20, 20, 20)), dir + "/lower.stl");
+  parts::WriteBinaryStl(parts::TransformMesh(up, parts::MakeBox(Vector3d(10, 10, 20))), dir + "/upper.stl");
+  const std::string scene = dir + "/scene.yaml";
+  const auto init = RunAsmv({"scene", "init", dir + "/lower.stl", dir + "/upper.stl", "--units", "mm",
+                             "--assembled", "--density", "2700", "-o", scene});
+  ASSERT_EQ(init.exit_code, 0) << init.err;
+  EXPECT_EQ(init.err, "");
+  const sim::Scene loaded = sim::LoadScene(scene);
+  ASSERT_EQ(loaded.parts.size(), 2u);
+  EXPECT_EQ(loaded.units, sim::LengthUnit::kMillimetre);
+  // Hand calculation: (0.02 m)^3 * 2700 kg/m^3 = 0.0216 kg.
+  EXPECT_NEAR(loaded.parts[0].mass.mass_kg, 0.0216, 1e-9);
+  // Both parts share the assembly's pose; in the world the upper cube sits on the lower one,
+  // and the assembly stands on the table.
+  const auto lower = WorldBox(loaded.parts[0], *loaded.parts[0].X_WP_assembled);
+  const auto upper = WorldBox(loaded.parts[1], *loaded.parts[1].X_WP_assembled);
+  EXPECT_NEAR(lower.first.z(), 0.0, kFileRounding_m);
+  EXPECT_NEAR(upper.first.z(), lower.second.z(), kFileRounding_m);
+  EXPECT_NEAR(upper.second.z(), 0.04, kFileRounding_m);  // 40 mm tall in all
+  // Start poses stand clear of the assembly and of each other.
+  for (const sim::ScenePart& part : loaded.parts) {
+    const auto start = WorldBox(part, part.X_WP_start);
+    EXPECT_FALSE(BoxesOverlap(start, lower));
+    EXPECT_FALSE(BoxesOverlap(start, upper));
+  }
+  EXPECT_FALSE(BoxesOverlap(WorldBox(loaded.parts[0], loaded.parts[0].X_WP_start),
+                            WorldBox(loaded.parts[1], loaded.parts[1].X_WP_start)));
+}
+
+TEST(SceneInitTest, BadInputFailsWithoutWritingTheScene) {
+  const std::string dir = testing::MakeTempDir();
+  parts::TriangleMesh open = parts::MakeBox(Vector3d(0.02, 0.02, 0.02));
+  open.triangles.pop_back();
+  parts::WriteBinaryStl(open, dir + "/open.stl");
+  parts::WriteBinaryStl(parts::MakeBox(Vector3d(0.02, 0.02, 0.02)), dir + "/cube.stl");
+  testing::WriteFile(dir + "/cube.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+  const std::string scene = dir + "/scene.yaml";
+
+  auto run = RunAsmv({"scene", "init", dir + "/cube.stl", dir + "/open.stl", "-o", scene});
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_THAT(run.err, HasSubstr("open.stl"));
+  EXPECT_THAT(run.err, HasSubstr("cannot be used as a part"));
+
+  run = RunAsmv({"scene", "init", dir + "/cube.stl", dir + "/cube.obj", "-o", scene});
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_THAT(run.err, HasSubstr("duplicate part id 'cube'"));
+
+  run = RunAsmv({"scene", "init", dir + "/cube.stl", "--units", "inch", "-o", scene});
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_THAT(run.err, HasSubstr("unknown unit 'inch'"));
+
+  run = RunAsmv({"scene", "init", dir + "/missing.stl", "-o", scene});
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_THAT(run.err, HasSubstr("missing.stl"));
+
+  EXPECT_FALSE(fs::exists(scene));
+  EXPECT_FALSE(fs::exists(scene + ".partial"));
+}
+
+TEST(SceneCheckTest, ShippedScenesAreUsable) {
+  for (const std::string name : {"die-set", "pendulum"}) {
+    const auto run = RunAsmv({"scene", "check", testing::SourceDir() + "/scenes/" + name + "/scene.yaml",
+                              "--no-decompose"});
+    EXPECT_EQ(run.exit_code, 0) << run.err;
+    EXPECT_THAT(run.out, HasSubstr("usable: yes"));
+  }
+  const auto run = RunAsmv({"scene", "check", testing::SourceDir() + "/scenes/die-set/scene.yaml", "--no-decompose"});
+  for (const char* id : {"die_holder", "guidepost_a", "guidepost_b", "punch_holder", "punch", "metal_strip"}) {
+    EXPECT_THAT(run.out, HasSubstr(id));
+  }
+}
+
+TEST(SceneCheckTest, UnusableSceneExitsNonZeroNamingThePlace) {
+  const std::string dir = testing::MakeTempDir();
+  parts::WriteBinaryStl(parts::MakeBox(Vector3d(0.02, 0.02, 0.02)), dir + "/cube.stl");
+  const std::string scene = testing::WriteFile(
+      dir + "/scene.yaml",
+      "version: 1\nworkstation:\n  table: {size: [1, 1, 0.05]}\nparts:\n"
+      "  - id: cube\n    mesh: cube.stl\n    start_pose: {position: [0, 0, 0]}\n    frictoin: 0.3\n");
+  auto run = RunAsmv({"scene", "check", scene});
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_THAT(run.err, HasSubstr(scene + ":8:5: unknown key 'frictoin' (did you mean 'friction'?)"));
+
+  run = RunAsmv({"scene", "check", dir + "/absent.yaml"});
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_THAT(run.err, HasSubstr("absent.yaml"));
+}
+
+}  // namespace
+}  // namespace asmv

@@ -1,0 +1,711 @@
+#include "tools/scenegen/shipped_scenes.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <sstream>
+#include <tuple>
+
+#include "parts/mesh_check.h"
+#include "parts/shapes.h"
+#include "planner/error.h"
+
+namespace asmv::scenegen {
+namespace {
+
+using Eigen::Isometry3d;
+using Eigen::Vector2d;
+using Eigen::Vector3d;
+using parts::FrameRole;
+using parts::MateFrame;
+using parts::Polygon2d;
+using parts::TriangleMesh;
+
+// Every dimension below is written in millimetres and converted here, once.
+constexpr double kMetresPerMm = 1e-3;
+double Mm(double v) { return v * kMetresPerMm; }
+Vector3d MmPoint(double x, double y, double z) { return Vector3d(Mm(x), Mm(y), Mm(z)); }
+Vector2d Mm2(double u, double v) { return Vector2d(Mm(u), Mm(v)); }
+
+Isometry3d At(double x_mm, double y_mm, double z_mm) {
+  Isometry3d X = Isometry3d::Identity();
+  X.translation() = MmPoint(x_mm, y_mm, z_mm);
+  return X;
+}
+
+// Fits: 0.25 mm radial clearance for spigots, pins and the punch (a loose locating fit, which
+// a hand with a millimetre of tremor fades to within the touch tolerance), 0.3 mm for the
+// pendulum's hub on its pin. Round features: enough segments that the clearance stays open
+// between a polygonal peg and hole of the same phase (r (1 - cos(pi/n)) is 0.02 mm at
+// r = 12.5, n = 48).
+constexpr int kRoundSegments = 48;
+constexpr int kPinSegments = 32;
+
+// Taught motion: transfer and insertion speeds of the demonstrating hand.
+constexpr double kTransferSpeed_m_s = 0.25;
+constexpr double kInsertSpeed_m_s = 0.05;
+constexpr double kMinSegment_s = 0.5;
+// A vertical insertion slows down for its last stretch above the goal. The hand's tremor
+// fades over that stretch (sim/trace_synth.h), so a fit engaged over its last third or less
+// (spigots 15..20 mm, pins 25 mm) is entered with little tremor left.
+constexpr double kInsertStretch_mm = 60;
+
+// Top-down grasps: TCP z down; the gripper closes along TCP y (robots/ur5e/ur5e_gripper.urdf),
+// here along world y or world x.
+Isometry3d GraspClosingAlongY(double x_mm, double y_mm, double z_mm) {
+  Isometry3d X = At(x_mm, y_mm, z_mm);
+  X.linear() = Eigen::AngleAxisd(std::numbers::pi, Vector3d::UnitX()).toRotationMatrix();
+  return X;
+}
+Isometry3d GraspClosingAlongX(double x_mm, double y_mm, double z_mm) {
+  Isometry3d X = At(x_mm, y_mm, z_mm);
+  X.linear() = (Eigen::AngleAxisd(std::numbers::pi / 2, Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(std::numbers::pi, Vector3d::UnitX()))
+                   .toRotationMatrix();
+  return X;
+}
+
+MateFrame Frame(const std::string& name, FrameRole role, double x_mm, double y_mm, double z_mm) {
+  return MateFrame{name, role, At(x_mm, y_mm, z_mm)};
+}
+
+// ---- meshes ------------------------------------------------------------------------------
+
+TriangleMesh Revolved(const std::vector<std::pair<double, double>>& profile_rz_mm) {
+  std::vector<Vector2d> profile;
+  for (const auto& [r, z] : profile_rz_mm) profile.push_back(Mm2(r, z));
+  return parts::MakeRevolvedProfile(profile, kRoundSegments);
+}
+
+Polygon2d Rectangle(double u0, double v0, double u1, double v1) {
+  return {Mm2(u0, v0), Mm2(u1, v0), Mm2(u1, v1), Mm2(u0, v1)};
+}
+
+Polygon2d Circle(double r_mm, double u_mm, double v_mm, int segments = kRoundSegments) {
+  return parts::MakeCirclePolygon(Mm(r_mm), segments, Mm2(u_mm, v_mm));
+}
+
+// Appends the points of the arc of radius r about (cu, cv) from angle a0 to a1 (degrees,
+// either direction), both ends included, in steps of at most 7.5 degrees.
+void AppendArc(double cu, double cv, double r, double a0_deg, double a1_deg, Polygon2d& out) {
+  const int steps = std::max(1, static_cast<int>(std::ceil(std::abs(a1_deg - a0_deg) / 7.5)));
+  for (int k = 0; k <= steps; ++k) {
+    const double a = (a0_deg + (a1_deg - a0_deg) * k / steps) * std::numbers::pi / 180.0;
+    out.push_back(Mm2(cu + r * std::cos(a), cv + r * std::sin(a)));
+  }
+}
+
+// Linear map (u, v, w) -> (x, y, z) of an extrusion made in the uv plane along w.
+TriangleMesh MapExtrusion(const TriangleMesh& mesh_uvw, const Eigen::Matrix3d& R,
+                          const Vector3d& offset_m) {
+  Isometry3d X = Isometry3d::Identity();
+  X.linear() = R;
+  X.translation() = offset_m;
+  return parts::TransformMesh(X, mesh_uvw);
+}
+// Exact rotations (entries 0 and +-1) so that mapped vertices stay bit-identical.
+Eigen::Matrix3d UvwToXzMinusY() {  // u -> x, v -> z, w -> -y
+  Eigen::Matrix3d R;
+  R << 1, 0, 0, 0, 0, -1, 0, 1, 0;
+  return R;
+}
+Eigen::Matrix3d UvwToYzX() {  // u -> y, v -> z, w -> x
+  Eigen::Matrix3d R;
+  R << 0, 0, 1, 1, 0, 0, 0, 1, 0;
+  return R;
+}
+
+TriangleMesh Scaled(const TriangleMesh& mesh, double factor) {
+  TriangleMesh out = mesh;
+  for (Vector3d& v : out.vertices) v *= factor;
+  return out;
+}
+
+// A box column x in [-a, a], y in [-b, b], z in [0, h] with a round pin of radius r coming
+// out of its -y face along -y for `pin_length`, its axis at height zp. One closed surface:
+// the -y face is the cap of an extruded rectangle with a round hole, and the pin's side
+// joins the hole's edge.
+TriangleMesh PostWithSidePin(double a, double b, double h, double r, double pin_length,
+                             double zp) {
+  const Polygon2d hole = Circle(r, 0, zp, kPinSegments);
+  const TriangleMesh plate =
+      parts::MakeExtrusion(Rectangle(-a, 0, a, h), {hole}, Mm(b));  // w in [0, b]
+  TriangleMesh mesh;
+  std::map<std::tuple<double, double, double>, int> index;
+  auto vertex = [&](const Vector3d& p) {
+    const auto key = std::make_tuple(p.x(), p.y(), p.z());
+    const auto [it, inserted] = index.emplace(key, static_cast<int>(mesh.vertices.size()));
+    if (inserted) mesh.vertices.push_back(p);
+    return it->second;
+  };
+  // Adds triangle (p, q, s) turned so that its normal points along `outward`.
+  auto triangle = [&](const Vector3d& p, const Vector3d& q, const Vector3d& s,
+                      const Vector3d& outward) {
+    const bool flip = (q - p).cross(s - p).dot(outward) < 0;
+    const int i = vertex(p), j = vertex(q), k = vertex(s);
+    mesh.triangles.emplace_back(i, flip ? k : j, flip ? j : k);
+  };
+  auto quad = [&](const Vector3d& p, const Vector3d& q, const Vector3d& s, const Vector3d& t,
+                  const Vector3d& outward) {
+    triangle(p, q, s, outward);
+    triangle(p, s, t, outward);
+  };
+  // The -y face: the top cap (w = b) of the plate, mapped by u -> x, v -> z, w -> -y.
+  const Eigen::Matrix3d R = UvwToXzMinusY();
+  for (const Eigen::Vector3i& tri : plate.triangles) {
+    const Vector3d p = plate.vertices[tri[0]], q = plate.vertices[tri[1]],
+                   s = plate.vertices[tri[2]];
+    if (p.z() != Mm(b) || q.z() != Mm(b) || s.z() != Mm(b)) continue;
+    triangle(R * p, R * q, R * s, -Vector3d::UnitY());
+  }
+  const double A = Mm(a), B = Mm(b), H = Mm(h);
+  auto corner = [&](double x, double y, double z) { return Vector3d(x, y, z); };
+  quad(corner(-A, B, 0), corner(A, B, 0), corner(A, B, H), corner(-A, B, H), Vector3d::UnitY());
+  quad(corner(-A, -B, 0), corner(-A, B, 0), corner(-A, B, H), corner(-A, -B, H), -Vector3d::UnitX());
+  quad(corner(A, -B, 0), corner(A, B, 0), corner(A, B, H), corner(A, -B, H), Vector3d::UnitX());
+  quad(corner(-A, -B, H), corner(A, -B, H), corner(A, B, H), corner(-A, B, H), Vector3d::UnitZ());
+  quad(corner(-A, -B, 0), corner(A, -B, 0), corner(A, B, 0), corner(-A, B, 0), -Vector3d::UnitZ());
+  // The pin: side bands from the hole's edge out to y = -b - pin_length, and an end cap fan.
+  const double y_end = -B - Mm(pin_length);
+  const Vector3d centre_end(0, y_end, Mm(zp));
+  for (size_t i = 0; i < hole.size(); ++i) {
+    const Vector2d& u0 = hole[i];
+    const Vector2d& u1 = hole[(i + 1) % hole.size()];
+    const Vector3d p0(u0.x(), -B, u0.y()), p1(u1.x(), -B, u1.y());
+    const Vector3d e0(u0.x(), y_end, u0.y()), e1(u1.x(), y_end, u1.y());
+    const Vector3d radial = Vector3d(u0.x() + u1.x(), 0, u0.y() + u1.y() - 2 * Mm(zp));
+    quad(p0, p1, e1, e0, radial);
+    triangle(e0, e1, centre_end, -Vector3d::UnitY());
+  }
+  return mesh;
+}
+
+void RequireClosed(const ScenePartDesign& part) {
+  const parts::MeshReport report = parts::CheckMesh(part.mesh_P);
+  if (!report.usable_for_dynamics()) {
+    std::string message = "scenegen: part '" + part.id + "': generated mesh is not usable:";
+    for (const std::string& p : report.problems) message += " " + p + ";";
+    throw Error(message);
+  }
+}
+
+// ---- taught motion -----------------------------------------------------------------------
+
+// Builds the keyframes of one task: the part keeps its orientation (start and assembled
+// orientations are the same in the shipped scenes) and moves on straight segments.
+class Motion {
+ public:
+  Motion(const Isometry3d& X_WP_start) : rotation_(X_WP_start.linear()) {
+    keyframes_.push_back({0.0, X_WP_start});
+  }
+  // Straight move to `p_W` (metres) at `speed`; the duration is rounded up to 0.1 s.
+  Motion& To(const Vector3d& p_W, double speed_m_s) {
+    const PartKeyframe& last = keyframes_.back();
+    const double distance = (p_W - last.X_WP.translation()).norm();
+    if (distance == 0) return *this;  // already there
+    const double duration =
+        std::ceil(std::max(kMinSegment_s, distance / speed_m_s) * 10.0 - 1e-9) / 10.0;
+    Isometry3d X = Isometry3d::Identity();
+    X.linear() = rotation_;
+    X.translation() = p_W;
+    keyframes_.push_back({std::round((last.t_s + duration) * 10.0) / 10.0, X});
+    return *this;
+  }
+  Vector3d Last() const { return keyframes_.back().X_WP.translation(); }
+  std::vector<PartKeyframe> Done(const Isometry3d& X_WP_goal) {
+    if ((Last() - X_WP_goal.translation()).norm() > 1e-12) {
+      throw Error("scenegen: a taught motion does not end at the assembled pose");
+    }
+    return keyframes_;
+  }
+
+ private:
+  Eigen::Matrix3d rotation_;
+  std::vector<PartKeyframe> keyframes_;
+};
+
+Vector3d WithZ(const Vector3d& p, double z) { return Vector3d(p.x(), p.y(), z); }
+
+// Pick, lift straight up until the part's lowest point is at `travel_bottom_z`, move above
+// the goal, go down, and insert the last kInsertStretch_mm slowly.
+std::vector<PartKeyframe> VerticalInsertion(const ScenePartDesign& part, double lowest_z_P,
+                                            double travel_bottom_z,
+                                            double stretch = Mm(kInsertStretch_mm)) {
+  const Vector3d start = part.X_WP_start.translation();
+  const Vector3d goal = part.X_WP_assembled.translation();
+  const double travel_z = travel_bottom_z - lowest_z_P;
+  Motion motion(part.X_WP_start);
+  motion.To(WithZ(start, travel_z), kTransferSpeed_m_s)
+      .To(WithZ(goal, travel_z), kTransferSpeed_m_s)
+      .To(WithZ(goal, goal.z() + stretch), kTransferSpeed_m_s)
+      .To(goal, kInsertSpeed_m_s);
+  return motion.Done(part.X_WP_assembled);
+}
+
+// The first part: lifted only `lift` above the table and carried low, so that its path
+// stays under the parts that later stand high above it.
+std::vector<PartKeyframe> LowPlacement(const ScenePartDesign& part, double lift) {
+  const Vector3d start = part.X_WP_start.translation();
+  const Vector3d goal = part.X_WP_assembled.translation();
+  Motion motion(part.X_WP_start);
+  motion.To(start + Vector3d(0, 0, lift), kInsertSpeed_m_s)
+      .To(goal + Vector3d(0, 0, lift), kTransferSpeed_m_s)
+      .To(goal, kInsertSpeed_m_s);
+  return motion.Done(part.X_WP_assembled);
+}
+
+// ---- scene files -------------------------------------------------------------------------
+
+// A number in millimetres with at most 4 decimals (0.1 micrometre), no trailing zeros.
+std::string Num(double value, int decimals) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
+  std::string s = buffer;
+  if (s.find('.') != std::string::npos) {
+    while (s.back() == '0') s.pop_back();
+    if (s.back() == '.') s.pop_back();
+  }
+  if (s == "-0") s = "0";
+  return s;
+}
+
+std::string Triple(const Vector3d& v, double factor, int decimals) {
+  return "[" + Num(v.x() * factor, decimals) + ", " + Num(v.y() * factor, decimals) + ", " +
+         Num(v.z() * factor, decimals) + "]";
+}
+
+// URDF convention R = Rz(yaw) Ry(pitch) Rx(roll), in degrees.
+Vector3d RpyDeg(const Eigen::Matrix3d& R) {
+  const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  const double roll = std::atan2(R(2, 1), R(2, 2));
+  const double yaw = std::atan2(R(1, 0), R(0, 0));
+  return Vector3d(roll, pitch, yaw) * (180.0 / std::numbers::pi);
+}
+
+// "{position: [...], rpy_deg: [...]}" with positions scaled by `factor`.
+std::string Pose(const Isometry3d& X, double factor, int decimals) {
+  return "{position: " + Triple(X.translation(), factor, decimals) +
+         ", rpy_deg: " + Triple(RpyDeg(X.linear()), 1.0, 6) + "}";
+}
+
+void WriteText(const std::string& path, const std::string& text) {
+  const std::string temporary = path + ".tmp";
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    out << text;
+    if (!out) throw Error(temporary + ": cannot write file");
+  }
+  std::error_code error;
+  std::filesystem::rename(temporary, path, error);
+  if (error) throw Error(path + ": cannot write file: " + error.message());
+}
+
+constexpr double kMmPerMetre = 1000.0;
+
+std::string SceneYaml(const SceneDesign& design) {
+  std::ostringstream out;
+  out << "# The " << design.name << " scene. Generated by scenegen (tools/scenegen): change the\n"
+      << "# geometry there and regenerate; README.md explains the design. Lengths in mm.\n"
+      << "version: 1\n"
+      << "units: mm\n"
+      << "workstation:\n"
+      << "  table:\n"
+      << "    size: " << Triple(design.table_size_m, kMmPerMetre, 4) << "\n"
+      << "    pose: " << Pose(design.X_WT, kMmPerMetre, 4) << "\n"
+      << "  frames:\n";
+  for (const MateFrame& f : design.workstation_frames) {
+    out << "    - {name: " << f.name << ", role: " << parts::FrameRoleName(f.role)
+        << ", pose: " << Pose(f.X_PF, kMmPerMetre, 4) << "}\n";
+  }
+  out << "robot:\n"
+      << "  urdf: ../../robots/ur5e/ur5e_gripper.urdf\n"
+      << "  base_pose: " << Pose(design.X_WR, kMmPerMetre, 4) << "\n"
+      << "  tcp_link: tcp\n"
+      << "  gripper_opening: 160\n"
+      << "keyframes: keyframes.yaml\n"
+      << "trace: trace.yaml\n"
+      << "physics:\n"
+      << "  time_step: 0.002\n"
+      << "  gravity: [0, 0, -9.81]\n"
+      << "  touch_tolerance: 0.5\n"
+      << "  alignment_distance: 10\n"
+      << "  alignment_angle_deg: 10\n"
+      << "parts:\n";
+  for (const ScenePartDesign& part : design.parts) {
+    out << "  # " << part.paper_name << ": " << part.description << "\n"
+        << "  - id: " << part.id << "\n"
+        << "    mesh: meshes/" << part.id << ".stl\n"
+        << "    collision:" << (part.collision_yaml.front() == '\n' ? "" : " ") << part.collision_yaml << "\n"
+        << "    density: " << Num(part.density_kg_m3, 1) << "\n"
+        << "    friction: " << Num(part.friction, 3) << "\n"
+        << "    start_pose: " << Pose(part.X_WP_start, kMmPerMetre, 4) << "\n"
+        << "    assembled_pose: " << Pose(part.X_WP_assembled, kMmPerMetre, 4) << "\n"
+        << "    frames:\n";
+    for (const MateFrame& f : part.frames) {
+      out << "      - {name: " << f.name << ", role: " << parts::FrameRoleName(f.role)
+          << ", pose: " << Pose(f.X_PF, kMmPerMetre, 4) << "}\n";
+    }
+  }
+  return out.str();
+}
+
+std::string KeyframesYaml(const SceneDesign& design) {
+  std::ostringstream out;
+  out << "# Taught motion of the " << design.name << " scene (part poses in the world,\n"
+      << "# metres and degrees). Generated by scenegen (tools/scenegen).\n"
+      << "version: 1\n"
+      << "rate_hz: 90\n"
+      << "seed: 1\n"
+      << "tasks:\n";
+  for (const ScenePartDesign& part : design.parts) {
+    out << "  - part: " << part.id << "   # " << part.paper_name << "\n"
+        << "    grasp: " << Pose(part.X_PG, 1.0, 6) << "\n"
+        << "    keyframes:\n";
+    for (const PartKeyframe& k : part.keyframes) {
+      out << "      - {t: " << Num(k.t_s, 3) << ", position: " << Triple(k.X_WP.translation(), 1.0, 6)
+          << ", rpy_deg: " << Triple(RpyDeg(k.X_WP.linear()), 1.0, 6) << "}\n";
+    }
+  }
+  return out.str();
+}
+
+// Robot base at the world origin on the table top, its reach direction (base_link +x)
+// turned towards +y, where the assembly and the parts are.
+void PlaceWorkstation(SceneDesign& design) {
+  design.table_size_m = MmPoint(1200, 900, 50);
+  design.X_WT = At(0, 300, -25);  // top surface at z = 0, the robot at its back edge
+  design.X_WR = Isometry3d::Identity();
+  design.X_WR.linear() = Eigen::AngleAxisd(std::numbers::pi / 2, Vector3d::UnitZ()).toRotationMatrix();
+}
+
+// The assembly frame A in the world: 0.5 m in front of the robot base.
+constexpr double kAssemblyY_mm = 500;
+Isometry3d InAssembly(double x_mm, double y_mm, double z_mm) {
+  return At(x_mm, y_mm + kAssemblyY_mm, z_mm);
+}
+
+}  // namespace
+
+SceneDesign MakeDieSet() {
+  SceneDesign design;
+  design.name = "die-set";
+  PlaceWorkstation(design);
+  design.workstation_frames.push_back(Frame("die_holder_seat", FrameRole::kReference, 0, kAssemblyY_mm, 0));
+  // Aluminium holders (a steel die holder of this size would exceed the UR5e's 5 kg payload),
+  // steel posts, punch and strip.
+  constexpr double kSteel = 7850, kAluminium = 2700;
+
+  ScenePartDesign holder;
+  holder.id = "die_holder";
+  holder.paper_name = "P1";
+  holder.description = "die holder: plate with two guide holes and a half-open hole";
+  {
+    // 240 x 150 x 30 plate; a 30 mm wide slot from its right edge ends in a half circle at
+    // the centre (the half-open hole); guide holes of 20.5 mm at (+-85, 45).
+    Polygon2d outline = {Mm2(-120, -75), Mm2(120, -75), Mm2(120, -15)};
+    AppendArc(0, 0, 15, -90, -270, outline);  // the slot's round end, material outside
+    outline.push_back(Mm2(120, 15));
+    outline.push_back(Mm2(120, 75));
+    outline.push_back(Mm2(-120, 75));
+    holder.mesh_P = parts::MakeExtrusion(outline, {Circle(10.25, -85, 45), Circle(10.25, 85, 45)},
+                                         Mm(30));
+  }
+  holder.density_kg_m3 = kAluminium;
+  holder.X_WP_start = At(-320, 240, 0);
+  holder.X_WP_assembled = InAssembly(0, 0, 0);
+  holder.frames = {Frame("seat", FrameRole::kAlignment, 0, 0, 0),
+                   Frame("guide_hole_a", FrameRole::kReference, -85, 45, 30),
+                   Frame("guide_hole_b", FrameRole::kReference, 85, 45, 30),
+                   Frame("strip_seat", FrameRole::kReference, 0, 0, 30)};
+  holder.X_PG = GraspClosingAlongY(0, 0, 20);
+
+  // Guideposts: a 20 mm spigot in the guide hole, a 25 mm shaft standing 100 mm above the
+  // holder, and a 16 mm pin that enters the punch holder's corner hole; the punch holder
+  // rests on the shaft's shoulder.
+  const std::vector<std::pair<double, double>> post_profile = {
+      {0, 0}, {10, 0}, {10, 20}, {12.5, 20}, {12.5, 120}, {8, 120}, {8, 145}, {0, 145}};
+  ScenePartDesign post_a;
+  post_a.id = "guidepost_a";
+  post_a.paper_name = "P2";
+  post_a.description = "guidepost in guide hole a; the punch holder is located on its pin";
+  post_a.mesh_P = Revolved(post_profile);
+  post_a.density_kg_m3 = kSteel;
+  post_a.X_WP_start = At(240, 260, 0);
+  post_a.X_WP_assembled = InAssembly(-85, 45, 10);
+  post_a.frames = {Frame("foot", FrameRole::kAlignment, 0, 0, 20),
+                   Frame("top", FrameRole::kReference, 0, 0, 120)};
+  post_a.X_PG = GraspClosingAlongY(0, 0, 110);
+
+  ScenePartDesign post_b = post_a;
+  post_b.id = "guidepost_b";
+  post_b.paper_name = "P3";
+  post_b.description = "guidepost in guide hole b; passes through the punch holder's second hole";
+  post_b.X_WP_start = At(300, 260, 0);
+  post_b.X_WP_assembled = InAssembly(85, 45, 10);
+  post_b.frames = {Frame("foot", FrameRole::kAlignment, 0, 0, 20)};
+
+  ScenePartDesign punch_holder;
+  punch_holder.id = "punch_holder";
+  punch_holder.paper_name = "P4";
+  punch_holder.description = "punch holder: corner holes on the guidepost pins, bigger central hole";
+  punch_holder.mesh_P = parts::MakeExtrusion(
+      Rectangle(-120, -45, 120, 75),
+      {Circle(8.25, -85, 45), Circle(8.25, 85, 45), Circle(12.75, 0, 0)}, Mm(30));
+  punch_holder.density_kg_m3 = kAluminium;
+  punch_holder.X_WP_start = At(360, 400, 0);
+  punch_holder.X_WP_assembled = InAssembly(0, 0, 130);
+  punch_holder.frames = {Frame("post_hole", FrameRole::kAlignment, -85, 45, 0),
+                         Frame("punch_hole", FrameRole::kReference, 0, 0, 30)};
+  punch_holder.X_PG = GraspClosingAlongY(0, 15, 17);
+
+  ScenePartDesign punch;
+  punch.id = "punch";
+  punch.paper_name = "P5";
+  punch.description = "stamping punch: 25 mm shank half-way through the punch holder, 45 mm head";
+  punch.mesh_P = Revolved({{0, 0}, {12.5, 0}, {12.5, 60}, {22.5, 60}, {22.5, 80}, {0, 80}});
+  // Exactly two cylinders: physics uses them as they are.
+  punch.collision_yaml =
+      "\n      primitives:\n"
+      "        - cylinder: {radius: 12.5, length: 60, pose: {position: [0, 0, 30]}}\n"
+      "        - cylinder: {radius: 22.5, length: 20, pose: {position: [0, 0, 70]}}";
+  punch.density_kg_m3 = kSteel;
+  punch.X_WP_start = At(360, 260, 0);
+  punch.X_WP_assembled = InAssembly(0, 0, 100);
+  punch.frames = {Frame("head", FrameRole::kAlignment, 0, 0, 60)};
+  punch.X_PG = GraspClosingAlongY(0, 0, 80);
+
+  ScenePartDesign strip;
+  strip.id = "metal_strip";
+  strip.paper_name = "P6";
+  strip.description = "metal plate (strip) slid along the half-open hole, under the punch";
+  strip.mesh_P = parts::TransformMesh(At(0, 0, 1.5), parts::MakeBox(MmPoint(210, 40, 3)));
+  strip.density_kg_m3 = kSteel;
+  strip.X_WP_start = At(-330, 440, 0);
+  strip.X_WP_assembled = InAssembly(75, 0, 30);
+  strip.frames = {Frame("on_hole", FrameRole::kAlignment, -75, 0, 0)};
+  // The fingertips reach 15 mm below the TCP: 1 mm above the table at the pick, the pads
+  // pinching the strip's 3 mm edges.
+  strip.X_PG = GraspClosingAlongY(95, 0, 16);
+
+  // Taught motion. Everything travels with its lowest point 200 mm above the table, above
+  // the finished die-set (the punch head's top is at 180 mm).
+  constexpr double kTravelBottom_mm = 200;
+  holder.keyframes = LowPlacement(holder, Mm(20));
+  post_a.keyframes = VerticalInsertion(post_a, 0, Mm(kTravelBottom_mm));
+  post_b.keyframes = VerticalInsertion(post_b, 0, Mm(kTravelBottom_mm));
+  // The punch holder turns a little with the hand (a 240 mm plate), and its corner holes meet
+  // both pins 25 mm above the goal: it comes down slowly over 100 mm, from higher up.
+  punch_holder.keyframes = VerticalInsertion(punch_holder, 0, Mm(kTravelBottom_mm + 40), Mm(100));
+  // The punch's shank is in the punch holder for its last 60 mm: it travels higher and
+  // comes down slowly over 150 mm.
+  punch.keyframes = VerticalInsertion(punch, 0, Mm(kTravelBottom_mm + 50), Mm(150));
+  {
+    // Down beside the die-set (the strip's left end 10 mm right of the holders), 2 mm above
+    // the die holder, slid 160 mm to the left along the slot, set down.
+    const Vector3d goal = strip.X_WP_assembled.translation();
+    const Vector3d slide_start = goal + MmPoint(160, 0, 2);
+    Motion motion(strip.X_WP_start);
+    motion.To(WithZ(strip.X_WP_start.translation(), Mm(kTravelBottom_mm)), kTransferSpeed_m_s)
+        .To(WithZ(slide_start, Mm(kTravelBottom_mm)), kTransferSpeed_m_s)
+        .To(slide_start, kTransferSpeed_m_s)
+        .To(goal + MmPoint(0, 0, 2), kInsertSpeed_m_s)
+        .To(goal, kInsertSpeed_m_s);
+    strip.keyframes = motion.Done(strip.X_WP_assembled);
+  }
+  design.parts = {holder, post_a, post_b, punch_holder, punch, strip};
+  for (const ScenePartDesign& part : design.parts) RequireClosed(part);
+  return design;
+}
+
+SceneDesign MakePendulum() {
+  SceneDesign design;
+  design.name = "pendulum";
+  PlaceWorkstation(design);
+  design.workstation_frames.push_back(Frame("base_seat", FrameRole::kReference, 0, kAssemblyY_mm, 0));
+  constexpr double kSteel = 7850, kAluminium = 2700, kBrass = 8500;
+
+  ScenePartDesign base;
+  base.id = "base_plate";
+  base.paper_name = "P1";
+  base.description = "base plate with holes for the two back pillars and the two front posts";
+  base.mesh_P = parts::MakeExtrusion(
+      Rectangle(-130, -75, 130, 75),
+      {Circle(8.25, -100, 50), Circle(8.25, 100, 50), Circle(6.25, -100, -50), Circle(6.25, 100, -50)},
+      Mm(20));
+  base.density_kg_m3 = kAluminium;
+  base.X_WP_start = At(-340, 260, 0);
+  base.X_WP_assembled = InAssembly(0, 0, 0);
+  base.frames = {Frame("seat", FrameRole::kAlignment, 0, 0, 0),
+                 Frame("pillar_hole_left", FrameRole::kReference, -100, 50, 20),
+                 Frame("pillar_hole_right", FrameRole::kReference, 100, 50, 20),
+                 Frame("post_hole_left", FrameRole::kReference, -100, -50, 20),
+                 Frame("post_hole_right", FrameRole::kReference, 100, -50, 20),
+                 Frame("pivot_seat", FrameRole::kReference, 0, 10, 20)};
+  base.X_PG = GraspClosingAlongY(0, 0, 17);
+
+  // Back pillars: a 16 mm spigot in the base, a 24 mm column to 170 mm above the table.
+  const std::vector<std::pair<double, double>> pillar_profile = {
+      {0, 0}, {8, 0}, {8, 15}, {12, 15}, {12, 165}, {0, 165}};
+  ScenePartDesign pillar_left;
+  pillar_left.id = "pillar_left";
+  pillar_left.paper_name = "P2";
+  pillar_left.description = "back pillar, left; the crossbar is located on its top";
+  pillar_left.mesh_P = Revolved(pillar_profile);
+  pillar_left.density_kg_m3 = kAluminium;
+  pillar_left.X_WP_start = At(250, 250, 0);
+  pillar_left.X_WP_assembled = InAssembly(-100, 50, 5);
+  pillar_left.frames = {Frame("foot", FrameRole::kAlignment, 0, 0, 15),
+                        Frame("top", FrameRole::kReference, 0, 0, 165)};
+  pillar_left.X_PG = GraspClosingAlongY(0, 0, 160);
+
+  ScenePartDesign pillar_right = pillar_left;
+  pillar_right.id = "pillar_right";
+  pillar_right.paper_name = "P3";
+  pillar_right.description = "back pillar, right; the crossbar rests on it";
+  pillar_right.X_WP_start = At(310, 250, 0);
+  pillar_right.X_WP_assembled = InAssembly(100, 50, 5);
+  pillar_right.frames = {Frame("foot", FrameRole::kAlignment, 0, 0, 15)};
+
+  // Front posts: a 12 mm spigot, a 20 mm column to 185 mm (the cover's underside).
+  const std::vector<std::pair<double, double>> post_profile = {
+      {0, 0}, {6, 0}, {6, 15}, {10, 15}, {10, 180}, {0, 180}};
+  ScenePartDesign post_left;
+  post_left.id = "post_left";
+  post_left.paper_name = "P4";
+  post_left.description = "front post, left corner; carries the cover";
+  post_left.mesh_P = Revolved(post_profile);
+  post_left.density_kg_m3 = kAluminium;
+  post_left.X_WP_start = At(370, 250, 0);
+  post_left.X_WP_assembled = InAssembly(-100, -50, 5);
+  post_left.frames = {Frame("foot", FrameRole::kAlignment, 0, 0, 15),
+                      Frame("top", FrameRole::kReference, 0, 0, 180)};
+  post_left.X_PG = GraspClosingAlongY(0, 0, 175);
+
+  ScenePartDesign post_right = post_left;
+  post_right.id = "post_right";
+  post_right.paper_name = "P5";
+  post_right.description = "front post, right corner; carries the cover";
+  post_right.X_WP_start = At(430, 250, 0);
+  post_right.X_WP_assembled = InAssembly(100, -50, 5);
+
+  ScenePartDesign pivot;
+  pivot.id = "pivot_post";
+  pivot.paper_name = "P6";
+  pivot.description = "pivot post on the base with a 10 mm horizontal pin pointing forward";
+  pivot.mesh_P = PostWithSidePin(15, 10, 130, 5, 40, 110);
+  // Exactly a box and a cylinder (the pin, axis along y): physics uses them as they are.
+  pivot.collision_yaml =
+      "\n      primitives:\n"
+      "        - box: {size: [30, 20, 130], pose: {position: [0, 0, 65]}}\n"
+      "        - cylinder: {radius: 5, length: 40, pose: {position: [0, -30, 110], rpy_deg: [90, 0, 0]}}";
+  pivot.density_kg_m3 = kSteel;
+  pivot.X_WP_start = At(200, 340, 0);
+  pivot.X_WP_assembled = InAssembly(0, 10, 20);
+  pivot.frames = {Frame("foot", FrameRole::kAlignment, 0, 0, 0),
+                  Frame("pin_seat", FrameRole::kReference, 0, -25, 110)};
+  pivot.X_PG = GraspClosingAlongX(0, 0, 125);
+
+  ScenePartDesign bar;
+  bar.id = "crossbar";
+  bar.paper_name = "P7";
+  bar.description = "crossbar laid on the two pillars' tops";
+  bar.mesh_P = parts::TransformMesh(At(0, 0, 7.5), parts::MakeBox(MmPoint(240, 30, 15)));
+  bar.density_kg_m3 = kAluminium;
+  bar.X_WP_start = At(-350, 80, 0);
+  bar.X_WP_assembled = InAssembly(0, 50, 170);
+  bar.frames = {Frame("on_pillar", FrameRole::kAlignment, -100, 0, 0),
+                Frame("top", FrameRole::kReference, 0, 0, 15)};
+  bar.X_PG = GraspClosingAlongY(0, 0, 16);  // fingertips 1 mm above the table at the pick
+
+  ScenePartDesign pendulum;
+  pendulum.id = "pendulum";
+  pendulum.paper_name = "P8";
+  pendulum.description = "pendulum: 12 mm plate, hub slid onto the pin, rod, bob, grip tab";
+  {
+    // Outline in the plate's plane (u = x, v = z, part frame at the bob's bottom centre):
+    // bob 60 x 30, rod 10 wide, hub of radius 15 about (0, 95), grip tab 20 wide to z = 130.
+    Polygon2d outline = {Mm2(-30, 0), Mm2(30, 0), Mm2(30, 30), Mm2(5, 30)};
+    const double rod_angle = std::asin(5.0 / 15.0) * 180.0 / std::numbers::pi;   // 19.47
+    const double tab_angle = std::acos(10.0 / 15.0) * 180.0 / std::numbers::pi;   // 48.19
+    AppendArc(0, 95, 15, -90 + rod_angle, tab_angle, outline);
+    outline.push_back(Mm2(10, 130));
+    outline.push_back(Mm2(-10, 130));
+    AppendArc(0, 95, 15, 180 - tab_angle, 270 - rod_angle, outline);
+    outline.push_back(Mm2(-5, 30));
+    outline.push_back(Mm2(-30, 30));
+    // Extruded along w -> -y from y = +6 to y = -6.
+    pendulum.mesh_P = MapExtrusion(
+        parts::MakeExtrusion(outline, {Circle(5.3, 0, 95, kPinSegments)}, Mm(12)),
+        UvwToXzMinusY(), MmPoint(0, 6, 0));
+  }
+  pendulum.density_kg_m3 = kBrass;
+  pendulum.X_WP_start = At(120, 340, 0);
+  pendulum.X_WP_assembled = InAssembly(0, -21, 35);
+  pendulum.frames = {Frame("hub", FrameRole::kAlignment, 0, 6, 95)};
+  pendulum.X_PG = GraspClosingAlongX(0, 0, 130);
+
+  ScenePartDesign cover;
+  cover.id = "cover";
+  cover.paper_name = "P9";
+  cover.description = "cover: top plate on the front posts and the crossbar, front and back panels";
+  {
+    // Profile in the (y, z) plane of the part frame (origin at the top plate's underside),
+    // extruded along x over 240 mm: top plate 10 mm, front panel y in [-75, -67] and back
+    // panel y in [71, 79] down to z = -85, and a 10 mm grip rib on top.
+    const Polygon2d profile = {Mm2(-75, -85), Mm2(-67, -85), Mm2(-67, 0),  Mm2(71, 0),
+                               Mm2(71, -85),  Mm2(79, -85),  Mm2(79, 10),  Mm2(5, 10),
+                               Mm2(5, 35),    Mm2(-5, 35),   Mm2(-5, 10),  Mm2(-75, 10)};
+    cover.mesh_P = MapExtrusion(parts::MakeExtrusion(profile, {}, Mm(240)), UvwToYzX(),
+                                MmPoint(-120, 0, 0));
+  }
+  cover.density_kg_m3 = kAluminium;
+  cover.X_WP_start = At(400, 460, 85);  // standing on its two panels
+  cover.X_WP_assembled = InAssembly(0, 0, 185);
+  cover.frames = {Frame("on_post_left", FrameRole::kAlignment, -100, -50, 0),
+                  Frame("on_post_right", FrameRole::kAlignment, 100, -50, 0),
+                  Frame("on_crossbar", FrameRole::kAlignment, 0, 50, 0)};
+  cover.X_PG = GraspClosingAlongY(0, 0, 35);
+
+  // Taught motion: vertical insertions travel with the part's lowest point 200 mm above the
+  // table, above every finished part but the cover (the posts' tops are at 185 mm).
+  constexpr double kTravelBottom_mm = 200;
+  base.keyframes = LowPlacement(base, Mm(6));  // under the pendulum's bob (35 mm)
+  for (ScenePartDesign* part : {&pillar_left, &pillar_right, &post_left, &post_right, &pivot, &bar}) {
+    part->keyframes = VerticalInsertion(*part, 0, Mm(kTravelBottom_mm));
+  }
+  cover.keyframes = VerticalInsertion(cover, Mm(-85), Mm(kTravelBottom_mm));
+  {
+    // Lifted to the pin's height, carried to 70 mm in front of its goal (in front of the
+    // cover's front panel), slid backwards onto the pin.
+    const Vector3d goal = pendulum.X_WP_assembled.translation();
+    const Vector3d staging = goal - MmPoint(0, 70, 0);
+    Motion motion(pendulum.X_WP_start);
+    motion.To(WithZ(pendulum.X_WP_start.translation(), goal.z()), kInsertSpeed_m_s)
+        .To(staging, kTransferSpeed_m_s)
+        .To(goal, kInsertSpeed_m_s);
+    pendulum.keyframes = motion.Done(pendulum.X_WP_assembled);
+  }
+  design.parts = {base, pillar_left, pillar_right, post_left, post_right, pivot, bar, pendulum, cover};
+  for (const ScenePartDesign& part : design.parts) RequireClosed(part);
+  return design;
+}
+
+void WriteSceneFolder(const SceneDesign& design, const std::string& directory) {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  fs::create_directories(fs::path(directory) / "meshes", error);
+  if (error) throw Error(directory + ": cannot create folder: " + error.message());
+  for (const ScenePartDesign& part : design.parts) {
+    RequireClosed(part);
+    parts::WriteBinaryStl(Scaled(part.mesh_P, kMmPerMetre),
+                          (fs::path(directory) / "meshes" / (part.id + ".stl")).string());
+  }
+  WriteText((fs::path(directory) / "scene.yaml").string(), SceneYaml(design));
+  WriteText((fs::path(directory) / "keyframes.yaml").string(), KeyframesYaml(design));
+}
+
+}  // namespace asmv::scenegen
