@@ -22,6 +22,10 @@ constexpr double kPi = 3.14159265358979323846;
 // A snapped pose this close to the scene's assembled pose is the same pose.
 constexpr double kSamePoseM = 1e-6;
 constexpr double kSamePoseRad = 1e-6;
+// Once snapped, a further alignment frame mates too when it lies this close to a free
+// reference frame: well under any fit clearance, well above rounding in frame poses.
+constexpr double kFurtherMateM = 1e-4;
+constexpr double kFurtherMateRad = 1e-3;
 
 std::string Mm(double metres) {
   std::ostringstream out;
@@ -196,7 +200,7 @@ ReplayResult Replay(const Scene& scene, const Trace& trace, const ReplayOptions&
   SweepOptions sweep;
   sweep.touch_tolerance_m = scene.physics.touch_tolerance_m;
   CollisionWorld world;
-  const ObstacleId workstation = world.AddObstacle(kWorkstationName, scene.workstation.mesh_T, scene.workstation.X_WT);
+  world.AddObstacle(kWorkstationName, scene.workstation.mesh_T, scene.workstation.X_WT);
   std::vector<ObstacleId> part_obstacle(n);
   std::vector<BodyId> part_body(n);
   if (!options.part_shapes.empty()) {
@@ -208,7 +212,6 @@ ReplayResult Replay(const Scene& scene, const Trace& trace, const ReplayOptions&
     if (options.part_shapes.empty()) result.part_shapes.push_back(PartCollisionShapes(scene.parts[p], options.decomposition));
     part_body[p] = world.AddMovingBody(scene.parts[p].id, result.part_shapes[p]);
   }
-  (void)workstation;
   std::vector<BodyId> link_body;
   Eigen::VectorXd q_robot;
   if (options.use_robot && scene.robot) {
@@ -266,9 +269,27 @@ ReplayResult Replay(const Scene& scene, const Trace& trace, const ReplayOptions&
       }
     }
     if (best) {
-      replay.mate = Mate{best->owner, best->owner_name, best->reference, best->alignment, best->distance_m, best->angle_rad};
+      replay.mates.push_back(
+          Mate{best->owner, best->owner_name, best->reference, best->alignment, best->distance_m, best->angle_rad});
       replay.X_WP_final = best->X_WF_reference * best->X_PF_alignment.inverse();
       occupied.insert({best->owner, best->reference});
+      for (const parts::MateFrame& a : part.frames) {
+        if (a.role != parts::FrameRole::kAlignment || a.name == best->alignment) continue;
+        const Eigen::Isometry3d X_WA_final = replay.X_WP_final * a.X_PF;
+        for (const Candidate& r : references) {
+          if (occupied.count({r.owner, r.reference})) continue;
+          if ((X_WA_final.translation() - r.X_WF_reference.translation()).norm() > kFurtherMateM ||
+              AxisAngle(X_WA_final, r.X_WF_reference) > kFurtherMateRad) {
+            continue;
+          }
+          const Eigen::Isometry3d X_WA_release = X_WP_release * a.X_PF;
+          replay.mates.push_back(Mate{r.owner, r.owner_name, r.reference, a.name,
+                                      (X_WA_release.translation() - r.X_WF_reference.translation()).norm(),
+                                      AxisAngle(X_WA_release, r.X_WF_reference)});
+          occupied.insert({r.owner, r.reference});
+          break;
+        }
+      }
       if (part.X_WP_assembled) {
         const Eigen::Isometry3d X_diff = part.X_WP_assembled->inverse() * replay.X_WP_final;
         if (X_diff.translation().norm() > kSamePoseM || Eigen::AngleAxisd(X_diff.linear()).angle() > kSamePoseRad) {

@@ -46,7 +46,7 @@ struct ReplayCollision {
   double depth_m = 0;
 };
 
-/// The reference frame a released part was snapped onto.
+/// A reference frame a released part was mated to.
 struct Mate {
   int reference_owner = 0;           ///< 0 for the workstation, else the part's taught index k (Pk)
   std::string reference_owner_name;  ///< kWorkstationName or the part id
@@ -77,7 +77,11 @@ struct TaskReplay {
   /// (snapped) pose, at the release time.
   std::vector<Eigen::Isometry3d> X_WP;
   Eigen::Isometry3d X_WP_final = Eigen::Isometry3d::Identity();
-  std::optional<Mate> mate;            ///< empty when the release lined up with no frame
+  /// The mates made at release, empty when the release lined up with no frame. The first
+  /// is the frame pair the part was snapped by; the others are further alignment frames of
+  /// the part that, once snapped, coincide with free reference frames (a cover resting on
+  /// three posts mates with all three).
+  std::vector<Mate> mates;
   std::optional<AlignmentMiss> miss;   ///< the nearest frames when there is no mate
   /// Robot joint values per path pose (empty without robot); the last repeats the release.
   std::vector<Eigen::VectorXd> q;

@@ -10,9 +10,7 @@
 #include "planner/error.h"
 #include "planner/yaml_input.h"
 
-#ifdef ASMV_SIM_HAVE_ROBOTS
 #include "robots/robot_model.h"
-#endif
 
 namespace asmv::sim {
 namespace {
@@ -347,7 +345,6 @@ class SceneReader {
     if (node["gripper_opening"]) {
       robot.gripper_opening_m = Positive(node["gripper_opening"], "a gripper opening") * length_scale_;
     }
-#ifdef ASMV_SIM_HAVE_ROBOTS
     try {
       const robots::RobotModel model = robots::RobotModel::LoadFile(robot.urdf_path);
       if (model.FindLink(robot.tcp_link) < 0) {
@@ -359,7 +356,6 @@ class SceneReader {
       if (message.rfind(file_.path(), 0) == 0) throw;  // already names the scene file
       file_.Fail(urdf, message);
     }
-#endif
     return robot;
   }
 

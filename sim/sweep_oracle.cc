@@ -130,11 +130,12 @@ planner::DirectAnswer SweepOracle::Check(planner::PartIndex i, planner::PartInde
   ASMV_CHECK(0 <= i && i < j && j <= n);
   planner::DirectAnswer answer;
   const TaskReplay& later = replay_.tasks[j - 1];
-  if (later.mate && later.mate->reference_owner == i) {
+  for (const Mate& mate : later.mates) {
+    if (mate.reference_owner != i) continue;
     answer.holds = true;
     answer.reason = planner::Reason::kMate;
-    answer.detail = later.part + "." + later.mate->alignment_frame + " -> " + later.mate->reference_owner_name + "." +
-                    later.mate->reference_frame;
+    answer.detail =
+        later.part + "." + mate.alignment_frame + " -> " + mate.reference_owner_name + "." + mate.reference_frame;
     return answer;
   }
   if (i == 0) return answer;  // the workstation does not move

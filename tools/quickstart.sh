@@ -1,12 +1,11 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds asmv and runs the main job on a shipped example.
+# Installs what is missing, builds asmv and runs the main job on a shipped scene: the
+# die-set's taught assembly replayed with the robot, its precedence extracted from the
+# geometry (the paper's Table 1) and every feasible sequence generated.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/install-deps.sh
 bash tools/build.sh
 echo
-echo "== asmv matrix --precedence tests/data/precedence/die-set.yaml"
-build/asmv matrix --precedence tests/data/precedence/die-set.yaml
-echo
-echo "== asmv sequences --precedence tests/data/precedence/die-set.yaml"
-build/asmv sequences --precedence tests/data/precedence/die-set.yaml
+echo "== asmv plan scenes/die-set"
+build/asmv plan scenes/die-set --timings

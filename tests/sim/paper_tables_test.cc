@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <map>
+#include <set>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -83,7 +84,7 @@ ReplayResult ReplayShipped(const Shipped& shipped, const Trace& trace, bool use_
 void ExpectUsable(const ReplayResult& replay) {
   for (const TaskReplay& task : replay.tasks) {
     EXPECT_TRUE(task.unreachable.empty()) << task.part << ": unreachable from sample " << task.unreachable[0].index;
-    EXPECT_TRUE(task.mate.has_value()) << task.part << ": no mate; nearest " << (task.miss ? task.miss->reference_frame : "");
+    EXPECT_FALSE(task.mates.empty()) << task.part << ": no mate; nearest " << (task.miss ? task.miss->reference_frame : "");
   }
 }
 
@@ -114,6 +115,24 @@ TEST_P(ShippedSceneTest, CommittedTraceGivesThePapersTable) {
   const planner::SequenceCount count = planner::CountSequences(d.Graph());
   EXPECT_TRUE(count.exact);
   EXPECT_EQ(count.lower, sequences);
+}
+
+TEST_P(ShippedSceneTest, DirectConstraintsHaveTheirDesignedReasons) {
+  // The sweeps of each scene's README: the paper's PC(P3, P4) on the die-set; the second
+  // pillar under the crossbar and the pendulum's slide under the cover on the pendulum.
+  // Every other direct constraint is a mate, the cover's three included.
+  const auto& [name, checks, sequences, unused] = GetParam();
+  const std::set<std::pair<int, int>> sweeps =
+      name == "die-set" ? std::set<std::pair<int, int>>{{3, 4}} : std::set<std::pair<int, int>>{{3, 7}, {8, 9}};
+  const Shipped& shipped = LoadShipped(name);
+  const ReplayResult replay = ReplayShipped(shipped, LoadTrace(shipped.scene.trace_path));
+  SweepOracle oracle(shipped.scene, replay);
+  const planner::DeductionResult d = planner::Deduce(static_cast<int>(replay.tasks.size()), oracle);
+  for (const auto& [cell, answer] : d.answers) {
+    if (!answer.holds) continue;
+    const planner::Reason expected = sweeps.count(cell) ? planner::Reason::kPartSweep : planner::Reason::kMate;
+    EXPECT_EQ(answer.reason, expected) << "m(" << cell.first << "," << cell.second << "): " << answer.detail;
+  }
 }
 
 TEST_P(ShippedSceneTest, TenOtherNoiseSeedsGiveTheSameTable) {
@@ -162,8 +181,12 @@ TEST_P(ShippedSceneTest, EveryCellAgreesWithCheckAllAndDenseSampling) {
       const planner::DirectAnswer& answer = d.answers.at({i, j});
       const int expected = table[i][j - 1];
       const std::string cell = "m(" + std::to_string(i) + "," + std::to_string(j) + ")";
-      if (expected == 1) EXPECT_TRUE(answer.holds) << cell;
-      if (expected == 0) EXPECT_FALSE(answer.holds) << cell << ": " << answer.detail;
+      if (expected == 1) {
+        EXPECT_TRUE(answer.holds) << cell;
+      }
+      if (expected == 0) {
+        EXPECT_FALSE(answer.holds) << cell << ": " << answer.detail;
+      }
       if (i == 0 || (answer.holds && answer.reason == planner::Reason::kMate)) continue;
       const TaskReplay& a = replay.tasks[i - 1];
       const TaskReplay& b = replay.tasks[j - 1];

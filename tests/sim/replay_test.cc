@@ -26,14 +26,16 @@ TEST(ReplayTest, MatesAreFoundAndPartsSnapped) {
   const TaskReplay& block = replay.tasks[0];
   const TaskReplay& pin = replay.tasks[1];
   const TaskReplay& lid = replay.tasks[2];
-  ASSERT_TRUE(block.mate && pin.mate && lid.mate);
-  EXPECT_EQ(block.mate->reference_owner, 0);
-  EXPECT_EQ(block.mate->reference_frame, "seat");
-  EXPECT_EQ(pin.mate->reference_owner, 1);
-  EXPECT_EQ(pin.mate->reference_frame, "hole");
-  EXPECT_NEAR(pin.mate->distance_m, 0.002, kLengthTolerance);  // released 2 mm high
-  EXPECT_EQ(lid.mate->reference_frame, "top");
-  EXPECT_NEAR(lid.mate->distance_m, 0.002, kLengthTolerance);
+  ASSERT_EQ(block.mates.size(), 1u);
+  ASSERT_EQ(pin.mates.size(), 1u);
+  ASSERT_EQ(lid.mates.size(), 1u);
+  EXPECT_EQ(block.mates[0].reference_owner, 0);
+  EXPECT_EQ(block.mates[0].reference_frame, "seat");
+  EXPECT_EQ(pin.mates[0].reference_owner, 1);
+  EXPECT_EQ(pin.mates[0].reference_frame, "hole");
+  EXPECT_NEAR(pin.mates[0].distance_m, 0.002, kLengthTolerance);  // released 2 mm high
+  EXPECT_EQ(lid.mates[0].reference_frame, "top");
+  EXPECT_NEAR(lid.mates[0].distance_m, 0.002, kLengthTolerance);
   // Snapped: pin bottom at the hole's bottom (block at the origin), lid on the block top.
   EXPECT_TRUE(pin.X_WP_final.isApprox(At(0, 0, 0), 1e-15));
   EXPECT_TRUE(lid.X_WP_final.isApprox(At(0, 0, 0.04), 1e-15));
@@ -46,13 +48,30 @@ TEST(ReplayTest, MatesAreFoundAndPartsSnapped) {
   for (const TaskReplay& task : replay.tasks) EXPECT_TRUE(task.collisions.empty()) << task.part;
 }
 
+TEST(ReplayTest, TwoRunsGiveTheSameBits) {
+  const Scene scene = MakeScene();
+  Trace trace = MakeTrace();
+  trace.tasks[1] = Task("pin", {{0.3, 0, 0}, {0.3, 0, 0.02}, {-0.1, 0, 0.02}, {0, 0, 0.2}, {0, 0, 0.002}});
+  const ReplayResult a = Replay(scene, trace), b = Replay(scene, trace);
+  ASSERT_EQ(a.tasks.size(), b.tasks.size());
+  for (size_t k = 0; k < a.tasks.size(); ++k) {
+    EXPECT_EQ(a.tasks[k].X_WP_final.matrix(), b.tasks[k].X_WP_final.matrix());
+    ASSERT_EQ(a.tasks[k].collisions.size(), b.tasks[k].collisions.size());
+    for (size_t c = 0; c < a.tasks[k].collisions.size(); ++c) {
+      EXPECT_EQ(a.tasks[k].collisions[c].point_W, b.tasks[k].collisions[c].point_W);
+      EXPECT_EQ(a.tasks[k].collisions[c].depth_m, b.tasks[k].collisions[c].depth_m);
+    }
+  }
+  EXPECT_EQ(a.warnings, b.warnings);
+}
+
 TEST(ReplayTest, ReleaseFarFromAnyFrameNamesTheNearest) {
   const Scene scene = MakeScene();
   // The pin released 30 mm to the side of the hole, on the block's top face level.
   Trace trace = MakeTrace({0.03, 0, 0.045});
   const ReplayResult replay = Replay(scene, trace);
   const TaskReplay& pin = replay.tasks[1];
-  EXPECT_FALSE(pin.mate);
+  EXPECT_TRUE(pin.mates.empty());
   ASSERT_TRUE(pin.miss);
   // Nearest: the block's top frame at (0, 0, 0.04): sqrt(30^2 + 5^2) = 30.41 mm away.
   EXPECT_EQ(pin.miss->reference_frame, "top");

@@ -82,7 +82,9 @@ TEST(PlanCommandTest, CheckAllAsksEveryCellAndAgrees) {
   const auto cells = out["matrix"].get<std::vector<std::vector<int>>>();
   for (size_t i = 0; i < kTable1.size(); ++i) {
     for (size_t j = 0; j < kTable1[i].size(); ++j) {
-      if (kTable1[i][j] == 1 || kTable1[i][j] == 0) EXPECT_EQ(cells[i][j], kTable1[i][j]) << i << "," << j + 1;
+      if (kTable1[i][j] == 1 || kTable1[i][j] == 0) {
+        EXPECT_EQ(cells[i][j], kTable1[i][j]) << i << "," << j + 1;
+      }
     }
   }
   EXPECT_EQ(out["sequence_count"], "10");

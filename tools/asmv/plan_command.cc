@@ -80,7 +80,7 @@ void RequireUsableReplay(const sim::ReplayResult& replay, const sim::Scene& scen
       throw Error(name + ": " + std::to_string(task.unreachable.size()) +
                   " sample(s) unreachable by the robot: " + list);
     }
-    if (!task.mate) {
+    if (task.mates.empty()) {
       const int release = task.first_sample + static_cast<int>(task.X_WP.size()) - 2;
       std::string message = name + ": the release at sample " + std::to_string(release) + " (t = " +
                             Fixed(task.time_s.back(), 3) + " s) lines up with no free reference frame within " +
@@ -102,14 +102,16 @@ void RequireUsableReplay(const sim::ReplayResult& replay, const sim::Scene& scen
 Json MatesJson(const sim::ReplayResult& replay) {
   Json mates = Json::array();
   for (const sim::TaskReplay& task : replay.tasks) {
-    Json m;
-    m["part"] = task.part;
-    m["alignment_frame"] = task.mate->alignment_frame;
-    m["reference_part"] = task.mate->reference_owner_name;
-    m["reference_frame"] = task.mate->reference_frame;
-    m["release_distance_m"] = task.mate->distance_m;
-    m["release_angle_rad"] = task.mate->angle_rad;
-    mates.push_back(std::move(m));
+    for (const sim::Mate& mate : task.mates) {
+      Json m;
+      m["part"] = task.part;
+      m["alignment_frame"] = mate.alignment_frame;
+      m["reference_part"] = mate.reference_owner_name;
+      m["reference_frame"] = mate.reference_frame;
+      m["release_distance_m"] = mate.distance_m;
+      m["release_angle_rad"] = mate.angle_rad;
+      mates.push_back(std::move(m));
+    }
   }
   return mates;
 }
@@ -185,9 +187,11 @@ void RunPlan(const PlanArguments& args) {
   }
   std::cout << MatrixTable(deduction, parts) << "\nconstraints:\n" << ConstraintList(deduction, parts) << "\nmates:\n";
   for (const sim::TaskReplay& task : replay.tasks) {
-    std::cout << "  " << task.part << "." << task.mate->alignment_frame << " -> " << task.mate->reference_owner_name
-              << "." << task.mate->reference_frame << " (released " << Fixed(task.mate->distance_m * 1000, 2)
-              << " mm, " << Fixed(task.mate->angle_rad * 180 / kPi, 2) << " deg off)\n";
+    for (const sim::Mate& mate : task.mates) {
+      std::cout << "  " << task.part << "." << mate.alignment_frame << " -> " << mate.reference_owner_name << "."
+                << mate.reference_frame << " (released " << Fixed(mate.distance_m * 1000, 2) << " mm, "
+                << Fixed(mate.angle_rad * 180 / kPi, 2) << " deg off)\n";
+    }
   }
   if (!replay.warnings.empty()) {
     std::cout << "\nwarnings:\n";
