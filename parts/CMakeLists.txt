@@ -9,6 +9,7 @@ asmv_add_library(parts
     mesh_clip.cc
     mesh_import.cc
     mesh_repair.cc
+    polygon_triangulation.cc
     shapes.cc
     surface_distance.cc
   PUBLIC_LIBS Eigen3::Eigen asmv::planner

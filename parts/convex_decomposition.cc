@@ -1,5 +1,6 @@
 #include "parts/convex_decomposition.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -10,8 +11,6 @@
 #include <sstream>
 #include <unordered_map>
 #include <utility>
-
-#include <Eigen/Geometry>
 
 #include "parts/convex_hull.h"
 #include "parts/decomposition_cache.h"
@@ -116,7 +115,8 @@ int RepairTJunctions(TriangleMesh& mesh, double tolerance) {
       }
       // Fan from the centroid: the polygon is the triangle with extra points on its edges.
       const int centre = static_cast<int>(mesh.vertices.size());
-      mesh.vertices.push_back((mesh.vertices[t[0]] + mesh.vertices[t[1]] + mesh.vertices[t[2]]) / 3.0);
+      mesh.vertices.push_back((mesh.vertices[t[0]] + mesh.vertices[t[1]] + mesh.vertices[t[2]]) /
+                              3.0);
       for (std::size_t i = 0; i < polygon.size(); ++i) {
         triangles.emplace_back(centre, polygon[i], polygon[(i + 1) % polygon.size()]);
       }
@@ -143,8 +143,8 @@ PreparedMesh PrepareMesh(const TriangleMesh& input, const std::string& name) {
     for (int k = 0; k < 3; ++k) {
       if (input.triangles[i][k] < 0 || input.triangles[i][k] >= n) {
         throw Error(name + ": triangle " + std::to_string(i) + " refers to vertex " +
-                    std::to_string(input.triangles[i][k]) + ", but there are " +
-                    std::to_string(n) + " vertices");
+                    std::to_string(input.triangles[i][k]) + ", but there are " + std::to_string(n) +
+                    " vertices");
       }
     }
   }
@@ -163,8 +163,9 @@ PreparedMesh PrepareMesh(const TriangleMesh& input, const std::string& name) {
   std::vector<int> representative(n);
   for (int k = 0; k < n; ++k) {
     const int i = order[k];
-    representative[i] =
-        (k > 0 && input.vertices[order[k - 1]] == input.vertices[i]) ? representative[order[k - 1]] : i;
+    representative[i] = (k > 0 && input.vertices[order[k - 1]] == input.vertices[i])
+                            ? representative[order[k - 1]]
+                            : i;
   }
   PreparedMesh prepared;
   std::vector<int> remap(n, -1);
@@ -183,8 +184,7 @@ PreparedMesh PrepareMesh(const TriangleMesh& input, const std::string& name) {
     prepared.mesh.triangles.push_back(u);
   }
   if (!OpenEdges(prepared.mesh).empty()) {
-    prepared.t_junctions =
-        RepairTJunctions(prepared.mesh, 1e-7 * Diagonal(prepared.mesh.vertices));
+    prepared.t_junctions = RepairTJunctions(prepared.mesh, 1e-7 * Diagonal(prepared.mesh.vertices));
   }
   const std::vector<std::pair<int, int>> open = OpenEdges(prepared.mesh);
   if (!open.empty()) {
@@ -196,8 +196,9 @@ PreparedMesh PrepareMesh(const TriangleMesh& input, const std::string& name) {
   }
   const double volume = internal::MeshVolume(prepared.mesh);
   if (!(volume > 0.0)) {
-    throw Error(name + ": convex decomposition needs a mesh enclosing a positive volume "
-                       "with outward triangles; its signed volume is " +
+    throw Error(name +
+                ": convex decomposition needs a mesh enclosing a positive volume "
+                "with outward triangles; its signed volume is " +
                 std::to_string(volume * 1e9) + " mm^3" +
                 (volume < 0.0 ? " (inward-oriented triangles?)" : ""));
   }
@@ -247,8 +248,8 @@ HullPlanes PlanesOf(const ConvexHull& hull) {
 }
 
 struct ConcavityCheck {
-  bool exceeded = false;  // a sampled point is deeper than the threshold
-  double bound = 0.0;     // certified upper bound (meaningful when !exceeded)
+  bool exceeded = false;                // a sampled point is deeper than the threshold
+  double bound = 0.0;                   // certified upper bound (meaningful when !exceeded)
   Vector3d deepest = Vector3d::Zero();  // where the threshold was exceeded
 };
 
@@ -268,8 +269,7 @@ bool RefineTriangle(const HullPlanes& planes, const Vector3d& a, const Vector3d&
     check.deepest = centre;
     return true;
   }
-  const double radius =
-      std::max({(a - centre).norm(), (b - centre).norm(), (c - centre).norm()});
+  const double radius = std::max({(a - centre).norm(), (b - centre).norm(), (c - centre).norm()});
   if (depth + radius <= threshold) {
     check.bound = std::max(check.bound, depth + radius);
     return false;
@@ -429,8 +429,8 @@ std::array<SideStats, 2> MeasureCut(const TriangleMesh& mesh, const Plane& plane
       if (side[a] * side[b] < 0) {
         const int lo_index = std::min(a, b), hi_index = std::max(a, b);
         const double u = s[lo_index] / (s[lo_index] - s[hi_index]);
-        const Vector3d x = mesh.vertices[lo_index] +
-                           u * (mesh.vertices[hi_index] - mesh.vertices[lo_index]);
+        const Vector3d x =
+            mesh.vertices[lo_index] + u * (mesh.vertices[hi_index] - mesh.vertices[lo_index]);
         below[nb++] = x;
         above[na++] = x;
         if (a < b) result[0].points.push_back(x), result[1].points.push_back(x);
@@ -465,11 +465,14 @@ class Decomposer {
       Piece piece = std::move(queue.back());
       queue.pop_back();
       const ConvexHull hull = ComputeConvexHull(piece.mesh.vertices);
-      if (hull.triangles.empty()) {
-        --open_count;  // a flat sliver: no volume to collide with
+      const HullPlanes planes = PlanesOf(hull);
+      if (hull.triangles.empty() || FaceWidth(hull, planes) <= options_.concavity_resolution_m) {
+        // A sliver: no usable volume, and all of it within the resolution of the surface.
+        --open_count;
+        ++result.fidelity.slivers_dropped;
+        result.fidelity.sliver_volume_m3 += std::max(0.0, internal::MeshVolume(piece.mesh));
         continue;
       }
-      const HullPlanes planes = PlanesOf(hull);
       std::vector<ReflexEdge> reflex = FindReflexEdges(piece.mesh, planes, reflex_tolerance_);
       ConcavityCheck check = Check(piece.mesh, planes, reflex);
       // The other direction: how far the hull's surface lies from the piece's (a thin
@@ -487,14 +490,17 @@ class Decomposer {
             !Split(piece.mesh, reflex, sides)) {
           accept = true;
           met = false;
-          log::Debug(name_ + ": a convex piece over the concavity threshold could not be split "
-                     "further (level " + std::to_string(piece.level) + ", " +
+          log::Debug(name_ +
+                     ": a convex piece over the concavity threshold could not be split "
+                     "further (level " +
+                     std::to_string(piece.level) + ", " +
                      std::to_string(piece.mesh.triangles.size()) + " triangles, " +
                      std::to_string(reflex.size()) + " reflex edges)");
         }
       }
       if (accept) {
-        max_bound = std::max(max_bound, check.exceeded ? CoarseBound(piece.mesh, planes) : check.bound);
+        max_bound =
+            std::max(max_bound, check.exceeded ? CoarseBound(piece.mesh, planes) : check.bound);
         if (check.exceeded) {
           const internal::TriangleTree tree(piece.mesh);
           excess = internal::MaxDistanceFromHull(hull, tree, ExcessStep());
@@ -507,9 +513,11 @@ class Decomposer {
       // Each side may fall apart into several components; each is its own piece. Pushed
       // in reverse so that they are processed in order (below side first).
       std::vector<TriangleMesh> parts = SplitComponents(std::move(sides[0]));
-      for (TriangleMesh& part : SplitComponents(std::move(sides[1]))) parts.push_back(std::move(part));
+      for (TriangleMesh& part : SplitComponents(std::move(sides[1])))
+        parts.push_back(std::move(part));
       open_count += static_cast<int>(parts.size()) - 1;
-      for (auto it = parts.rbegin(); it != parts.rend(); ++it) queue.push_back({std::move(*it), piece.level + 1});
+      for (auto it = parts.rbegin(); it != parts.rend(); ++it)
+        queue.push_back({std::move(*it), piece.level + 1});
     }
     DecompositionFidelity& f = result.fidelity;
     f.piece_count = static_cast<int>(result.pieces.size());
@@ -524,6 +532,21 @@ class Decomposer {
 
  private:
   static constexpr int kMaxLevel = 64;
+
+  // Smallest extent of the hull along one of its face normals (max - min of n . v over
+  // its vertices, whatever the normal's sign): an upper bound of its minimum width that
+  // is small exactly for the slivers plane cuts leave (nearly parallel faces close
+  // together).
+  static double FaceWidth(const ConvexHull& hull, const HullPlanes& planes) {
+    double width = std::numeric_limits<double>::infinity();
+    for (const Vector3d& n : planes.normal) {
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (const Vector3d& v : hull.vertices)
+        lo = std::min(lo, n.dot(v)), hi = std::max(hi, n.dot(v));
+      width = std::min(width, hi - lo);
+    }
+    return width;
+  }
 
   // Upper bound of the concavity without refinement (for pieces accepted over the
   // threshold).
@@ -589,7 +612,8 @@ class Decomposer {
     };
     std::stable_sort(reflex.begin(), reflex.end(),
                      [](const ReflexEdge& x, const ReflexEdge& y) { return x.depth > y.depth; });
-    const int k_edges = std::min<int>(options_.reflex_edge_candidates, static_cast<int>(reflex.size()));
+    const int k_edges =
+        std::min<int>(options_.reflex_edge_candidates, static_cast<int>(reflex.size()));
     for (int i = 0; i < k_edges; ++i) add(reflex[i].n1 - reflex[i].n2, mesh.vertices[reflex[i].a]);
     for (int i = 0; i < k_edges; ++i) {
       add(reflex[i].n1, mesh.vertices[reflex[i].a]);
@@ -620,7 +644,8 @@ class Decomposer {
           excess[s] =
               std::max(0.0, ConvexHullVolume(ComputeConvexHull(cut[s].points)) - cut[s].volume);
         }
-        valid.push_back({static_cast<int>(i), excess[0] + excess[1], std::max(excess[0], excess[1])});
+        valid.push_back(
+            {static_cast<int>(i), excess[0] + excess[1], std::max(excess[0], excess[1])});
       }
     };
     evaluate(0);
@@ -643,7 +668,8 @@ class Decomposer {
         if (tried[i]) continue;
         const Scored& v = valid[i];
         if (best < 0 || v.sum < valid[best].sum * (1.0 - kTie) ||
-            (v.sum <= valid[best].sum * (1.0 + kTie) && v.worst < valid[best].worst * (1.0 - kTie))) {
+            (v.sum <= valid[best].sum * (1.0 + kTie) &&
+             v.worst < valid[best].worst * (1.0 - kTie))) {
           best = static_cast<int>(i);
         }
       }
@@ -654,18 +680,35 @@ class Decomposer {
       const double v0 = internal::MeshVolume(clip.below), v1 = internal::MeshVolume(clip.above);
       if (std::abs(v0 + v1 - volume) > 1e-6 * volume) {
         log::Debug(name_ + ": skipped a cut whose cross-section could not be capped (volume " +
-                   std::to_string(1e9 * volume) + " mm^3 -> " + std::to_string(1e9 * v0) +
-                   " + " + std::to_string(1e9 * v1) + ")");
+                   std::to_string(1e9 * volume) + " mm^3 -> " + std::to_string(1e9 * v0) + " + " +
+                   std::to_string(1e9 * v1) + ")");
         continue;
       }
       sides[0] = std::move(clip.below);
       sides[1] = std::move(clip.above);
+      for (TriangleMesh& side : sides) Simplify(side);
       return true;
     }
     return false;
   }
 
+  // Merges the side's flat regions (earlier caps crossed by this cut) when that keeps it
+  // closed with the same volume; otherwise leaves it as it is.
+  void Simplify(TriangleMesh& side) const {
+    TriangleMesh merged = side;
+    if (internal::MergeCoplanarFaces(merged, plane_tolerance_) == 0) return;
+    const double before = internal::MeshVolume(side);
+    if (!OpenEdges(merged).empty() ||
+        !(std::abs(internal::MeshVolume(merged) - before) <= kMergeVolumeTolerance * before)) {
+      return;
+    }
+    side = std::move(merged);
+  }
+
   static constexpr double kTie = 1e-3;  // relative score difference treated as a tie
+  // Relative volume change accepted from re-triangulating flat regions: rounding only (a
+  // wrong triangulation adds or loses whole triangles).
+  static constexpr double kMergeVolumeTolerance = 1e-9;
 
   const DecompositionOptions& options_;
   const std::string name_;
@@ -691,8 +734,10 @@ void ValidateOptions(const DecompositionOptions& options, const std::string& nam
 
 std::string DefaultDecompositionCacheDir() {
   if (const char* dir = std::getenv("ASMV_CACHE_DIR"); dir && *dir) return dir;
-  if (const char* dir = std::getenv("XDG_CACHE_HOME"); dir && *dir) return std::string(dir) + "/asmv";
-  if (const char* home = std::getenv("HOME"); home && *home) return std::string(home) + "/.cache/asmv";
+  if (const char* dir = std::getenv("XDG_CACHE_HOME"); dir && *dir)
+    return std::string(dir) + "/asmv";
+  if (const char* home = std::getenv("HOME"); home && *home)
+    return std::string(home) + "/.cache/asmv";
   return "";
 }
 
@@ -700,8 +745,9 @@ Decomposition Decompose(const TriangleMesh& mesh, const DecompositionOptions& op
   const std::string name = options.mesh_name.empty() ? std::string("mesh") : options.mesh_name;
   ValidateOptions(options, name);
   const std::string cache_dir =
-      options.use_cache ? (options.cache_dir.empty() ? DefaultDecompositionCacheDir() : options.cache_dir)
-                        : std::string();
+      options.use_cache
+          ? (options.cache_dir.empty() ? DefaultDecompositionCacheDir() : options.cache_dir)
+          : std::string();
   const internal::CacheKey key = internal::MakeCacheKey(mesh, options);
   if (!cache_dir.empty()) {
     if (std::optional<Decomposition> cached = internal::LoadCachedDecomposition(cache_dir, key)) {

@@ -14,7 +14,13 @@
 // worse side), among planes through its deepest reflex edges (the bisector of the edge's
 // two faces, each face's plane, and the axis-aligned planes of the part frame that
 // contain the edge). The cut is an exact clip of the closed triangle mesh with the
-// cross-section capped (holes included), so both sides stay closed. Everything is
+// cross-section capped (holes included), so both sides stay closed; then each side's flat
+// regions that the cut crossed (earlier caps) are triangulated afresh without the vertices
+// no edge needs, so triangles do not pile up over many cuts. A piece whose hull
+// is flat or thinner than `concavity_resolution_m` across one of its faces (a sliver
+// left between two nearby cuts) is dropped, never returned: its whole body lies within
+// that distance of the neighbouring pieces' surface, and physics cannot use a flat hull.
+// The fidelity counts the dropped slivers and their volume. Everything is
 // single-threaded and deterministic: same mesh and options, same pieces, bit for bit.
 //
 // Results are cached on disk, keyed by the mesh's bytes and the options that change the
@@ -56,8 +62,8 @@ struct DecompositionOptions {
 /// How well the pieces represent the mesh.
 struct DecompositionFidelity {
   int piece_count = 0;
-  double mesh_volume_m3 = 0.0;        ///< volume of the closed input mesh
-  double hull_volume_m3 = 0.0;        ///< sum of the pieces' hull volumes
+  double mesh_volume_m3 = 0.0;  ///< volume of the closed input mesh
+  double hull_volume_m3 = 0.0;  ///< sum of the pieces' hull volumes
   /// (hull_volume - mesh_volume) / mesh_volume. The pieces are cut from the mesh, so
   /// this is the relative volume the hulls add to the part (overlaps of hulls counted
   /// twice, so it is an upper bound of the union's error).
@@ -79,13 +85,18 @@ struct DecompositionFidelity {
   int t_junctions_repaired = 0;
   /// Degenerate input triangles (a repeated vertex) that were dropped.
   int degenerate_triangles_dropped = 0;
+  /// Pieces dropped because their hull was flat or thinner than concavity_resolution_m
+  /// (see the file comment), and their total volume (m^3, part of mesh_volume_m3 that no
+  /// piece covers; volume_error counts it as missing hull volume).
+  int slivers_dropped = 0;
+  double sliver_volume_m3 = 0.0;
 };
 
 /// Convex pieces of a mesh and their fidelity.
 struct Decomposition {
   std::vector<ConvexPiece> pieces;  ///< hull vertices in the mesh's frame (part frame P)
   DecompositionFidelity fidelity;
-  bool loaded_from_cache = false;   ///< true when read from the cache instead of computed
+  bool loaded_from_cache = false;  ///< true when read from the cache instead of computed
 };
 
 /// Decomposes the closed, outward-oriented `mesh` (part frame P, metres) into convex

@@ -1,12 +1,11 @@
 #include "parts/convex_hull.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
 #include <utility>
-
-#include <Eigen/Geometry>
 
 namespace asmv::parts {
 namespace {
@@ -17,16 +16,15 @@ struct Face {
   std::array<int, 3> v;   // input point indices, counter-clockwise seen from outside
   std::array<int, 3> nb;  // nb[i]: face across edge v[i] -> v[(i + 1) % 3]
   Vector3d normal;
-  double offset = 0.0;    // plane: normal . x = offset
+  double offset = 0.0;       // plane: normal . x = offset
   std::vector<int> outside;  // points farther than the tolerance above this face
   bool alive = true;
-  int visit = -1;            // iteration at which it was found visible
+  int visit = -1;  // iteration at which it was found visible
 };
 
 class Quickhull {
  public:
-  Quickhull(const std::vector<Vector3d>& points, double tolerance)
-      : p_(points), eps_(tolerance) {}
+  Quickhull(const std::vector<Vector3d>& points, double tolerance) : p_(points), eps_(tolerance) {}
 
   ConvexHull Run() {
     if (!BuildSimplex()) return {};
@@ -126,7 +124,10 @@ class Quickhull {
       const double d = Distance(sf, i);
       if (d > best) best = d, eye = i;
     }
-    // Visible faces: connected region around `start` seeing the eye.
+    // Visible faces: connected region around `start` seeing the eye, including faces
+    // whose plane passes within the tolerance of it. Leaving such a coplanar face out
+    // would join the eye to its edge by a new face lying in its plane but facing the
+    // other way (an inverted face); taking it in replaces it by a fan from the eye.
     std::vector<int> visible{start};
     faces_[start].visit = iteration;
     struct HorizonEdge {
@@ -138,7 +139,7 @@ class Quickhull {
       for (int e = 0; e < 3; ++e) {
         const int g = f.nb[e];
         if (faces_[g].visit == iteration) continue;
-        if (Distance(faces_[g], eye) > eps_) {
+        if (Distance(faces_[g], eye) >= -eps_) {
           faces_[g].visit = iteration;
           visible.push_back(g);
         }
@@ -242,8 +243,8 @@ double ConvexHullVolume(const ConvexHull& hull) {
   const Vector3d& o = hull.vertices.front();
   double six_volume = 0.0;
   for (const Eigen::Vector3i& t : hull.triangles) {
-    six_volume += (hull.vertices[t[0]] - o)
-                      .dot((hull.vertices[t[1]] - o).cross(hull.vertices[t[2]] - o));
+    six_volume +=
+        (hull.vertices[t[0]] - o).dot((hull.vertices[t[1]] - o).cross(hull.vertices[t[2]] - o));
   }
   return six_volume / 6.0;
 }

@@ -18,9 +18,11 @@ namespace asmv::parts::internal {
 namespace {
 
 constexpr char kMagic[8] = {'A', 'S', 'M', 'V', 'C', 'D', 'E', 'C'};
-constexpr std::uint32_t kFormatVersion = 1;
+constexpr std::uint32_t kFormatVersion = 2;
 // Bump when the decomposition algorithm changes its results: old files then miss.
-constexpr std::uint64_t kAlgorithmVersion = 1;
+// 2: slivers dropped and counted, flat regions of each side merged after a cut, hulls
+//    without inverted faces.
+constexpr std::uint64_t kAlgorithmVersion = 2;
 
 // FNV-1a, 64 bit.
 struct Fnv1a {
@@ -122,7 +124,8 @@ std::optional<Decomposition> Parse(const std::string& bytes, const CacheKey& key
       !in.GetFinite(f.hull_volume_m3) || !in.GetFinite(f.volume_error) ||
       !in.GetFinite(f.max_concavity_m) || !in.GetFinite(f.max_excess_m) ||
       !in.GetFinite(f.excess_sample_step_m) || !in.Get(met) || met > 1 ||
-      !in.Get(f.t_junctions_repaired) || !in.Get(f.degenerate_triangles_dropped)) {
+      !in.Get(f.t_junctions_repaired) || !in.Get(f.degenerate_triangles_dropped) ||
+      !in.Get(f.slivers_dropped) || f.slivers_dropped < 0 || !in.GetFinite(f.sliver_volume_m3)) {
     return std::nullopt;
   }
   f.threshold_met = met == 1;
@@ -201,6 +204,8 @@ void StoreCachedDecomposition(const std::string& dir, const CacheKey& key,
   out.Put(static_cast<std::uint8_t>(f.threshold_met ? 1 : 0));
   out.Put(f.t_junctions_repaired);
   out.Put(f.degenerate_triangles_dropped);
+  out.Put(f.slivers_dropped);
+  out.Put(f.sliver_volume_m3);
   out.Put(static_cast<std::uint32_t>(decomposition.pieces.size()));
   for (const ConvexPiece& piece : decomposition.pieces) {
     out.Put(static_cast<std::uint32_t>(piece.points_P.size()));

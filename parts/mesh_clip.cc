@@ -1,5 +1,6 @@
 #include "parts/mesh_clip.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -8,7 +9,7 @@
 #include <unordered_map>
 #include <utility>
 
-#include <Eigen/Geometry>
+#include "parts/polygon_triangulation.h"
 
 namespace asmv::parts::internal {
 namespace {
@@ -20,164 +21,6 @@ using Eigen::Vector3i;
 std::uint64_t EdgeKey(int a, int b) {
   return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
          static_cast<std::uint32_t>(b);
-}
-
-double Cross(const Vector2d& a, const Vector2d& b, const Vector2d& c) {
-  return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
-}
-
-double SignedArea(const std::vector<Vector2d>& p, const std::vector<int>& loop) {
-  double twice = 0.0;
-  for (std::size_t i = 0; i < loop.size(); ++i) {
-    const Vector2d& a = p[loop[i]];
-    const Vector2d& b = p[loop[(i + 1) % loop.size()]];
-    twice += a.x() * b.y() - a.y() * b.x();
-  }
-  return 0.5 * twice;
-}
-
-bool PointInLoop(const std::vector<Vector2d>& p, const std::vector<int>& loop,
-                 const Vector2d& q) {
-  bool inside = false;
-  for (std::size_t i = 0, j = loop.size() - 1; i < loop.size(); j = i++) {
-    const Vector2d& a = p[loop[i]];
-    const Vector2d& b = p[loop[j]];
-    if ((a.y() > q.y()) != (b.y() > q.y()) &&
-        q.x() < (b.x() - a.x()) * (q.y() - a.y()) / (b.y() - a.y()) + a.x()) {
-      inside = !inside;
-    }
-  }
-  return inside;
-}
-
-// Inside or on the boundary of the counter-clockwise triangle (a, b, c).
-bool InTriangle(const Vector2d& q, const Vector2d& a, const Vector2d& b, const Vector2d& c) {
-  return Cross(a, b, q) >= 0.0 && Cross(b, c, q) >= 0.0 && Cross(c, a, q) >= 0.0;
-}
-
-// Joins `hole` (clockwise) into `poly` (counter-clockwise) by a bridge from the hole's
-// rightmost vertex to a vertex of `poly` it can see (ray to +x, then the reflex vertex
-// inside the search triangle closest in angle to the ray).
-void BridgeHole(const std::vector<Vector2d>& p, const std::vector<int>& hole,
-                std::vector<int>& poly) {
-  std::size_t mi = 0;
-  for (std::size_t i = 1; i < hole.size(); ++i) {
-    const Vector2d& a = p[hole[i]];
-    const Vector2d& m = p[hole[mi]];
-    if (a.x() > m.x() || (a.x() == m.x() && a.y() < m.y())) mi = i;
-  }
-  const Vector2d m = p[hole[mi]];
-  double best_x = std::numeric_limits<double>::infinity();
-  std::size_t best_edge = poly.size();
-  Vector2d hit = m;
-  for (std::size_t i = 0; i < poly.size(); ++i) {
-    const Vector2d& a = p[poly[i]];
-    const Vector2d& b = p[poly[(i + 1) % poly.size()]];
-    if (!(a.y() <= m.y() && m.y() <= b.y() && a.y() < b.y())) continue;
-    const double x = a.x() + (m.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
-    if (x < m.x() || x >= best_x) continue;
-    best_x = x;
-    best_edge = i;
-    hit = Vector2d(x, m.y());
-  }
-  if (best_edge == poly.size()) return;  // no visible edge: leave the hole out
-  std::size_t pi = best_edge;
-  {
-    const std::size_t pj = (best_edge + 1) % poly.size();
-    if (p[poly[pj]].x() > p[poly[pi]].x()) pi = pj;
-  }
-  const Vector2d ray_end = p[poly[pi]];
-  if (ray_end != hit) {
-    // Any reflex vertex inside triangle (m, hit, ray_end) blocks the view; take the one
-    // with the smallest angle to the ray.
-    Vector2d a = m, b = hit, c = ray_end;
-    if (Cross(a, b, c) < 0.0) std::swap(b, c);
-    double best_cos = -2.0, best_dist = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < poly.size(); ++i) {
-      const Vector2d& q = p[poly[i]];
-      const Vector2d& qp = p[poly[(i + poly.size() - 1) % poly.size()]];
-      const Vector2d& qn = p[poly[(i + 1) % poly.size()]];
-      if (Cross(qp, q, qn) > 0.0 || q == ray_end || !InTriangle(q, a, b, c)) continue;
-      const Vector2d d = q - m;
-      const double len = d.norm();
-      if (len == 0.0) continue;
-      const double cos = d.x() / len;
-      if (cos > best_cos || (cos == best_cos && len < best_dist)) {
-        best_cos = cos, best_dist = len, pi = i;
-      }
-    }
-  }
-  std::vector<int> merged(poly.begin(), poly.begin() + static_cast<std::ptrdiff_t>(pi) + 1);
-  for (std::size_t k = 0; k <= hole.size(); ++k) merged.push_back(hole[(mi + k) % hole.size()]);
-  merged.push_back(poly[pi]);
-  merged.insert(merged.end(), poly.begin() + static_cast<std::ptrdiff_t>(pi) + 1, poly.end());
-  poly = std::move(merged);
-}
-
-// Ear clipping of a (weakly) simple counter-clockwise polygon given as indices.
-void EarClip(const std::vector<Vector2d>& p, const std::vector<int>& poly,
-             std::vector<Vector3i>& out) {
-  const int n = static_cast<int>(poly.size());
-  if (n < 3) return;
-  std::vector<int> prev(n), next(n);
-  for (int i = 0; i < n; ++i) prev[i] = (i + n - 1) % n, next[i] = (i + 1) % n;
-  std::vector<char> removed(n, 0), convex(n, 0);
-  auto pt = [&](int i) -> const Vector2d& { return p[poly[i]]; };
-  auto update = [&](int i) { convex[i] = Cross(pt(prev[i]), pt(i), pt(next[i])) > 0.0; };
-  for (int i = 0; i < n; ++i) update(i);
-  std::vector<int> blockers;  // vertices that were not convex when last listed
-  for (int i = 0; i < n; ++i) {
-    if (!convex[i]) blockers.push_back(i);
-  }
-  auto is_ear = [&](int i) {
-    if (!convex[i]) return false;
-    const Vector2d& a = pt(prev[i]);
-    const Vector2d& b = pt(i);
-    const Vector2d& c = pt(next[i]);
-    for (int j : blockers) {
-      if (removed[j] || convex[j] || j == i || j == prev[i] || j == next[i]) continue;
-      const Vector2d& q = pt(j);
-      if (q == a || q == b || q == c) continue;
-      if (InTriangle(q, a, b, c)) return false;
-    }
-    return true;
-  };
-  int remaining = n, i = 0, misses = 0;
-  while (remaining > 3) {
-    if (is_ear(i) || misses >= remaining) {
-      if (misses >= remaining) {
-        // No clean ear (near-degenerate input): clip the most convex corner.
-        int best = i;
-        double best_cross = -std::numeric_limits<double>::infinity();
-        int k = i;
-        for (int c = 0; c < remaining; ++c, k = next[k]) {
-          const double cr = Cross(pt(prev[k]), pt(k), pt(next[k]));
-          if (cr > best_cross) best_cross = cr, best = k;
-        }
-        i = best;
-      }
-      out.emplace_back(poly[prev[i]], poly[i], poly[next[i]]);
-      removed[i] = 1;
-      next[prev[i]] = next[i];
-      prev[next[i]] = prev[i];
-      update(prev[i]);
-      update(next[i]);
-      --remaining;
-      misses = 0;
-      i = prev[i];
-      if (blockers.size() > 64 && 4 * remaining < static_cast<int>(blockers.size())) {
-        std::vector<int> kept;
-        for (int j : blockers) {
-          if (!removed[j] && !convex[j]) kept.push_back(j);
-        }
-        blockers = std::move(kept);
-      }
-    } else {
-      i = next[i];
-      ++misses;
-    }
-  }
-  out.emplace_back(poly[prev[i]], poly[i], poly[next[i]]);
 }
 
 // Cyclic loops from directed edges; at a vertex with several unused outgoing edges
@@ -233,6 +76,40 @@ std::vector<std::vector<int>> TraceLoops(const std::vector<Vector2d>& p,
   return loops;
 }
 
+// Triangles (indices into `pool`) filling the planar region bounded by the directed
+// `boundary` edges, which run counter-clockwise seen from the side `normal` points to.
+std::vector<Vector3i> TriangulatePlanar(const std::vector<Vector3d>& pool,
+                                        const std::vector<std::pair<int, int>>& boundary,
+                                        const Vector3d& normal) {
+  // Plane basis (u, v) with u x v = normal, so counter-clockwise in 2D is
+  // counter-clockwise seen from that side.
+  const Vector3d helper = std::abs(normal.x()) < 0.9 ? Vector3d::UnitX() : Vector3d::UnitY();
+  const Vector3d u = normal.cross(helper).normalized();
+  const Vector3d v = normal.cross(u);
+  std::unordered_map<int, int> local;
+  std::vector<int> global;
+  std::vector<Vector2d> p2;
+  auto local_index = [&](int g) {
+    auto [it, inserted] = local.emplace(g, static_cast<int>(global.size()));
+    if (inserted) {
+      global.push_back(g);
+      p2.emplace_back(u.dot(pool[g]), v.dot(pool[g]));
+    }
+    return it->second;
+  };
+  std::vector<std::pair<int, int>> local_edges;
+  for (const auto& [a, b] : boundary) {
+    const int la = local_index(a);
+    const int lb = local_index(b);
+    local_edges.emplace_back(la, lb);
+  }
+  std::vector<Vector3i> triangles;
+  for (const Vector3i& t : TriangulateLoops(p2, TraceLoops(p2, local_edges))) {
+    triangles.emplace_back(global[t[0]], global[t[1]], global[t[2]]);
+  }
+  return triangles;
+}
+
 // Closes the open boundary (which lies in the plane) of a side with a cap whose outward
 // normal is `cap_normal`, then keeps only the vertices the side uses.
 TriangleMesh AssembleSide(const std::vector<Vector3d>& pool, const std::vector<char>& on_plane,
@@ -262,32 +139,7 @@ TriangleMesh AssembleSide(const std::vector<Vector3d>& pool, const std::vector<c
     }
   }
   if (!cap_edges.empty()) {
-    // Plane basis (u, v) with u x v = cap_normal, so counter-clockwise in 2D is
-    // counter-clockwise seen from outside.
-    const Vector3d helper = std::abs(cap_normal.x()) < 0.9 ? Vector3d::UnitX() : Vector3d::UnitY();
-    const Vector3d u = cap_normal.cross(helper).normalized();
-    const Vector3d v = cap_normal.cross(u);
-    std::unordered_map<int, int> local;
-    std::vector<int> global;
-    std::vector<Vector2d> p2;
-    auto local_index = [&](int g) {
-      auto [it, inserted] = local.emplace(g, static_cast<int>(global.size()));
-      if (inserted) {
-        global.push_back(g);
-        p2.emplace_back(u.dot(pool[g]), v.dot(pool[g]));
-      }
-      return it->second;
-    };
-    std::vector<std::pair<int, int>> local_edges;
-    for (const auto& [a, b] : cap_edges) {
-      const int la = local_index(a);
-      const int lb = local_index(b);
-      local_edges.emplace_back(la, lb);
-    }
-    const std::vector<std::vector<int>> loops = TraceLoops(p2, local_edges);
-    for (const Vector3i& t : TriangulateLoops(p2, loops)) {
-      triangles.emplace_back(global[t[0]], global[t[1]], global[t[2]]);
-    }
+    for (const Vector3i& t : TriangulatePlanar(pool, cap_edges, cap_normal)) triangles.push_back(t);
   }
   std::unordered_map<int, int> remap;
   for (Vector3i& t : triangles) {
@@ -302,41 +154,6 @@ TriangleMesh AssembleSide(const std::vector<Vector3d>& pool, const std::vector<c
 }
 
 }  // namespace
-
-std::vector<Vector3i> TriangulateLoops(const std::vector<Vector2d>& points,
-                                       const std::vector<std::vector<int>>& loops) {
-  std::vector<double> area(loops.size());
-  std::vector<int> outers, holes;
-  for (std::size_t i = 0; i < loops.size(); ++i) {
-    area[i] = SignedArea(points, loops[i]);
-    if (area[i] > 0.0) outers.push_back(static_cast<int>(i));
-    if (area[i] < 0.0) holes.push_back(static_cast<int>(i));
-  }
-  std::vector<std::vector<int>> holes_of(loops.size());
-  for (int h : holes) {
-    const std::vector<int>& hole = loops[h];
-    const Vector2d probe = 0.5 * (points[hole[0]] + points[hole[1]]);
-    int owner = -1;
-    for (int o : outers) {
-      if (PointInLoop(points, loops[o], probe) && (owner < 0 || area[o] < area[owner])) owner = o;
-    }
-    if (owner >= 0) holes_of[owner].push_back(h);
-  }
-  std::vector<Vector3i> triangles;
-  for (int o : outers) {
-    std::vector<int> poly = loops[o];
-    std::vector<int>& hs = holes_of[o];
-    auto max_x = [&](int h) {
-      double x = -std::numeric_limits<double>::infinity();
-      for (int i : loops[h]) x = std::max(x, points[i].x());
-      return x;
-    };
-    std::stable_sort(hs.begin(), hs.end(), [&](int a, int b) { return max_x(a) > max_x(b); });
-    for (int h : hs) BridgeHole(points, loops[h], poly);
-    EarClip(points, poly, triangles);
-  }
-  return triangles;
-}
 
 ClipResult ClipMesh(const TriangleMesh& mesh, const Plane& plane, double on_plane_tolerance_m) {
   const int n = static_cast<int>(mesh.vertices.size());
@@ -390,8 +207,10 @@ ClipResult ClipMesh(const TriangleMesh& mesh, const Plane& plane, double on_plan
         poly_above[na++] = x;
       }
     }
-    for (int k = 1; k + 1 < nb; ++k) below.emplace_back(poly_below[0], poly_below[k], poly_below[k + 1]);
-    for (int k = 1; k + 1 < na; ++k) above.emplace_back(poly_above[0], poly_above[k], poly_above[k + 1]);
+    for (int k = 1; k + 1 < nb; ++k)
+      below.emplace_back(poly_below[0], poly_below[k], poly_below[k + 1]);
+    for (int k = 1; k + 1 < na; ++k)
+      above.emplace_back(poly_above[0], poly_above[k], poly_above[k + 1]);
   }
   ClipResult result;
   result.below = AssembleSide(pool, on_plane, std::move(below), plane.normal);
@@ -399,13 +218,158 @@ ClipResult ClipMesh(const TriangleMesh& mesh, const Plane& plane, double on_plan
   return result;
 }
 
+int MergeCoplanarFaces(TriangleMesh& mesh, double tolerance_m) {
+  const int nt = static_cast<int>(mesh.triangles.size());
+  const int nv = static_cast<int>(mesh.vertices.size());
+  std::unordered_map<std::uint64_t, int> triangle_of_edge;
+  for (int i = 0; i < nt; ++i) {
+    const Vector3i& t = mesh.triangles[i];
+    for (int k = 0; k < 3; ++k) triangle_of_edge[EdgeKey(t[k], t[(k + 1) % 3])] = i;
+  }
+  auto across = [&](int a, int b) {  // the triangle on the other side of edge a -> b
+    auto it = triangle_of_edge.find(EdgeKey(b, a));
+    return it == triangle_of_edge.end() ? -1 : it->second;
+  };
+  // Regions: triangles joined across edges while all their corners lie within the
+  // tolerance of the first triangle's plane and they face the same way.
+  std::vector<int> region(nt, -1);
+  std::vector<Vector3d> region_normal;
+  for (int seed = 0; seed < nt; ++seed) {
+    if (region[seed] >= 0) continue;
+    const Vector3i& t0 = mesh.triangles[seed];
+    const Vector3d n0 = (mesh.vertices[t0[1]] - mesh.vertices[t0[0]])
+                            .cross(mesh.vertices[t0[2]] - mesh.vertices[t0[0]]);
+    const int id = static_cast<int>(region_normal.size());
+    region_normal.push_back(n0.norm() > 0.0 ? Vector3d(n0.normalized()) : Vector3d::Zero());
+    region[seed] = id;
+    const Vector3d& n = region_normal.back();
+    if (n == Vector3d::Zero()) continue;
+    const double offset = n.dot(mesh.vertices[t0[0]]);
+    std::vector<int> stack{seed};
+    while (!stack.empty()) {
+      const Vector3i t = mesh.triangles[stack.back()];
+      stack.pop_back();
+      for (int k = 0; k < 3; ++k) {
+        const int g = across(t[k], t[(k + 1) % 3]);
+        if (g < 0 || region[g] >= 0) continue;
+        const Vector3i& u = mesh.triangles[g];
+        const Vector3d m = (mesh.vertices[u[1]] - mesh.vertices[u[0]])
+                               .cross(mesh.vertices[u[2]] - mesh.vertices[u[0]]);
+        bool flat = m.dot(n) > 0.0;
+        for (int j = 0; flat && j < 3; ++j) {
+          flat = std::abs(n.dot(mesh.vertices[u[j]]) - offset) <= tolerance_m;
+        }
+        if (!flat) continue;
+        region[g] = id;
+        stack.push_back(g);
+      }
+    }
+  }
+  // A vertex can go when every triangle around it is in one region (inside a flat
+  // region), or in two regions whose common boundary runs straight through it.
+  std::vector<std::vector<int>> regions_at(nv);
+  std::vector<std::vector<int>> boundary_neighbours(nv);
+  for (int i = 0; i < nt; ++i) {
+    const Vector3i& t = mesh.triangles[i];
+    for (int k = 0; k < 3; ++k) {
+      std::vector<int>& r = regions_at[t[k]];
+      if (std::find(r.begin(), r.end(), region[i]) == r.end()) r.push_back(region[i]);
+      const int a = t[k], b = t[(k + 1) % 3];
+      const int g = across(a, b);
+      if (g < 0 || region[g] != region[i]) {
+        boundary_neighbours[a].push_back(b);
+        boundary_neighbours[b].push_back(a);
+      }
+    }
+  }
+  std::vector<char> removable(nv, 0);
+  std::vector<char> region_changes(region_normal.size(), 0);
+  for (int v = 0; v < nv; ++v) {
+    const std::vector<int>& r = regions_at[v];
+    bool remove = false;
+    if (r.size() == 1) {
+      remove = boundary_neighbours[v].empty();
+    } else if (r.size() == 2) {
+      std::vector<int> nb = boundary_neighbours[v];
+      std::sort(nb.begin(), nb.end());
+      nb.erase(std::unique(nb.begin(), nb.end()), nb.end());
+      if (nb.size() == 2 && boundary_neighbours[v].size() == 4) {
+        const Vector3d& a = mesh.vertices[nb[0]];
+        const Vector3d& b = mesh.vertices[nb[1]];
+        const Vector3d& p = mesh.vertices[v];
+        const Vector3d ab = b - a;
+        const double s = (p - a).dot(ab) / ab.squaredNorm();
+        remove = s > 0.0 && s < 1.0 && (a + s * ab - p).norm() <= tolerance_m;
+      }
+    }
+    if (!remove || region_normal[r[0]] == Vector3d::Zero()) continue;
+    if (r.size() == 2 && region_normal[r[1]] == Vector3d::Zero()) continue;
+    removable[v] = 1;
+    for (int id : r) region_changes[id] = 1;
+  }
+  // Each changed region: its boundary with the removable vertices skipped, triangulated
+  // afresh.
+  std::vector<std::vector<std::pair<int, int>>> boundary(region_normal.size());
+  for (int i = 0; i < nt; ++i) {
+    if (!region_changes[region[i]]) continue;
+    const Vector3i& t = mesh.triangles[i];
+    for (int k = 0; k < 3; ++k) {
+      const int a = t[k], b = t[(k + 1) % 3];
+      const int g = across(a, b);
+      if (g >= 0 && region[g] == region[i]) continue;
+      if (removable[a]) continue;  // reached from the edge that ends at it
+      int end = b;
+      // Walk on along the straight boundary past removable vertices.
+      int from = a;
+      int guard = 0;
+      while (removable[end] && guard++ < nv) {
+        const std::vector<int>& nb = boundary_neighbours[end];
+        int next = -1;
+        for (int c : nb) {
+          if (c != from) next = c;
+        }
+        from = end;
+        end = next;
+      }
+      boundary[region[i]].emplace_back(a, end);
+    }
+  }
+  std::vector<Vector3i> kept;
+  int merged = 0;
+  for (int i = 0; i < nt; ++i) {
+    if (!region_changes[region[i]]) kept.push_back(mesh.triangles[i]);
+  }
+  for (std::size_t id = 0; id < region_normal.size(); ++id) {
+    if (!region_changes[id]) continue;
+    ++merged;
+    for (const Vector3i& t : TriangulatePlanar(mesh.vertices, boundary[id], region_normal[id]))
+      kept.push_back(t);
+  }
+  if (merged == 0) return 0;
+  // Only the vertices still used.
+  std::vector<int> remap(nv, -1);
+  TriangleMesh result;
+  for (Vector3i& t : kept) {
+    for (int k = 0; k < 3; ++k) {
+      if (remap[t[k]] < 0) {
+        remap[t[k]] = static_cast<int>(result.vertices.size());
+        result.vertices.push_back(mesh.vertices[t[k]]);
+      }
+      t[k] = remap[t[k]];
+    }
+  }
+  result.triangles = std::move(kept);
+  mesh = std::move(result);
+  return merged;
+}
+
 double MeshVolume(const TriangleMesh& mesh) {
   if (mesh.vertices.empty()) return 0.0;
   const Vector3d& o = mesh.vertices.front();
   double six_volume = 0.0;
   for (const Vector3i& t : mesh.triangles) {
-    six_volume += (mesh.vertices[t[0]] - o)
-                      .dot((mesh.vertices[t[1]] - o).cross(mesh.vertices[t[2]] - o));
+    six_volume +=
+        (mesh.vertices[t[0]] - o).dot((mesh.vertices[t[1]] - o).cross(mesh.vertices[t[2]] - o));
   }
   return six_volume / 6.0;
 }

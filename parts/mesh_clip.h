@@ -1,10 +1,9 @@
 #pragma once
 // Internal to the convex decomposition: exact splitting of a closed triangle mesh by a
-// plane, with the cut cross-section capped so that both sides stay closed, and the
-// triangulation of planar polygons with holes that the caps need.
+// plane, with the cut cross-section capped (polygon_triangulation.h) so that both sides
+// stay closed.
 
 #include <Eigen/Core>
-
 #include <vector>
 
 #include "parts/mesh.h"
@@ -32,12 +31,13 @@ struct ClipResult {
 /// (every directed edge matched by its reverse).
 ClipResult ClipMesh(const TriangleMesh& mesh, const Plane& plane, double on_plane_tolerance_m);
 
-/// Triangulates the polygons formed by `loops` (each a cyclic list of indices into
-/// `points`): loops with positive signed area are outer boundaries, the others holes,
-/// each hole inside the smallest outer boundary containing it. Returns counter-clockwise
-/// triangles indexing `points` that use exactly the loops' edges as their boundary.
-std::vector<Eigen::Vector3i> TriangulateLoops(const std::vector<Eigen::Vector2d>& points,
-                                              const std::vector<std::vector<int>>& loops);
+/// Re-triangulates the flat regions of the closed mesh (connected triangles within
+/// `tolerance_m` of one plane, facing the same way) that contain a vertex no other face
+/// needs: one inside a region, or one on a straight boundary between two regions. Such
+/// vertices are dropped, so repeated cuts do not pile up long thin cap triangles.
+/// Returns the number of regions re-triangulated. The caller checks the result (volume,
+/// closedness) and keeps the input when it fails.
+int MergeCoplanarFaces(TriangleMesh& mesh, double tolerance_m);
 
 /// Signed volume of a closed mesh (m^3), positive when outward oriented.
 double MeshVolume(const TriangleMesh& mesh);

@@ -12,10 +12,15 @@
 #include <numbers>
 #include <sstream>
 
+#include "parts/polygon_triangulation.h"
 #include "planner/error.h"
 
 namespace asmv::parts {
 namespace {
+
+// Relative difference of cap and polygon area taken for rounding (a failed
+// triangulation misses or doubles whole triangles, far more than this).
+constexpr double kCapAreaTolerance = 1e-9;
 
 double Cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   return a.x() * b.y() - a.y() * b.x();
@@ -55,121 +60,52 @@ void ValidateSegments(int segments) {
   if (segments < 3) throw Error("segments must be at least 3, got " + std::to_string(segments));
 }
 
-/// True when p lies in the closed triangle (a, b, c), given counter-clockwise.
-bool InClosedTriangle(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
-                      const Eigen::Vector2d& c) {
-  return Cross(b - a, p - a) >= 0.0 && Cross(c - b, p - b) >= 0.0 && Cross(a - c, p - c) >= 0.0;
-}
-
-// Joins each hole to the polygon by a bridge (a pair of coincident edges) so that the
-// region becomes one weakly simple polygon: the rightmost hole vertex M is joined to a
-// polygon vertex visible from it, found by casting a ray from M towards +x (D. Eberly,
-// "Triangulation by Ear Clipping", 2002). `polygon` (counter-clockwise) and the holes
-// (clockwise) hold indices into `points`.
-std::vector<int> BridgeHoles(const std::vector<Eigen::Vector2d>& points, std::vector<int> polygon,
-                             std::vector<std::vector<int>> holes) {
-  auto max_x_vertex = [&](const std::vector<int>& loop) {
-    size_t best = 0;
-    for (size_t i = 1; i < loop.size(); ++i) {
-      if (points[loop[i]].x() > points[loop[best]].x()) best = i;
-    }
-    return best;
+// True when the closed segments pq and rs share a point.
+bool SegmentsMeet(const Eigen::Vector2d& p, const Eigen::Vector2d& q, const Eigen::Vector2d& r,
+                  const Eigen::Vector2d& s) {
+  const double d1 = Cross(q - p, r - p), d2 = Cross(q - p, s - p);
+  const double d3 = Cross(s - r, p - r), d4 = Cross(s - r, q - r);
+  if (((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0)) &&
+      ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0))) {
+    return true;
+  }
+  auto on = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
+               double d) {
+    return d == 0.0 && std::min(a.x(), b.x()) <= c.x() && c.x() <= std::max(a.x(), b.x()) &&
+           std::min(a.y(), b.y()) <= c.y() && c.y() <= std::max(a.y(), b.y());
   };
-  std::stable_sort(holes.begin(), holes.end(), [&](const auto& a, const auto& b) {
-    return points[a[max_x_vertex(a)]].x() > points[b[max_x_vertex(b)]].x();
-  });
-  for (const std::vector<int>& hole : holes) {
-    const size_t m_in_hole = max_x_vertex(hole);
-    const Eigen::Vector2d m = points[hole[m_in_hole]];
-    // Nearest crossing of the ray y = m.y, x >= m.x with a polygon edge.
-    double best_x = std::numeric_limits<double>::infinity();
-    size_t best_edge = polygon.size();
-    for (size_t i = 0; i < polygon.size(); ++i) {
-      const Eigen::Vector2d& a = points[polygon[i]];
-      const Eigen::Vector2d& b = points[polygon[(i + 1) % polygon.size()]];
-      if ((a.y() > m.y()) == (b.y() > m.y()) && a.y() != m.y() && b.y() != m.y()) continue;
-      if (a.y() == b.y()) continue;  // parallel to the ray: its endpoints are met by neighbours
-      const double x = a.x() + (m.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
-      if (x >= m.x() && x < best_x) {
-        best_x = x;
-        best_edge = i;
-      }
-    }
-    if (best_edge == polygon.size()) {
-      throw Error("extrusion: a hole is not inside the outline");
-    }
-    const int a = polygon[best_edge];
-    const int b = polygon[(best_edge + 1) % polygon.size()];
-    const Eigen::Vector2d hit(best_x, m.y());
-    size_t bridge = points[a].x() > points[b].x() ? best_edge : (best_edge + 1) % polygon.size();
-    if (points[a] == hit) bridge = best_edge;
-    if (points[b] == hit) bridge = (best_edge + 1) % polygon.size();
-    if (points[polygon[bridge]] != hit) {
-      // Reflex vertices inside the triangle (m, hit, p) may block the view of p; then the
-      // one making the smallest angle with the ray is visible.
-      const Eigen::Vector2d p = points[polygon[bridge]];
-      Eigen::Vector2d t0 = m, t1 = hit, t2 = p;
-      if (Cross(t1 - t0, t2 - t0) < 0.0) std::swap(t1, t2);
-      double best_angle = std::numeric_limits<double>::infinity();
-      double best_distance = std::numeric_limits<double>::infinity();
-      for (size_t i = 0; i < polygon.size(); ++i) {
-        const Eigen::Vector2d& prev = points[polygon[(i + polygon.size() - 1) % polygon.size()]];
-        const Eigen::Vector2d& v = points[polygon[i]];
-        const Eigen::Vector2d& next = points[polygon[(i + 1) % polygon.size()]];
-        if (i == bridge || Cross(v - prev, next - v) > 0.0) continue;  // convex
-        if (v == m || !InClosedTriangle(v, t0, t1, t2)) continue;
-        const Eigen::Vector2d d = v - m;
-        const double angle = std::atan2(std::abs(d.y()), d.x());
-        const double distance = d.norm();
-        if (angle < best_angle || (angle == best_angle && distance < best_distance)) {
-          best_angle = angle;
-          best_distance = distance;
-          bridge = i;
-        }
-      }
-    }
-    // polygon[..bridge], hole from m all the way round back to m, polygon[bridge..].
-    std::vector<int> merged(polygon.begin(), polygon.begin() + bridge + 1);
-    for (size_t k = 0; k <= hole.size(); ++k) merged.push_back(hole[(m_in_hole + k) % hole.size()]);
-    merged.insert(merged.end(), polygon.begin() + bridge, polygon.end());
-    polygon = std::move(merged);
-  }
-  return polygon;
+  return on(p, q, r, d1) || on(p, q, s, d2) || on(r, s, p, d3) || on(r, s, q, d4);
 }
 
-// Ear clipping of a counter-clockwise weakly simple polygon of indices into `points`.
-// Returns counter-clockwise triangles.
-std::vector<Eigen::Vector3i> EarClip(const std::vector<Eigen::Vector2d>& points,
-                                     const std::vector<int>& polygon) {
-  std::vector<int> ring = polygon;
-  std::vector<Eigen::Vector3i> triangles;
-  triangles.reserve(ring.size());
-  size_t i = 0;
-  size_t failures = 0;
-  while (ring.size() > 3) {
-    const size_t n = ring.size();
-    const int ip = ring[(i + n - 1) % n], ic = ring[i % n], in = ring[(i + 1) % n];
-    const Eigen::Vector2d &a = points[ip], &b = points[ic], &c = points[in];
-    bool ear = Cross(b - a, c - b) > 0.0;
-    for (size_t k = 0; ear && k < n; ++k) {
-      const Eigen::Vector2d& p = points[ring[k]];
-      if (p == a || p == b || p == c) continue;
-      if (InClosedTriangle(p, a, b, c)) ear = false;
+// Throws unless the loops (indices into `points`) are simple and disjoint: no two edges
+// meet except consecutive edges of one loop at their shared vertex. Quadratic in the
+// vertex count, which is small for drawn outlines.
+void RequireDisjointSimpleLoops(const std::vector<Eigen::Vector2d>& points,
+                                const std::vector<std::vector<int>>& loops) {
+  struct Edge {
+    int loop, index, a, b;
+  };
+  std::vector<Edge> edges;
+  for (size_t l = 0; l < loops.size(); ++l) {
+    for (size_t i = 0; i < loops[l].size(); ++i) {
+      edges.push_back({static_cast<int>(l), static_cast<int>(i), loops[l][i],
+                       loops[l][(i + 1) % loops[l].size()]});
     }
-    if (ear) {
-      triangles.emplace_back(ip, ic, in);
-      ring.erase(ring.begin() + static_cast<std::ptrdiff_t>(i % n));
-      failures = 0;
-      if (i >= ring.size()) i = 0;
-    } else {
-      i = (i + 1) % n;
-      if (++failures > n) {
-        throw Error("extrusion: the outline or a hole intersects itself or another loop");
+  }
+  for (size_t i = 0; i < edges.size(); ++i) {
+    for (size_t j = i + 1; j < edges.size(); ++j) {
+      const Edge& e = edges[i];
+      const Edge& f = edges[j];
+      if (e.loop == f.loop && (e.b == f.a || f.b == e.a)) continue;  // neighbours share a vertex
+      if (SegmentsMeet(points[e.a], points[e.b], points[f.a], points[f.b])) {
+        throw Error("extrusion: the outline or a hole intersects itself or another loop (" +
+                    std::string(e.loop == 0 ? "outline" : "hole " + std::to_string(e.loop - 1)) +
+                    " edge " + std::to_string(e.index) + " meets " +
+                    std::string(f.loop == 0 ? "outline" : "hole " + std::to_string(f.loop - 1)) +
+                    " edge " + std::to_string(f.index) + ")");
       }
     }
   }
-  triangles.emplace_back(ring[0], ring[1], ring[2]);
-  return triangles;
 }
 
 void WriteFileThroughTemporary(const std::string& path, const std::string& bytes) {
@@ -266,9 +202,33 @@ TriangleMesh MakeExtrusion(const Polygon2d& outline, const std::vector<Polygon2d
   add_loop(outline, true);
   for (const Polygon2d& hole : holes) add_loop(hole, false);
 
-  const std::vector<int> bridged =
-      BridgeHoles(points, loops[0], std::vector<std::vector<int>>(loops.begin() + 1, loops.end()));
-  const std::vector<Eigen::Vector3i> cap = EarClip(points, bridged);
+  RequireDisjointSimpleLoops(points, loops);
+  for (size_t h = 1; h < loops.size(); ++h) {
+    // Disjoint loops: a hole is inside the outline when any of its vertices is.
+    const Eigen::Vector2d& q = points[loops[h][0]];
+    bool inside = false;
+    for (size_t i = 0, j = outline.size() - 1; i < outline.size(); j = i++) {
+      const Eigen::Vector2d& a = outline[i];
+      const Eigen::Vector2d& b = outline[j];
+      if ((a.y() > q.y()) != (b.y() > q.y()) &&
+          q.x() < (b.x() - a.x()) * (q.y() - a.y()) / (b.y() - a.y()) + a.x()) {
+        inside = !inside;
+      }
+    }
+    if (!inside)
+      throw Error("extrusion: hole " + std::to_string(h - 1) + " is not inside the outline");
+  }
+  const std::vector<Eigen::Vector3i> cap = internal::TriangulateLoops(points, loops);
+  // The loops are simple and disjoint, so the cap must cover exactly their area.
+  double loop_area = 0.0, cap_area = 0.0;
+  for (const std::vector<int>& loop : loops) loop_area += internal::LoopArea(points, loop);
+  for (const Eigen::Vector3i& t : cap) {
+    cap_area += 0.5 * Cross(points[t[1]] - points[t[0]], points[t[2]] - points[t[0]]);
+  }
+  if (!(std::abs(cap_area - loop_area) <= kCapAreaTolerance * std::abs(loop_area))) {
+    throw Error("extrusion: the cap could not be triangulated (area " + std::to_string(cap_area) +
+                " m^2 instead of " + std::to_string(loop_area) + " m^2)");
+  }
 
   const int n = static_cast<int>(points.size());
   TriangleMesh mesh;

@@ -3,6 +3,7 @@
 version: 1
 rate_hz: 90
 seed: 1
+noise: {release_angle_deg: 0.3}
 tasks:
   - part: die_holder   # P1
     grasp: {position: [0, 0, 0.02], rpy_deg: [180, 0, 0]}

@@ -57,8 +57,9 @@ std::string SharedData(const std::string& relative) {
 int main(int argc, char** argv) {
   const TriangleMesh plate = Plate();
   for (double mm : {0.05, 0.1}) {
-    benchmark::RegisterBenchmark(("Decompose/plate_with_5_holes/concavity_mm:" + std::to_string(mm)).c_str(),
-                                 [&plate, mm](benchmark::State& s) { Run(s, plate, mm * 1e-3); })
+    benchmark::RegisterBenchmark(
+        ("Decompose/plate_with_5_holes/concavity_mm:" + std::to_string(mm)).c_str(),
+        [&plate, mm](benchmark::State& s) { Run(s, plate, mm * 1e-3); })
         ->Unit(benchmark::kMillisecond);
   }
   struct DataCase {
@@ -67,9 +68,15 @@ int main(int argc, char** argv) {
     double concavity_m;
   };
   static const DataCase cases[] = {
-      {"factory_round_hole_8mm", "isaacgymenvs/assets/factory/mesh/factory_insertion/factory_round_hole_8mm_subdiv_3x.obj", 0.0285e-3},
-      {"industreal_gear_base", "isaacgymenvs/assets/industreal/mesh/industreal_gears/industreal_gear_base.obj", 0.25e-3},
-      {"industreal_gear_base", "isaacgymenvs/assets/industreal/mesh/industreal_gears/industreal_gear_base.obj", 0.1e-3},
+      {"factory_round_hole_8mm",
+       "isaacgymenvs/assets/factory/mesh/factory_insertion/factory_round_hole_8mm_subdiv_3x.obj",
+       0.0285e-3},
+      {"industreal_gear_base",
+       "isaacgymenvs/assets/industreal/mesh/industreal_gears/industreal_gear_base.obj", 0.25e-3},
+      {"industreal_gear_base",
+       "isaacgymenvs/assets/industreal/mesh/industreal_gears/industreal_gear_base.obj", 0.1e-3},
+      {"industreal_gear_large",
+       "isaacgymenvs/assets/industreal/mesh/industreal_gears/industreal_gear_large.obj", 0.25e-3},
   };
   static std::vector<TriangleMesh> meshes;
   meshes.reserve(std::size(cases));
@@ -83,7 +90,8 @@ int main(int argc, char** argv) {
     const TriangleMesh* mesh = &meshes.back();
     const double concavity = c.concavity_m;
     benchmark::RegisterBenchmark(
-        (std::string("Decompose/") + c.name + "/concavity_mm:" + std::to_string(1e3 * concavity)).c_str(),
+        (std::string("Decompose/") + c.name + "/concavity_mm:" + std::to_string(1e3 * concavity))
+            .c_str(),
         [mesh, concavity](benchmark::State& s) { Run(s, *mesh, concavity); })
         ->Unit(benchmark::kMillisecond)
         ->Iterations(1);

@@ -15,5 +15,7 @@ asmv_add_test(convex_decomposition_test
   SOURCES
     convex_decomposition_test.cc
     convex_hull_test.cc
+    mesh_clip_test.cc
+    polygon_triangulation_test.cc
   LIBS asmv::parts
 )

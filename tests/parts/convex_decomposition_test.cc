@@ -3,15 +3,16 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "parts/convex_hull.h"
 #include "parts/mesh_import.h"
@@ -44,10 +45,10 @@ DecompositionOptions NoCache(double max_concavity_m = 0.05e-3) {
 
 // Calls `visit` on sample points of every face of every piece's hull, spaced at most
 // kSampleStep, skipping faces that `far` says cannot come close enough to matter.
-void SampleHullFaces(const Decomposition& d,
-                     const std::function<bool(const Vector3d&, const Vector3d&,
-                                              const Vector3d&)>& far,
-                     const std::function<void(const Vector3d&)>& visit) {
+void SampleHullFaces(
+    const Decomposition& d,
+    const std::function<bool(const Vector3d&, const Vector3d&, const Vector3d&)>& far,
+    const std::function<void(const Vector3d&)>& visit) {
   for (const ConvexPiece& piece : d.pieces) {
     const ConvexHull hull = ComputeConvexHull(piece.points_P);
     for (const Eigen::Vector3i& t : hull.triangles) {
@@ -57,7 +58,8 @@ void SampleHullFaces(const Decomposition& d,
       const int n = std::max(1, static_cast<int>(std::ceil(longest / kSampleStep)));
       for (int i = 0; i <= n; ++i) {
         for (int j = 0; i + j <= n; ++j) {
-          visit(a + (b - a) * (static_cast<double>(i) / n) + (c - a) * (static_cast<double>(j) / n));
+          visit(a + (b - a) * (static_cast<double>(i) / n) +
+                (c - a) * (static_cast<double>(j) / n));
         }
       }
     }
@@ -79,8 +81,8 @@ double MinRadius(const Decomposition& d, const Vector2d& axis_xy, double z_min,
       d,
       [&](const Vector3d& a, const Vector3d& b, const Vector3d& c) {
         const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
-        const double nearest = std::min({RadialDistance(a, axis_xy), RadialDistance(b, axis_xy),
-                                         RadialDistance(c, axis_xy)});
+        const double nearest = std::min(
+            {RadialDistance(a, axis_xy), RadialDistance(b, axis_xy), RadialDistance(c, axis_xy)});
         return nearest - longest > ignore_beyond || std::max({a.z(), b.z(), c.z()}) <= z_min;
       },
       [&](const Vector3d& p) {
@@ -98,10 +100,9 @@ double MaxRadiusAbove(const Decomposition& d, const Vector2d& axis_xy, double z_
       d,
       [&](const Vector3d& a, const Vector3d& b, const Vector3d& c) {
         const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
-        const double nearest = std::min({RadialDistance(a, axis_xy), RadialDistance(b, axis_xy),
-                                         RadialDistance(c, axis_xy)});
-        return nearest - longest > radius_of_interest ||
-               std::max({a.z(), b.z(), c.z()}) <= z_min;
+        const double nearest = std::min(
+            {RadialDistance(a, axis_xy), RadialDistance(b, axis_xy), RadialDistance(c, axis_xy)});
+        return nearest - longest > radius_of_interest || std::max({a.z(), b.z(), c.z()}) <= z_min;
       },
       [&](const Vector3d& p) {
         const double r = RadialDistance(p, axis_xy);
@@ -153,9 +154,9 @@ TEST(ConvexDecompositionTest, PlateWithHolesKeepsEveryHoleOpen) {
   // 80 x 60 x 10 mm plate with a 10 mm and an 8 mm hole (64 and 48 segments).
   const Vector2d c1(0.02, 0.01), c2(-0.02, -0.005);
   const double r1 = 0.005, r2 = 0.004, threshold = 0.05e-3;
-  const TriangleMesh plate = MakeExtrusion(
-      {{-0.04, -0.03}, {0.04, -0.03}, {0.04, 0.03}, {-0.04, 0.03}},
-      {MakeCirclePolygon(r1, 64, c1), MakeCirclePolygon(r2, 48, c2)}, 0.01);
+  const TriangleMesh plate =
+      MakeExtrusion({{-0.04, -0.03}, {0.04, -0.03}, {0.04, 0.03}, {-0.04, 0.03}},
+                    {MakeCirclePolygon(r1, 64, c1), MakeCirclePolygon(r2, 48, c2)}, 0.01);
   const Decomposition d = Decompose(plate, NoCache(threshold));
   EXPECT_TRUE(d.fidelity.threshold_met);
   EXPECT_GE(d.fidelity.volume_error, 0.0);
@@ -215,9 +216,8 @@ TEST(ConvexDecompositionTest, BadMeshesAreClearErrors) {
   TriangleMesh open = MakeBox({0.01, 0.01, 0.01});
   open.triangles.pop_back();
   EXPECT_THAT([&] { Decompose(open, options); },
-              ::testing::ThrowsMessage<Error>(
-                  ::testing::AllOf(HasSubstr("bracket.stl"), HasSubstr("closed mesh"),
-                                   HasSubstr("mm"))));
+              ::testing::ThrowsMessage<Error>(::testing::AllOf(
+                  HasSubstr("bracket.stl"), HasSubstr("closed mesh"), HasSubstr("mm"))));
   EXPECT_THAT([&] { Decompose(TriangleMesh{}, options); },
               ::testing::ThrowsMessage<Error>(HasSubstr("no triangles")));
   TriangleMesh inward = MakeBox({0.01, 0.01, 0.01});
@@ -230,8 +230,11 @@ TEST(ConvexDecompositionTest, BadMeshesAreClearErrors) {
               ::testing::ThrowsMessage<Error>(HasSubstr("vertex 3")));
   DecompositionOptions bad = options;
   bad.max_concavity_m = 0.0;
-  EXPECT_THAT([&] { Decompose(MakeBox({0.01, 0.01, 0.01}), bad); },
-              ::testing::ThrowsMessage<Error>(HasSubstr("max_concavity_m")));
+  EXPECT_THAT(
+      [&] {
+        Decompose(MakeBox({0.01, 0.01, 0.01}), bad);
+      },
+      ::testing::ThrowsMessage<Error>(HasSubstr("max_concavity_m")));
 }
 
 // The Factory round 8 mm peg (loose) through its hole, both at the identity (assembled)
@@ -252,7 +255,8 @@ TEST(ConvexDecompositionTest, FactoryRoundPegPassesThroughItsDecomposedHole) {
   // The peg's own mesh agrees with the yaml (its vertices lie on that radius).
   const TriangleMesh peg = ImportMesh(dir + "factory_round_peg_8mm_loose.obj").mesh;
   double peg_max = 0.0;
-  for (const Vector3d& v : peg.vertices) peg_max = std::max(peg_max, RadialDistance(v, Vector2d::Zero()));
+  for (const Vector3d& v : peg.vertices)
+    peg_max = std::max(peg_max, RadialDistance(v, Vector2d::Zero()));
   EXPECT_NEAR(peg_max, peg_radius, 0.01e-3);
   // Over the whole travel (every height), no hull point lies inside the peg's cylinder
   // by more than the touch tolerance.
@@ -303,7 +307,7 @@ TEST(ConvexDecompositionTest, IndustRealGearBaseShaftsStayInsideTheBores) {
       testing::SharedDataDir() + "/isaacgymenvs/assets/industreal/mesh/industreal_gears/";
   const TriangleMesh base = ImportMesh(dir + "industreal_gear_base.obj").mesh;
   const double bore = 0.005 - 0.001e-3;  // smallest bore radius of the gear meshes (4.999 mm)
-  const double plate_top = 0.005;         // industreal_asset_info_gears.yaml: base height
+  const double plate_top = 0.005;        // industreal_asset_info_gears.yaml: base height
   DecompositionOptions options = NoCache(0.25e-3);
   options.mesh_name = "industreal_gear_base.obj";
   const Decomposition d = Decompose(base, options);
@@ -315,6 +319,107 @@ TEST(ConvexDecompositionTest, IndustRealGearBaseShaftsStayInsideTheBores) {
     EXPECT_LE(MaxRadiusAbove(d, Vector2d(x, 0.0), plate_top + kTouchTolerance, 2.0 * bore),
               bore + kTouchTolerance - kSampleStep)
         << "shaft at x = " << x;
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// Every mesh shipped with the scenes, decomposed with the default options: no flat or
+// sliver piece (the physics rejects flat hulls) and the 1% volume target. The figures
+// are printed for the record (threshold_met is printed, not asserted: see README).
+
+// The scale of a scene's meshes from the `units:` line of its scene.yaml.
+double SceneMeshScale(const std::string& scene_dir) {
+  std::ifstream in(scene_dir + "/scene.yaml");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("units:", 0) != 0) continue;
+    std::string unit = line.substr(6);
+    unit.erase(0, unit.find_first_not_of(' '));
+    unit = unit.substr(0, unit.find_first_of(" #"));
+    if (unit == "mm") return 0.001;
+    if (unit == "m") return 1.0;
+    ADD_FAILURE() << scene_dir << "/scene.yaml: unknown units " << unit;
+    return 1.0;
+  }
+  ADD_FAILURE() << scene_dir << "/scene.yaml: no units line";
+  return 1.0;
+}
+
+// Smallest extent of a convex hull along one of its face normals (max - min of n . v
+// over its vertices). The polytope's minimum width is at most this, so a piece passing
+// "width > resolution" here may in principle be thinner along an edge-edge direction;
+// slivers cut by planes are thin across a face, which this sees.
+double FaceWidth(const ConvexHull& hull) {
+  double width = std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3i& t : hull.triangles) {
+    Vector3d n = (hull.vertices[t[1]] - hull.vertices[t[0]])
+                     .cross(hull.vertices[t[2]] - hull.vertices[t[0]]);
+    if (n.norm() == 0.0) continue;
+    n.normalize();
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const Vector3d& v : hull.vertices)
+      lo = std::min(lo, n.dot(v)), hi = std::max(hi, n.dot(v));
+    width = std::min(width, hi - lo);
+  }
+  return width;
+}
+
+// Largest distance of a point above the plane of one of the hull's faces (0 for a
+// valid hull: every face a supporting plane).
+double LargestHeightAboveAFace(const ConvexHull& hull, const std::vector<Vector3d>& points) {
+  double largest = 0.0;
+  for (const Eigen::Vector3i& t : hull.triangles) {
+    const Vector3d a = hull.vertices[t[0]];
+    const Vector3d n = (hull.vertices[t[1]] - a).cross(hull.vertices[t[2]] - a);
+    if (n.norm() == 0.0) continue;
+    for (const Vector3d& p : points) largest = std::max(largest, n.normalized().dot(p - a));
+  }
+  return largest;
+}
+
+// An inverted hull face (a face coplanar with a later point, joined the wrong way) put
+// piece points as far above it as the piece is wide (20 mm on the guideposts); faces of
+// near-degenerate hull triangles still tilt by up to 0.07 mm, which this allows.
+constexpr double kHullFaceSlack = 0.1e-3;
+
+TEST(ConvexDecompositionTest, ShippedSceneMeshesHaveNoFlatPiecesAndMeetTheVolumeTarget) {
+  const std::string cache = testing::MakeTempDir() + "/cache";
+  for (const std::string scene : {"die-set", "pendulum"}) {
+    const std::string scene_dir = testing::SourceDir() + "/scenes/" + scene;
+    MeshImportOptions import;
+    import.scale = SceneMeshScale(scene_dir);
+    std::vector<std::string> files;
+    for (const auto& entry : std::filesystem::directory_iterator(scene_dir + "/meshes")) {
+      if (entry.path().extension() == ".stl") files.push_back(entry.path().string());
+    }
+    std::sort(files.begin(), files.end());
+    ASSERT_FALSE(files.empty()) << scene_dir;
+    for (const std::string& file : files) {
+      DecompositionOptions options;
+      options.cache_dir = cache;
+      options.mesh_name = file;
+      const auto start = std::chrono::steady_clock::now();
+      const Decomposition d = Decompose(ImportMesh(file, import).mesh, options);
+      const double seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const DecompositionFidelity& f = d.fidelity;
+      std::printf(
+          "%-14s %-14s pieces %4d  volume error %8.5f %%  slivers dropped %3d "
+          "(%.3g mm^3)  max concavity %.4f mm  threshold %s  %.2f s\n",
+          scene.c_str(), std::filesystem::path(file).filename().c_str(), f.piece_count,
+          100.0 * f.volume_error, f.slivers_dropped, 1e9 * f.sliver_volume_m3,
+          1e3 * f.max_concavity_m, f.threshold_met ? "met" : "NOT met", seconds);
+      EXPECT_LT(std::abs(f.volume_error), kVolumeTarget) << file;
+      EXPECT_EQ(f.piece_count, static_cast<int>(d.pieces.size())) << file;
+      for (std::size_t i = 0; i < d.pieces.size(); ++i) {
+        const ConvexHull hull = ComputeConvexHull(d.pieces[i].points_P);
+        ASSERT_FALSE(hull.triangles.empty()) << file << " piece " << i << " is flat";
+        EXPECT_GT(ConvexHullVolume(hull), 0.0) << file << " piece " << i;
+        EXPECT_GT(FaceWidth(hull), options.concavity_resolution_m) << file << " piece " << i;
+        EXPECT_LE(LargestHeightAboveAFace(hull, d.pieces[i].points_P), kHullFaceSlack)
+            << file << " piece " << i;
+      }
+    }
   }
 }
 

@@ -104,6 +104,43 @@ TEST(ShapesTest, ExtrusionWithManyHolesInARow) {
   EXPECT_NEAR(CheckMesh(mesh).volume_m3, expected, kVolumeRelTolerance * expected);
 }
 
+TEST(ShapesTest, ExtrusionWithCentreHoleAndFourCornerHoles) {
+  // A 150 x 100 mm plate with a 10 mm-radius centre hole and four 5 mm-radius holes at
+  // (+-55, +-30) mm: the corner holes' rays meet each other's and the centre hole's
+  // bridges, which once made the cap fail.
+  const Polygon2d outline = {{-0.075, -0.05}, {0.075, -0.05}, {0.075, 0.05}, {-0.075, 0.05}};
+  for (const int n : {16, 32, 48, 64}) {
+    std::vector<Polygon2d> holes = {MakeCirclePolygon(0.010, n)};
+    for (const double x : {-0.055, 0.055}) {
+      for (const double y : {-0.03, 0.03}) holes.push_back(MakeCirclePolygon(0.005, n, {x, y}));
+    }
+    const TriangleMesh plate = MakeExtrusion(outline, holes, 0.01);
+    ExpectClosedAndOutward(plate);
+    const double area = 0.15 * 0.10 - NGonArea(0.010, n) - 4.0 * NGonArea(0.005, n);
+    EXPECT_NEAR(CheckMesh(plate).volume_m3, area * 0.01, kVolumeRelTolerance * area * 0.01)
+        << n << " segments";
+  }
+}
+
+TEST(ShapesTest, ExtrusionRejectsCrossingLoops) {
+  const Polygon2d square = {{0, 0}, {0.05, 0}, {0.05, 0.05}, {0, 0.05}};
+  try {
+    // Two holes that overlap.
+    MakeExtrusion(
+        square,
+        {MakeCirclePolygon(0.01, 16, {0.02, 0.025}), MakeCirclePolygon(0.01, 16, {0.03, 0.025})},
+        0.01);
+    FAIL() << "expected asmv::Error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("intersects itself or another loop"));
+    EXPECT_THAT(e.what(), HasSubstr("hole 0"));
+  }
+  // A bow tie outline (self-intersecting).
+  EXPECT_THROW(MakeExtrusion({{0, 0}, {0.05, 0.05}, {0.05, 0}, {0, 0.06}}, {}, 0.01), Error);
+  // A hole crossing the outline.
+  EXPECT_THROW(MakeExtrusion(square, {MakeCirclePolygon(0.01, 16, {0.05, 0.025})}, 0.01), Error);
+}
+
 TEST(ShapesTest, RevolvedSteppedShaftVolumeIsTheSumOfItsSteps) {
   // Guidepost: 10 mm radius for 60 mm, a 14 mm flange for 8 mm, 10 mm again for 20 mm.
   const int n = 40;

@@ -10,6 +10,7 @@
 
 #include <Eigen/Geometry>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,9 @@ struct SceneDesign {
   std::vector<parts::MateFrame> workstation_frames;        ///< poses in W
   Eigen::Isometry3d X_WR = Eigen::Isometry3d::Identity();  ///< robot base in W
   std::vector<ScenePartDesign> parts;                       ///< in taught order P1..Pn
+  /// Largest release turn of the hand (keyframe noise.release_angle_deg); the synthesizer's
+  /// default when empty.
+  std::optional<double> release_angle_deg;
 };
 
 /// The die-set of the paper's section 5.1 (six parts).

@@ -1,0 +1,92 @@
+#include "parts/mesh_clip.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "parts/mesh_check.h"
+#include "parts/shapes.h"
+
+namespace asmv::parts::internal {
+namespace {
+
+using Eigen::Vector2d;
+using Eigen::Vector3d;
+
+constexpr double kVolumeRelTolerance = 1e-9;  // rounding of a few hundred tetrahedra
+constexpr double kPlaneTolerance = 1e-12;     // coplanarity of exactly built faces (m)
+
+// Area of a regular n-gon of circumradius r: (n/2) r^2 sin(2 pi / n).
+double NGonArea(double r, int n) { return 0.5 * n * r * r * std::sin(2.0 * M_PI / n); }
+
+void ExpectClosedAndOutward(const TriangleMesh& mesh) {
+  const MeshReport report = CheckMesh(mesh);
+  EXPECT_TRUE(report.closed) << FormatMeshReport(report, "mesh");
+  EXPECT_TRUE(report.consistently_oriented) << FormatMeshReport(report, "mesh");
+  EXPECT_GT(report.volume_m3, 0.0);
+}
+
+TEST(MeshClipTest, TubeCutAcrossItsAxisGivesTwoClosedTubes) {
+  const int n = 32;
+  const TriangleMesh tube = MakeTube(0.005, 0.01, 0.04, n);  // z from -0.02 to 0.02
+  const ClipResult clip = ClipMesh(tube, Plane{Vector3d::UnitZ(), 0.005}, 1e-12);
+  ExpectClosedAndOutward(clip.below);
+  ExpectClosedAndOutward(clip.above);
+  const double ring = NGonArea(0.01, n) - NGonArea(0.005, n);
+  EXPECT_NEAR(MeshVolume(clip.below), ring * 0.025, kVolumeRelTolerance * ring * 0.025);
+  EXPECT_NEAR(MeshVolume(clip.above), ring * 0.015, kVolumeRelTolerance * ring * 0.015);
+}
+
+TEST(MeshClipTest, MergeCoplanarFacesTurnsASubdividedBoxIntoTwelveTriangles) {
+  // A 30 x 20 x 10 mm box extruded from a rectangle with 9 extra points on each side:
+  // every extra vertex lies on a straight edge between two flat faces (top or bottom and
+  // a wall), so a box is left: 8 vertices, 12 triangles, the same volume.
+  Polygon2d outline;
+  const std::vector<Vector2d> corners = {{0, 0}, {0.03, 0}, {0.03, 0.02}, {0, 0.02}};
+  for (int c = 0; c < 4; ++c) {
+    for (int k = 0; k < 10; ++k)
+      outline.push_back(corners[c] + 0.1 * k * (corners[(c + 1) % 4] - corners[c]));
+  }
+  TriangleMesh mesh = MakeExtrusion(outline, {}, 0.01);
+  ASSERT_EQ(mesh.vertices.size(), 80u);
+  EXPECT_EQ(MergeCoplanarFaces(mesh, kPlaneTolerance), 6);
+  EXPECT_EQ(mesh.vertices.size(), 8u);
+  EXPECT_EQ(mesh.triangles.size(), 12u);
+  ExpectClosedAndOutward(mesh);
+  EXPECT_NEAR(MeshVolume(mesh), 0.03 * 0.02 * 0.01, kVolumeRelTolerance * 6e-6);
+}
+
+TEST(MeshClipTest, MergeCoplanarFacesKeepsVerticesThatShapeTheMesh) {
+  // A tube's vertices are corners of its curved wall: none can go.
+  TriangleMesh tube = MakeTube(0.005, 0.01, 0.04, 24);
+  const TriangleMesh before = tube;
+  EXPECT_EQ(MergeCoplanarFaces(tube, kPlaneTolerance), 0);
+  EXPECT_EQ(tube.vertices, before.vertices);
+  EXPECT_EQ(tube.triangles, before.triangles);
+}
+
+TEST(MeshClipTest, RepeatedCutsStayClosedAndSmallAfterMerging) {
+  // Cuts through a cylinder at several heights and angles, merging after each: each
+  // piece stays closed with its volume, and the merged caps keep the triangle count
+  // near that of a fresh prism (2 caps of n - 2 triangles, 2 n wall triangles) instead
+  // of growing with the number of cuts.
+  const int n = 48;
+  TriangleMesh piece = MakeCylinder(0.01, 0.04, n);
+  const double volume = MeshVolume(piece);
+  double kept = volume;
+  for (int cut = 0; cut < 6; ++cut) {
+    const double angle = 0.3 * cut;
+    const Vector3d normal = Vector3d(std::cos(angle), std::sin(angle), 0.2).normalized();
+    const ClipResult clip = ClipMesh(piece, Plane{normal, 0.0005 * cut}, 1e-12);
+    piece = clip.below;
+    kept = MeshVolume(piece);
+    MergeCoplanarFaces(piece, 1e-12);
+    ExpectClosedAndOutward(piece);
+    EXPECT_NEAR(MeshVolume(piece), kept, kVolumeRelTolerance * volume) << "cut " << cut;
+  }
+  EXPECT_LT(piece.triangles.size(), static_cast<std::size_t>(4 * n));
+}
+
+}  // namespace
+}  // namespace asmv::parts::internal
