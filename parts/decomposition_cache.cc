@@ -66,7 +66,7 @@ class Writer {
   template <typename T>
   void Put(const T& value) {
     const auto* p = reinterpret_cast<const char*>(&value);
-    bytes_.insert(bytes_.end(), p, p + sizeof(T));
+    bytes_.append(p, sizeof(T));
   }
   std::string& bytes() { return bytes_; }
 

@@ -17,10 +17,10 @@ namespace {
 
 using ::testing::HasSubstr;
 
-// fk_reference.json gives poses to 6 decimals, so it matches to 5e-7; the issue asks 1e-6.
+// fk_reference.json gives poses to 6 decimals, so it matches to 5e-7; the conformance requirement is 1e-6.
 constexpr double kReferencePosition = 1e-6;
 constexpr double kReferenceRotation = 1e-6;
-// Round trips through IK: the solver converges to 1e-9; the issue asks 1e-6 m and 1e-5 rad.
+// Round trips through IK: the solver converges to 1e-9; the requirement is 1e-6 m and 1e-5 rad.
 constexpr double kRoundTripPosition = 1e-6;
 constexpr double kRoundTripRotation = 1e-5;
 // Central differences with h = 1e-6 are accurate to about h^2 times the third derivative.
