@@ -1,5 +1,7 @@
 #include "sim/scene.h"
 
+#include <cstdio>
+
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -366,6 +368,18 @@ class SceneReader {
 };
 
 }  // namespace
+
+std::string FormatSceneNumber(double value, int decimals) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
+  std::string s = buffer;
+  if (s.find('.') != std::string::npos) {
+    while (s.back() == '0') s.pop_back();
+    if (s.back() == '.') s.pop_back();
+  }
+  if (s == "-0") s = "0";
+  return s;
+}
 
 const char* LengthUnitName(LengthUnit unit) {
   switch (unit) {

@@ -25,6 +25,10 @@ enum class LengthUnit { kMetre, kCentimetre, kMillimetre };
 
 /// "m", "cm" or "mm".
 const char* LengthUnitName(LengthUnit unit);
+
+/// `value` as scene files write numbers: at most `decimals` decimals, no trailing zeros,
+/// "0" for negative zero.
+std::string FormatSceneNumber(double value, int decimals);
 /// Metres per unit (1, 0.01, 0.001).
 double MetresPer(LengthUnit unit);
 

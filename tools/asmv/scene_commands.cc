@@ -88,16 +88,9 @@ std::string Num(double value) {
 
 // A length in the scene's unit, to a micrometre, without trailing zeros.
 std::string Length(double metres, double metres_per_unit) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", static_cast<int>(std::lround(6 + std::log10(metres_per_unit))),
-                metres / metres_per_unit);
-  std::string s = buffer;
-  if (s.find('.') != std::string::npos) {
-    while (s.back() == '0') s.pop_back();
-    if (s.back() == '.') s.pop_back();
-  }
-  if (s == "-0") s = "0";
-  return s;
+  // Micrometre resolution whatever the unit.
+  return sim::FormatSceneNumber(metres / metres_per_unit,
+                                static_cast<int>(std::lround(6 + std::log10(metres_per_unit))));
 }
 
 // A pose without rotation, position in the scene's unit.

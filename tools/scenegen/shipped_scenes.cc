@@ -13,6 +13,7 @@
 #include "parts/mesh_check.h"
 #include "parts/shapes.h"
 #include "planner/error.h"
+#include "sim/scene.h"
 
 namespace asmv::scenegen {
 namespace {
@@ -260,18 +261,8 @@ std::vector<PartKeyframe> LowPlacement(const ScenePartDesign& part, double lift)
 
 // ---- scene files -------------------------------------------------------------------------
 
-// A number in millimetres with at most 4 decimals (0.1 micrometre), no trailing zeros.
-std::string Num(double value, int decimals) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
-  std::string s = buffer;
-  if (s.find('.') != std::string::npos) {
-    while (s.back() == '0') s.pop_back();
-    if (s.back() == '.') s.pop_back();
-  }
-  if (s == "-0") s = "0";
-  return s;
-}
+// A number with at most `decimals` decimals, no trailing zeros.
+std::string Num(double value, int decimals) { return sim::FormatSceneNumber(value, decimals); }
 
 std::string Triple(const Vector3d& v, double factor, int decimals) {
   return "[" + Num(v.x() * factor, decimals) + ", " + Num(v.y() * factor, decimals) + ", " +
