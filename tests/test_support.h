@@ -2,10 +2,13 @@
 // Helpers shared by the tests: the repository and shared-data locations, and running the
 // asmv command line.
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <string>
 #include <vector>
+
+#include "planner/error.h"
 
 namespace asmv::testing {
 
@@ -33,6 +36,17 @@ CommandResult RunAsmv(const std::vector<std::string>& args);
 
 /// True when missing shared data must fail (CI sets ASMV_REQUIRE_SHARED_DATA=1).
 bool SharedDataRequired();
+
+/// Expects `body` to throw asmv::Error whose message contains every one of `parts`.
+template <typename Body>
+void ExpectError(Body body, const std::vector<std::string>& parts) {
+  try {
+    body();
+    ADD_FAILURE() << "expected asmv::Error";
+  } catch (const Error& e) {
+    for (const auto& part : parts) EXPECT_THAT(e.what(), ::testing::HasSubstr(part));
+  }
+}
 
 }  // namespace asmv::testing
 

@@ -31,15 +31,7 @@ constexpr double kSameSolution = 1e-6;
 std::string ShippedArm() { return testing::SourceDir() + "/robots/ur5e/ur5e.urdf"; }
 std::string ShippedGripper() { return testing::SourceDir() + "/robots/ur5e/ur5e_gripper.urdf"; }
 
-template <typename Body>
-void ExpectError(Body body, const std::vector<std::string>& parts) {
-  try {
-    body();
-    FAIL() << "expected asmv::Error";
-  } catch (const Error& e) {
-    for (const auto& part : parts) EXPECT_THAT(e.what(), HasSubstr(part));
-  }
-}
+using testing::ExpectError;
 
 double RotationError(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   return Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle();

@@ -21,16 +21,7 @@ constexpr double kExact = 1e-12;
 
 std::string ShippedArm() { return testing::SourceDir() + "/robots/ur5e/ur5e_gripper.urdf"; }
 
-// Expects `body` to throw asmv::Error whose message contains every one of `parts`.
-template <typename Body>
-void ExpectError(Body body, const std::vector<std::string>& parts) {
-  try {
-    body();
-    FAIL() << "expected asmv::Error";
-  } catch (const Error& e) {
-    for (const auto& part : parts) EXPECT_THAT(e.what(), HasSubstr(part));
-  }
-}
+using testing::ExpectError;
 
 // A prismatic joint, a revolute joint and a mimic joint, with one of each geometry.
 constexpr const char* kSmallRobot = R"(<?xml version="1.0"?>
