@@ -54,11 +54,8 @@ asmv::sim::SweepRequest Insertion(asmv::sim::BodyId body) {
   return request;
 }
 
-void BM_SweepOnePiece(benchmark::State& state) {
-  CollisionWorld world;
-  AddScene(world);
-  // 8 mm peg, 40 mm long, in the 9 mm hole.
-  const auto body = world.AddMovingBody("peg", {Wedge(0.004, 0.0, 0.04, 0, 2 * M_PI, 32)});
+// Sweeps `body` down its insertion path repeatedly; reports sweeps and casts per second.
+void MeasureInsertion(CollisionWorld& world, asmv::sim::BodyId body, benchmark::State& state) {
   const auto request = Insertion(body);
   int casts = 0;
   for (auto _ : state) {
@@ -68,6 +65,14 @@ void BM_SweepOnePiece(benchmark::State& state) {
   }
   state.counters["sweeps/s"] = benchmark::Counter(state.iterations(), benchmark::Counter::kIsRate);
   state.counters["casts/s"] = benchmark::Counter(casts, benchmark::Counter::kIsRate);
+}
+
+void BM_SweepOnePiece(benchmark::State& state) {
+  CollisionWorld world;
+  AddScene(world);
+  // 8 mm peg, 40 mm long, in the 9 mm hole.
+  const auto body = world.AddMovingBody("peg", {Wedge(0.004, 0.0, 0.04, 0, 2 * M_PI, 32)});
+  MeasureInsertion(world, body, state);
 }
 BENCHMARK(BM_SweepOnePiece)->Unit(benchmark::kMillisecond);
 
@@ -82,15 +87,7 @@ void BM_SweepSixteenPieces(benchmark::State& state) {
     }
   }
   const auto body = world.AddMovingBody("peg", pieces);
-  const auto request = Insertion(body);
-  int casts = 0;
-  for (auto _ : state) {
-    const auto result = world.Sweep(request);
-    benchmark::DoNotOptimize(result.hits.size());
-    casts += result.casts;
-  }
-  state.counters["sweeps/s"] = benchmark::Counter(state.iterations(), benchmark::Counter::kIsRate);
-  state.counters["casts/s"] = benchmark::Counter(casts, benchmark::Counter::kIsRate);
+  MeasureInsertion(world, body, state);
 }
 BENCHMARK(BM_SweepSixteenPieces)->Unit(benchmark::kMillisecond);
 
