@@ -37,6 +37,7 @@ function(asmv_add_library name)
   target_link_libraries(asmv_${name} PUBLIC ${ARG_PUBLIC_LIBS} PRIVATE ${ARG_PRIVATE_LIBS})
 endfunction()
 
+add_subdirectory(tools/base)
 add_subdirectory(planner)
 add_subdirectory(parts)
 add_subdirectory(robots)

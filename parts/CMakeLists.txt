@@ -12,6 +12,6 @@ asmv_add_library(parts
     polygon_triangulation.cc
     shapes.cc
     surface_distance.cc
-  PUBLIC_LIBS Eigen3::Eigen asmv::planner
+  PUBLIC_LIBS asmv::base Eigen3::Eigen
   PRIVATE_LIBS assimp::assimp
 )

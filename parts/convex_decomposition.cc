@@ -16,8 +16,9 @@
 #include "parts/decomposition_cache.h"
 #include "parts/mesh_clip.h"
 #include "parts/surface_distance.h"
-#include "planner/error.h"
-#include "planner/log.h"
+#include "tools/base/error.h"
+#include "tools/base/log.h"
+#include "tools/base/number_format.h"
 
 namespace asmv::parts {
 namespace {
@@ -32,10 +33,8 @@ std::uint64_t EdgeKey(int a, int b) {
 }
 
 std::string Millimetres(const Vector3d& p) {
-  std::ostringstream out;
-  out.precision(6);
-  out << "(" << 1e3 * p.x() << ", " << 1e3 * p.y() << ", " << 1e3 * p.z() << ") mm";
-  return out.str();
+  return "(" + Significant(1e3 * p.x(), 6) + ", " + Significant(1e3 * p.y(), 6) + ", " +
+         Significant(1e3 * p.z(), 6) + ") mm";
 }
 
 double Diagonal(const std::vector<Vector3d>& points) {

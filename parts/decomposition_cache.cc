@@ -1,6 +1,6 @@
 #include "parts/decomposition_cache.h"
 
-#include <unistd.h>
+
 
 #include <cmath>
 #include <cstdio>
@@ -11,8 +11,9 @@
 #include <sstream>
 #include <vector>
 
-#include "planner/error.h"
-#include "planner/log.h"
+#include "tools/base/atomic_file.h"
+#include "tools/base/error.h"
+#include "tools/base/log.h"
 
 namespace asmv::parts::internal {
 namespace {
@@ -214,23 +215,7 @@ void StoreCachedDecomposition(const std::string& dir, const CacheKey& key,
   out.Put(Checksum(out.bytes(), out.bytes().size()));
   std::error_code error;
   std::filesystem::create_directories(dir, error);
-  std::string temporary = path;  // built step by step: GCC 12 warns falsely on a + b + c
-  temporary += ".tmp";
-  temporary += std::to_string(::getpid());
-  {
-    std::ofstream file(temporary, std::ios::binary | std::ios::trunc);
-    file.write(out.bytes().data(), static_cast<std::streamsize>(out.bytes().size()));
-    file.close();
-    if (!file) {
-      std::filesystem::remove(temporary, error);
-      throw Error(path + ": cannot write the convex decomposition cache file");
-    }
-  }
-  std::filesystem::rename(temporary, path, error);
-  if (error) {
-    std::filesystem::remove(temporary, error);
-    throw Error(path + ": cannot write the convex decomposition cache file");
-  }
+  WriteFileAtomically(path, out.bytes());
 }
 
 }  // namespace asmv::parts::internal

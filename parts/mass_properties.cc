@@ -5,7 +5,7 @@
 #include <string>
 
 #include "parts/mesh_check.h"
-#include "planner/error.h"
+#include "tools/base/error.h"
 
 namespace asmv::parts {
 namespace {

@@ -10,16 +10,12 @@
 #include <sstream>
 
 #include "parts/mesh_repair.h"
+#include "tools/base/number_format.h"
 
 namespace asmv::parts {
 namespace {
 
-std::string Metres(double value) {
-  std::ostringstream out;
-  out.precision(6);
-  out << value << " m";
-  return out.str();
-}
+std::string Metres(double value) { return Significant(value, 6) + " m"; }
 
 // Union-find over vertex indices, for counting shells.
 class DisjointSets {

@@ -15,7 +15,7 @@
 #include <sstream>
 #include <unordered_map>
 
-#include "planner/error.h"
+#include "tools/base/error.h"
 
 namespace asmv::parts {
 namespace {

@@ -13,7 +13,8 @@
 #include <sstream>
 
 #include "parts/polygon_triangulation.h"
-#include "planner/error.h"
+#include "tools/base/error.h"
+#include "tools/base/atomic_file.h"
 
 namespace asmv::parts {
 namespace {
@@ -108,25 +109,6 @@ void RequireDisjointSimpleLoops(const std::vector<Eigen::Vector2d>& points,
   }
 }
 
-void WriteFileThroughTemporary(const std::string& path, const std::string& bytes) {
-  const std::string temporary = path + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error("cannot write " + path + ": " + std::strerror(errno));
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.close();
-    if (!out) {
-      std::filesystem::remove(temporary);
-      throw Error("cannot write " + path + ": write failed");
-    }
-  }
-  std::error_code error;
-  std::filesystem::rename(temporary, path, error);
-  if (error) {
-    std::filesystem::remove(temporary);
-    throw Error("cannot write " + path + ": " + error.message());
-  }
-}
 
 Eigen::Vector3f FacetNormal(const TriangleMesh& mesh, const Eigen::Vector3i& t) {
   const Eigen::Vector3d n =
@@ -328,7 +310,7 @@ void WriteBinaryStl(const TriangleMesh& mesh, const std::string& path) {
     bytes.append(reinterpret_cast<const char*>(record), sizeof(record));
     bytes.append(2, '\0');  // attribute byte count
   }
-  WriteFileThroughTemporary(path, bytes);
+  WriteFileAtomically(path, bytes);
 }
 
 void WriteAsciiStl(const TriangleMesh& mesh, const std::string& path,
@@ -346,7 +328,7 @@ void WriteAsciiStl(const TriangleMesh& mesh, const std::string& path,
     out << "    endloop\n  endfacet\n";
   }
   out << "endsolid " << solid_name << "\n";
-  WriteFileThroughTemporary(path, out.str());
+  WriteFileAtomically(path, out.str());
 }
 
 }  // namespace asmv::parts

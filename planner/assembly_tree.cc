@@ -2,7 +2,7 @@
 
 #include <random>
 
-#include "planner/error.h"
+#include "tools/base/error.h"
 
 namespace asmv::planner {
 

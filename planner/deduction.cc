@@ -1,6 +1,6 @@
 #include "planner/deduction.h"
 
-#include "planner/error.h"
+#include "tools/base/error.h"
 
 namespace asmv::planner {
 

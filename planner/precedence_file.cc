@@ -4,8 +4,8 @@
 #include <map>
 #include <sstream>
 
-#include "planner/error.h"
-#include "planner/yaml_input.h"
+#include "tools/base/error.h"
+#include "tools/base/yaml_input.h"
 
 namespace asmv::planner {
 namespace {

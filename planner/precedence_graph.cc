@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <numeric>
 
-#include "planner/error.h"
+#include "tools/base/error.h"
 
 namespace asmv::planner {
 

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "planner/error.h"
+#include "tools/base/error.h"
 
 namespace asmv::planner {
 namespace {

@@ -6,13 +6,14 @@
 #include <cmath>
 #include <limits>
 
-#include "planner/error.h"
+#include "tools/base/error.h"
 #include "robots/ur_wrist.h"
+#include "tools/base/constants.h"
 
 namespace asmv::robots {
 namespace {
 
-constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
+constexpr double kTwoPi = 2.0 * kPi;
 // Damping added to the residual-dependent term of Levenberg-Marquardt: keeps the normal
 // equations solvable at singular configurations without slowing convergence elsewhere.
 constexpr double kBaseDamping = 1e-9;

@@ -12,11 +12,8 @@
 #include <mutex>
 #include <sstream>
 
-#include "planner/error.h"
-
-#ifdef ASMV_ROBOTS_HAVE_MESH_IMPORT
 #include "parts/mesh_import.h"
-#endif
+#include "tools/base/error.h"
 
 namespace asmv::robots {
 namespace {
@@ -420,17 +417,8 @@ Eigen::Isometry3d JointMotion(const Joint& joint, double q) {
   return X_JC;
 }
 
-bool MeshLoadingAvailable() {
-#ifdef ASMV_ROBOTS_HAVE_MESH_IMPORT
-  return true;
-#else
-  return false;
-#endif
-}
-
 parts::TriangleMesh LoadMesh(const MeshGeometry& mesh) {
   if (mesh.path.empty()) throw Error("mesh '" + mesh.uri + "' was not found when loading");
-#ifdef ASMV_ROBOTS_HAVE_MESH_IMPORT
   parts::TriangleMesh triangles = parts::ImportMesh(mesh.path).mesh;
   for (Eigen::Vector3d& vertex : triangles.vertices) vertex = vertex.cwiseProduct(mesh.scale);
   // A mirroring scale (an odd number of negative factors) turns the faces inside out.
@@ -438,9 +426,6 @@ parts::TriangleMesh LoadMesh(const MeshGeometry& mesh) {
     for (Eigen::Vector3i& triangle : triangles.triangles) std::swap(triangle[1], triangle[2]);
   }
   return triangles;
-#else
-  throw Error(mesh.path + ": this build cannot load meshes (no mesh importer linked)");
-#endif
 }
 
 }  // namespace asmv::robots

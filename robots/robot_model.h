@@ -147,12 +147,9 @@ class RobotModel {
 /// Motion of a joint at value q: X_JC (rotation about, or translation along, axis_J).
 Eigen::Isometry3d JointMotion(const Joint& joint, double q);
 
-/// True when this build can load mesh files (the parts importer is linked in).
-bool MeshLoadingAvailable();
-
 /// Loads a mesh shape's triangles in the shape frame S (the file's coordinates times
 /// `scale`), through the parts importer. Throws asmv::Error naming the file when it cannot
-/// be read, or when the build has no mesh importer.
+/// be read.
 parts::TriangleMesh LoadMesh(const MeshGeometry& mesh);
 
 }  // namespace asmv::robots

@@ -3,11 +3,11 @@
 #include <cmath>
 
 #include "robots/kinematics.h"
+#include "tools/base/constants.h"
 
 namespace asmv::robots::internal {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 // Axes count as parallel, perpendicular or meeting within this (URDFs round pi/2 to 1e-10).
 constexpr double kGeometry = 1e-7;
 // The fitted table must reproduce the chain's poses to this; IK polishes the rest.

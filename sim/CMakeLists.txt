@@ -7,6 +7,6 @@ asmv_add_library(sim
     sweep_oracle.cc
     trace.cc
     trace_synth.cc
-  PUBLIC_LIBS asmv::robots asmv::parts asmv::planner Eigen3::Eigen
+  PUBLIC_LIBS asmv::robots asmv::parts asmv::planner asmv::base Eigen3::Eigen
   PRIVATE_LIBS PkgConfig::BULLET
 )

@@ -11,14 +11,15 @@
 #include <variant>
 
 #include "parts/convex_hull.h"
-#include "planner/error.h"
-#include "planner/log.h"
+#include "tools/base/error.h"
+#include "tools/base/log.h"
 #include "sim/bullet/collision_world.h"
+#include "tools/base/constants.h"
+#include "tools/base/number_format.h"
 
 namespace asmv::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 // A snapped pose this close to the scene's assembled pose is the same pose.
 constexpr double kSamePoseM = 1e-6;
 constexpr double kSamePoseRad = 1e-6;
@@ -27,12 +28,7 @@ constexpr double kSamePoseRad = 1e-6;
 constexpr double kFurtherMateM = 1e-4;
 constexpr double kFurtherMateRad = 1e-3;
 
-std::string Mm(double metres) {
-  std::ostringstream out;
-  out.precision(3);
-  out << std::fixed << metres * 1000 << " mm";
-  return out.str();
-}
+std::string Mm(double metres) { return Fixed(metres * 1000, 3) + " mm"; }
 
 double AxisAngle(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   const double c = std::clamp(a.linear().col(2).dot(b.linear().col(2)), -1.0, 1.0);

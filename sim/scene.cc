@@ -5,14 +5,15 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
-#include <numbers>
 
 #include "parts/mesh_import.h"
 #include "parts/shapes.h"
-#include "planner/error.h"
-#include "planner/yaml_input.h"
+#include "tools/base/error.h"
+#include "tools/base/yaml_input.h"
 
 #include "robots/robot_model.h"
+#include "tools/base/constants.h"
+#include "tools/base/number_format.h"
 
 namespace asmv::sim {
 namespace {
@@ -69,9 +70,7 @@ class SceneReader {
  private:
   LengthUnit ReadUnit(const YAML::Node& node) const {
     const std::string name = file_.As<std::string>(node, "a unit name");
-    if (name == "m") return LengthUnit::kMetre;
-    if (name == "cm") return LengthUnit::kCentimetre;
-    if (name == "mm") return LengthUnit::kMillimetre;
+    if (const std::optional<LengthUnit> unit = ParseLengthUnit(name)) return *unit;
     file_.Fail(node, "unknown unit '" + name + "' (expected m, cm or mm)");
   }
 
@@ -109,7 +108,7 @@ class SceneReader {
     }
     if (node["rpy_deg"]) {
       const Vector3d rpy = Triple(node["rpy_deg"], "roll, pitch, yaw in degrees") *
-                           (std::numbers::pi / 180.0);
+                           kRadPerDeg;
       X.linear() = (Eigen::AngleAxisd(rpy.z(), Vector3d::UnitZ()) *
                     Eigen::AngleAxisd(rpy.y(), Vector3d::UnitY()) *
                     Eigen::AngleAxisd(rpy.x(), Vector3d::UnitX()))
@@ -174,7 +173,7 @@ class SceneReader {
     }
     if (node["alignment_angle_deg"]) {
       physics.alignment_angle_rad =
-          Positive(node["alignment_angle_deg"], "an alignment angle in degrees") * std::numbers::pi / 180.0;
+          Positive(node["alignment_angle_deg"], "an alignment angle in degrees") * kPi / 180.0;
     }
     return physics;
   }
@@ -369,16 +368,11 @@ class SceneReader {
 
 }  // namespace
 
-std::string FormatSceneNumber(double value, int decimals) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
-  std::string s = buffer;
-  if (s.find('.') != std::string::npos) {
-    while (s.back() == '0') s.pop_back();
-    if (s.back() == '.') s.pop_back();
+std::optional<LengthUnit> ParseLengthUnit(std::string_view name) {
+  for (LengthUnit unit : {LengthUnit::kMetre, LengthUnit::kCentimetre, LengthUnit::kMillimetre}) {
+    if (name == LengthUnitName(unit)) return unit;
   }
-  if (s == "-0") s = "0";
-  return s;
+  return std::nullopt;
 }
 
 const char* LengthUnitName(LengthUnit unit) {

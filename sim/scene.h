@@ -10,6 +10,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "parts/collision_shape.h"
@@ -17,6 +18,7 @@
 #include "parts/mass_properties.h"
 #include "parts/mesh.h"
 #include "parts/mesh_check.h"
+#include "tools/base/constants.h"
 
 namespace asmv::sim {
 
@@ -25,10 +27,9 @@ enum class LengthUnit { kMetre, kCentimetre, kMillimetre };
 
 /// "m", "cm" or "mm".
 const char* LengthUnitName(LengthUnit unit);
+/// The unit named "m", "cm" or "mm", or nullopt for any other name.
+std::optional<LengthUnit> ParseLengthUnit(std::string_view name);
 
-/// `value` as scene files write numbers: at most `decimals` decimals, no trailing zeros,
-/// "0" for negative zero.
-std::string FormatSceneNumber(double value, int decimals);
 /// Metres per unit (1, 0.01, 0.001).
 double MetresPer(LengthUnit unit);
 
@@ -94,7 +95,7 @@ struct PhysicsSettings {
   /// An alignment frame lines up with a reference frame when their origins are within this
   /// distance and their z axes within alignment_angle_rad.
   double alignment_distance_m = 0.01;
-  double alignment_angle_rad = 10.0 * 3.14159265358979323846 / 180.0;
+  double alignment_angle_rad = 10.0 * kPi / 180.0;
 };
 
 /// Steel, used when a part gives neither density nor mass. kg/m^3.

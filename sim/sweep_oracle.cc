@@ -5,7 +5,7 @@
 #include <set>
 #include <thread>
 
-#include "planner/error.h"
+#include "tools/base/error.h"
 #include "sim/bullet/collision_world.h"
 
 namespace asmv::sim {

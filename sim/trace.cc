@@ -7,19 +7,14 @@
 #include <set>
 #include <sstream>
 
-#include "planner/error.h"
-#include "planner/yaml_input.h"
+#include "tools/base/error.h"
+#include "tools/base/yaml_input.h"
+#include "tools/base/number_format.h"
 
 namespace asmv::sim {
 namespace {
 
 constexpr const char* kCsvHeader = "t,x,y,z,qw,qx,qy,qz";
-
-std::string Shortest(double value) {
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
-  return std::string(buffer, result.ptr);
-}
 
 std::vector<TraceSample> ReadCsv(const std::string& path, double quaternion_tolerance) {
   std::ifstream in(path, std::ios::binary);

@@ -6,14 +6,13 @@
 #include <random>
 #include <set>
 
-#include "planner/error.h"
-#include "planner/yaml_input.h"
+#include "tools/base/error.h"
+#include "tools/base/yaml_input.h"
+#include "tools/base/constants.h"
 
 namespace asmv::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDegToRad = kPi / 180.0;
 // Rotational tremor: the translational amplitude seen at this lever arm (wrist to
 // fingertips), so that 1 mm of tremor turns the part by about 0.2 degrees.
 constexpr double kTremorLeverM = 0.25;
@@ -60,7 +59,7 @@ Eigen::Isometry3d ReadPose(const YamlFile& file, const YAML::Node& node,
   file.RejectUnknownKeys(node, keys);
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.translation() = ReadVector(file, file.Required(node, "position"), "position (metres)");
-  if (node["rpy_deg"]) X.linear() = RollPitchYaw(ReadVector(file, node["rpy_deg"], "rpy_deg") * kDegToRad);
+  if (node["rpy_deg"]) X.linear() = RollPitchYaw(ReadVector(file, node["rpy_deg"], "rpy_deg") * kRadPerDeg);
   return X;
 }
 
@@ -179,7 +178,7 @@ KeyframeFile LoadKeyframes(const std::string& path) {
     file.RejectUnknownKeys(noise, {"tremor_mm", "release_offset_mm", "release_angle_deg"});
     if (noise["tremor_mm"]) result.noise.tremor_m = ReadNonNegative(file, noise["tremor_mm"], "tremor_mm") / 1000;
     if (noise["release_offset_mm"]) result.noise.release_offset_m = ReadNonNegative(file, noise["release_offset_mm"], "release_offset_mm") / 1000;
-    if (noise["release_angle_deg"]) result.noise.release_angle_rad = ReadNonNegative(file, noise["release_angle_deg"], "release_angle_deg") * kDegToRad;
+    if (noise["release_angle_deg"]) result.noise.release_angle_rad = ReadNonNegative(file, noise["release_angle_deg"], "release_angle_deg") * kRadPerDeg;
   }
   const YAML::Node tasks = file.Required(root, "tasks");
   if (!tasks.IsSequence() || tasks.size() == 0) file.Fail(tasks, "expected a non-empty list of tasks");

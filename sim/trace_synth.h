@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "sim/trace.h"
+#include "tools/base/constants.h"
 
 namespace asmv::sim {
 
@@ -41,7 +42,7 @@ struct HandNoise {
   double release_offset_m = 3e-3;
   /// The part is released turned by up to this angle about the final approach direction,
   /// radians.
-  double release_angle_rad = 2.0 * 3.14159265358979323846 / 180.0;
+  double release_angle_rad = 2.0 * kPi / 180.0;
 };
 
 /// A keyframe file.

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "planner/error.h"
+#include "tools/base/error.h"
 
 namespace asmv::testing {
 

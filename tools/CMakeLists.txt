@@ -1,7 +1,6 @@
 # The asmv command line. Each command family lives in its own file; main.cc only wires them.
 add_executable(asmv
   asmv/main.cc
-  asmv/output.cc
   asmv/planner_commands.cc
   asmv/planner_report.cc
   asmv/robot_commands.cc
@@ -10,12 +9,9 @@ add_executable(asmv
   asmv/plan_command.cc
 )
 target_compile_options(asmv PRIVATE ${ASMV_COMPILE_OPTIONS})
-target_link_libraries(asmv PRIVATE asmv::planner CLI11::CLI11 nlohmann_json::nlohmann_json)
-foreach(module parts robots sim)
-  if(TARGET asmv_${module})
-    target_link_libraries(asmv PRIVATE asmv::${module})
-  endif()
-endforeach()
+target_link_libraries(asmv PRIVATE
+  asmv::sim asmv::robots asmv::parts asmv::planner asmv::base
+  CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(asmv PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 # scenegen: regenerates the shipped scenes' meshes and files (scenes/die-set, scenes/pendulum).

@@ -17,7 +17,7 @@
 #include <variant>
 
 #include "parts/convex_hull.h"
-#include "planner/error.h"
+#include "tools/base/error.h"
 
 namespace asmv::sim {
 namespace {

@@ -17,7 +17,7 @@
 #include "parts/convex_hull.h"
 #include "parts/mesh_import.h"
 #include "parts/shapes.h"
-#include "planner/error.h"
+#include "tools/base/error.h"
 #include "tests/test_support.h"
 
 namespace asmv::parts {

@@ -8,7 +8,7 @@
 #include <numbers>
 
 #include "parts/shapes.h"
-#include "planner/error.h"
+#include "tools/base/error.h"
 
 namespace asmv::parts {
 namespace {

@@ -12,7 +12,7 @@
 
 #include "parts/mesh_check.h"
 #include "parts/shapes.h"
-#include "planner/error.h"
+#include "tools/base/error.h"
 #include "tests/test_support.h"
 
 namespace asmv::parts {

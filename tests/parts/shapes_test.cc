@@ -9,7 +9,7 @@
 
 #include "parts/mesh_check.h"
 #include "parts/mesh_import.h"
-#include "planner/error.h"
+#include "tools/base/error.h"
 #include "tests/test_support.h"
 
 namespace asmv::parts {

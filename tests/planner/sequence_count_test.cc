@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "planner/assembly_tree.h"
-#include "planner/error.h"
+#include "tools/base/error.h"
 #include "tests/planner/planner_test_util.h"
 
 namespace asmv::planner {

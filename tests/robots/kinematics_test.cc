@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
-#include "planner/error.h"
+#include "tools/base/error.h"
 #include "tests/test_support.h"
 
 namespace asmv::robots {

@@ -7,7 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "planner/error.h"
+#include "tools/base/error.h"
 #include "tests/test_support.h"
 
 namespace asmv::robots {
@@ -247,7 +247,6 @@ TEST(RobotModelTest, MissingFileAndUnknownNamesAreErrors) {
 // The conformance robots' collision meshes load through the parts importer.
 TEST(RobotModelTest, SharedRobotMeshesLoad) {
   ASMV_REQUIRE_SHARED_DATA();
-  if (!MeshLoadingAvailable()) GTEST_SKIP() << "this build has no mesh importer";
   const std::string data = testing::SharedDataDir();
   RobotLoadOptions options;
   options.package_paths = {data + "/universal_robot", data};

@@ -6,7 +6,7 @@
 #include <thread>
 
 #include "parts/shapes.h"
-#include "planner/error.h"
+#include "tools/base/error.h"
 
 namespace asmv::sim {
 namespace {

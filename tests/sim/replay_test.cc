@@ -5,7 +5,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "planner/error.h"
+#include "tools/base/error.h"
 #include "tests/sim/hand_scene.h"
 
 namespace asmv::sim {

@@ -14,7 +14,7 @@
 #include "planner/deduction.h"
 #include "robots/kinematics.h"
 #include "robots/robot_model.h"
-#include "planner/error.h"
+#include "tools/base/error.h"
 #include "sim/trace_synth.h"
 #include "tests/test_support.h"
 

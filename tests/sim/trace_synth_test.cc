@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "planner/error.h"
+#include "tools/base/error.h"
 #include "tests/test_support.h"
 
 namespace asmv::sim {

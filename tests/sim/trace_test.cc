@@ -3,7 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "planner/error.h"
+#include "tools/base/error.h"
 #include "tests/test_support.h"
 
 namespace asmv::sim {

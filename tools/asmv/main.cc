@@ -3,8 +3,8 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
-#include "planner/error.h"
-#include "planner/log.h"
+#include "tools/base/error.h"
+#include "tools/base/log.h"
 #include "tools/asmv/commands.h"
 
 int main(int argc, char** argv) {

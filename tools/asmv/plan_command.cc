@@ -11,7 +11,7 @@
 
 #include "planner/assembly_tree.h"
 #include "planner/deduction.h"
-#include "planner/error.h"
+#include "tools/base/error.h"
 #include "planner/precedence_file.h"
 #include "planner/sequence_count.h"
 #include "sim/replay.h"
@@ -19,13 +19,14 @@
 #include "sim/sweep_oracle.h"
 #include "sim/trace.h"
 #include "tools/asmv/commands.h"
-#include "tools/asmv/output.h"
 #include "tools/asmv/planner_report.h"
+#include "tools/base/constants.h"
+#include "tools/base/number_format.h"
+#include "tools/base/atomic_file.h"
 
 namespace asmv::cli {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 struct PlanArguments {
   std::string scene;
@@ -37,13 +38,6 @@ struct PlanArguments {
   bool timings = false;
   int threads = 0;
 };
-
-std::string Fixed(double value, int digits) {
-  std::ostringstream out;
-  out.precision(digits);
-  out << std::fixed << value;
-  return out.str();
-}
 
 // Wall time per phase, in the order run.
 class Phases {

@@ -5,7 +5,7 @@
 
 #include "planner/assembly_tree.h"
 #include "planner/deduction.h"
-#include "planner/error.h"
+#include "tools/base/error.h"
 #include "planner/precedence_file.h"
 #include "planner/sequence_count.h"
 #include "tools/asmv/commands.h"

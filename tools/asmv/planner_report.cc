@@ -1,4 +1,5 @@
 #include "tools/asmv/planner_report.h"
+#include "tools/base/number_format.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -16,20 +17,14 @@ std::string PartName(const std::vector<std::string>& parts, int i) {
   return i == 0 ? "workstation" : parts[i - 1];
 }
 
-std::string Format(const char* format, double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, format, value);
-  return buffer;
-}
-
 std::string EvidenceText(const planner::DirectAnswer& answer) {
   std::string text = planner::ReasonName(answer.reason);
   if (answer.hit) {
     const planner::SweepHit& hit = *answer.hit;
     text += ": " + hit.moving_body + " at sample " + std::to_string(hit.sample) +
-            " (t = " + Format("%.3f", hit.time_s) + " s), depth " +
-            Format("%.2f", hit.depth_m * 1e3) + " mm at (" + Format("%.4f", hit.point_W[0]) + ", " +
-            Format("%.4f", hit.point_W[1]) + ", " + Format("%.4f", hit.point_W[2]) + ") m";
+            " (t = " + Fixed(hit.time_s, 3) + " s), depth " +
+            Fixed(hit.depth_m * 1e3, 2) + " mm at (" + Fixed(hit.point_W[0], 4) + ", " +
+            Fixed(hit.point_W[1], 4) + ", " + Fixed(hit.point_W[2], 4) + ") m";
   }
   if (!answer.detail.empty()) text += (answer.hit ? "; " : ": ") + answer.detail;
   return text;

@@ -7,10 +7,11 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "planner/error.h"
+#include "tools/base/error.h"
 #include "robots/kinematics.h"
 #include "robots/robot_model.h"
 #include "tools/asmv/commands.h"
+#include "tools/base/number_format.h"
 
 namespace asmv::cli {
 namespace {
@@ -29,17 +30,10 @@ struct RobotOptions {
   bool json = false;
 };
 
-// Shortest text that reads back as the same double.
-std::string Number(double value) {
-  char buffer[32];
-  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof(buffer), value);
-  return std::string(buffer, end);
-}
-
 std::string Numbers(const Eigen::VectorXd& values, const char* separator) {
   std::string out;
   for (Eigen::Index i = 0; i < values.size(); ++i) {
-    out += (i ? separator : "") + Number(values[i]);
+    out += (i ? separator : "") + Shortest(values[i]);
   }
   return out;
 }
@@ -111,11 +105,11 @@ std::string GeometryText(const robots::Geometry& geometry) {
     return "box " + Numbers(box->size_m, " ") + " m";
   }
   if (const auto* cylinder = std::get_if<robots::CylinderGeometry>(&geometry)) {
-    return "cylinder radius " + Number(cylinder->radius_m) + " m, length " +
-           Number(cylinder->length_m) + " m";
+    return "cylinder radius " + Shortest(cylinder->radius_m) + " m, length " +
+           Shortest(cylinder->length_m) + " m";
   }
   if (const auto* sphere = std::get_if<robots::SphereGeometry>(&geometry)) {
-    return "sphere radius " + Number(sphere->radius_m) + " m";
+    return "sphere radius " + Shortest(sphere->radius_m) + " m";
   }
   const auto& mesh = std::get<robots::MeshGeometry>(geometry);
   return "mesh " + mesh.path + " scale " + Numbers(mesh.scale, " ");
@@ -211,12 +205,12 @@ void RunInfo(const RobotOptions& o) {
               << model.links()[joint.parent_link].name << " -> "
               << model.links()[joint.child_link].name;
     if (joint.is_movable()) {
-      std::cout << ", axis " << Numbers(joint.axis_J, " ") << ", limits [" << Number(joint.lower)
-                << ", " << Number(joint.upper) << "]";
+      std::cout << ", axis " << Numbers(joint.axis_J, " ") << ", limits [" << Shortest(joint.lower)
+                << ", " << Shortest(joint.upper) << "]";
     }
     if (joint.mimic) {
       std::cout << ", mimics " << model.joints()[joint.mimic->master_joint].name << " x "
-                << Number(joint.mimic->multiplier) << " + " << Number(joint.mimic->offset);
+                << Shortest(joint.mimic->multiplier) << " + " << Shortest(joint.mimic->offset);
     }
     std::cout << '\n';
   }
@@ -285,8 +279,8 @@ void RunIk(const RobotOptions& o) {
   } else {
     std::cout << "status: " << (result.solved() ? "solved" : "unreachable") << '\n'
               << "q: " << Numbers(result.q, ",") << '\n'
-              << "position_error_m: " << Number(result.position_error_m) << '\n'
-              << "orientation_error_rad: " << Number(result.orientation_error_rad) << '\n'
+              << "position_error_m: " << Shortest(result.position_error_m) << '\n'
+              << "orientation_error_rad: " << Shortest(result.orientation_error_rad) << '\n'
               << "solutions_found: " << result.solutions_found
               << (result.closed_form ? " (closed form)"
                                      : " (of " + std::to_string(result.seeds_tried) + " seeds)")

@@ -12,10 +12,11 @@
 #include "parts/mass_properties.h"
 #include "parts/mesh_check.h"
 #include "parts/mesh_import.h"
-#include "planner/error.h"
+#include "tools/base/error.h"
 #include "sim/scene.h"
 #include "tools/asmv/commands.h"
-#include "tools/asmv/output.h"
+#include "tools/base/number_format.h"
+#include "tools/base/atomic_file.h"
 
 namespace asmv::cli {
 namespace {
@@ -78,18 +79,10 @@ std::vector<fs::path> MeshFiles(const std::vector<std::string>& inputs) {
   return files;
 }
 
-std::string Num(double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.6g", value);
-  std::string s = buffer;
-  if (s == "-0") s = "0";
-  return s;
-}
-
 // A length in the scene's unit, to a micrometre, without trailing zeros.
 std::string Length(double metres, double metres_per_unit) {
   // Micrometre resolution whatever the unit.
-  return sim::FormatSceneNumber(metres / metres_per_unit,
+  return Trimmed(metres / metres_per_unit,
                                 static_cast<int>(std::lround(6 + std::log10(metres_per_unit))));
 }
 
@@ -108,12 +101,9 @@ struct AuthoredPart {
 };
 
 void RunInit(const InitOptions& options) {
-  sim::LengthUnit unit;
-  if (options.units == "m") unit = sim::LengthUnit::kMetre;
-  else if (options.units == "cm") unit = sim::LengthUnit::kCentimetre;
-  else if (options.units == "mm") unit = sim::LengthUnit::kMillimetre;
-  else throw Error("--units: unknown unit '" + options.units + "' (expected m, cm or mm)");
-  const double metres_per_unit = sim::MetresPer(unit);
+  const std::optional<sim::LengthUnit> unit = sim::ParseLengthUnit(options.units);
+  if (!unit) throw Error("--units: unknown unit '" + options.units + "' (expected m, cm or mm)");
+  const double metres_per_unit = sim::MetresPer(*unit);
   if (!(options.density_kg_m3 > 0) || !std::isfinite(options.density_kg_m3)) {
     throw Error("--density: expected a positive density in kg/m^3");
   }
@@ -185,7 +175,7 @@ void RunInit(const InitOptions& options) {
   out << "# Scene authored by `asmv scene init` from " << authored.size() << " mesh files.\n"
       << "# Part frames are the mesh files' frames. Add mate frames, a robot and a trace as needed.\n"
       << "version: 1\n"
-      << "units: " << sim::LengthUnitName(unit) << "\n"
+      << "units: " << sim::LengthUnitName(*unit) << "\n"
       << "workstation:\n"
       << "  table:\n"
       << "    size: [" << Length(table_size.x(), metres_per_unit) << ", " << Length(table_size.y(), metres_per_unit)
@@ -193,11 +183,11 @@ void RunInit(const InitOptions& options) {
       << "    pose: " << Position(Vector3d(0, 0, -table_size.z() / 2), metres_per_unit) << "\n"
       << "parts:\n";
   for (const AuthoredPart& part : authored) {
-    out << "  # " << part.report.triangle_count << " triangles, volume " << Num(part.mass.volume_m3)
-        << " m^3, mass " << Num(part.mass.mass_kg) << " kg\n"
+    out << "  # " << part.report.triangle_count << " triangles, volume " << Significant(part.mass.volume_m3, 6)
+        << " m^3, mass " << Significant(part.mass.mass_kg, 6) << " kg\n"
         << "  - id: " << part.id << "\n"
         << "    mesh: " << part.mesh_relative << "\n"
-        << "    density: " << Num(options.density_kg_m3) << "\n"
+        << "    density: " << Significant(options.density_kg_m3, 6) << "\n"
         << "    start_pose: " << Position(part.start_m, metres_per_unit) << "\n";
     if (options.assembled) out << "    assembled_pose: " << Position(placement(0), metres_per_unit) << "\n";
   }
@@ -219,7 +209,7 @@ void RunInit(const InitOptions& options) {
   }
   WriteFileAtomically(options.output, out.str());
   std::cout << "wrote " << options.output << ": " << authored.size() << " parts, table "
-            << Num(table_size.x()) << " x " << Num(table_size.y()) << " m\n";
+            << Significant(table_size.x(), 6) << " x " << Significant(table_size.y(), 6) << " m\n";
 }
 
 struct CheckOptions {
@@ -251,11 +241,11 @@ void RunCheck(const CheckOptions& options) {
       pieces = std::to_string(result.pieces.size());
       if (!result.fidelity.threshold_met) {
         warnings.push_back("decomposition did not reach its concavity threshold (volume error " +
-                           Num(100 * result.fidelity.volume_error) + "%)");
+                           Significant(100 * result.fidelity.volume_error, 6) + "%)");
       }
     }
     std::cout << Cell(part.id, 18) << Cell(std::to_string(part.mesh_report.triangle_count), 10)
-              << Cell(Num(part.mass.volume_m3 * 1e6), 12) << Cell(Num(part.mass.mass_kg), 10)
+              << Cell(Significant(part.mass.volume_m3 * 1e6, 6), 12) << Cell(Significant(part.mass.mass_kg, 6), 10)
               << Cell(sim::CollisionSourceName(part.collision_source), 11) << Cell(pieces, 7)
               << Cell(std::to_string(part.frames.size()), 7) << (warnings.empty() ? "-" : std::to_string(warnings.size()))
               << "\n";

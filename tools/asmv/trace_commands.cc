@@ -6,11 +6,11 @@
 #include <optional>
 #include <string>
 
-#include "planner/error.h"
+#include "tools/base/error.h"
 #include "sim/trace.h"
 #include "sim/trace_synth.h"
 #include "tools/asmv/commands.h"
-#include "tools/asmv/output.h"
+#include "tools/base/atomic_file.h"
 
 namespace asmv::cli {
 namespace {

@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <iostream>
 
-#include "planner/error.h"
+#include "tools/base/error.h"
 #include "tools/scenegen/shipped_scenes.h"
 
 int main(int argc, char** argv) {

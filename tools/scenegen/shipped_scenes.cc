@@ -6,14 +6,16 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <numbers>
 #include <sstream>
 #include <tuple>
 
 #include "parts/mesh_check.h"
 #include "parts/shapes.h"
-#include "planner/error.h"
+#include "tools/base/error.h"
 #include "sim/scene.h"
+#include "tools/base/constants.h"
+#include "tools/base/number_format.h"
+#include "tools/base/atomic_file.h"
 
 namespace asmv::scenegen {
 namespace {
@@ -59,13 +61,13 @@ constexpr double kInsertStretch_mm = 60;
 // here along world y or world x.
 Isometry3d GraspClosingAlongY(double x_mm, double y_mm, double z_mm) {
   Isometry3d X = At(x_mm, y_mm, z_mm);
-  X.linear() = Eigen::AngleAxisd(std::numbers::pi, Vector3d::UnitX()).toRotationMatrix();
+  X.linear() = Eigen::AngleAxisd(kPi, Vector3d::UnitX()).toRotationMatrix();
   return X;
 }
 Isometry3d GraspClosingAlongX(double x_mm, double y_mm, double z_mm) {
   Isometry3d X = At(x_mm, y_mm, z_mm);
-  X.linear() = (Eigen::AngleAxisd(std::numbers::pi / 2, Vector3d::UnitZ()) *
-                Eigen::AngleAxisd(std::numbers::pi, Vector3d::UnitX()))
+  X.linear() = (Eigen::AngleAxisd(kPi / 2, Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(kPi, Vector3d::UnitX()))
                    .toRotationMatrix();
   return X;
 }
@@ -95,7 +97,7 @@ Polygon2d Circle(double r_mm, double u_mm, double v_mm, int segments = kRoundSeg
 void AppendArc(double cu, double cv, double r, double a0_deg, double a1_deg, Polygon2d& out) {
   const int steps = std::max(1, static_cast<int>(std::ceil(std::abs(a1_deg - a0_deg) / 7.5)));
   for (int k = 0; k <= steps; ++k) {
-    const double a = (a0_deg + (a1_deg - a0_deg) * k / steps) * std::numbers::pi / 180.0;
+    const double a = (a0_deg + (a1_deg - a0_deg) * k / steps) * kPi / 180.0;
     out.push_back(Mm2(cu + r * std::cos(a), cv + r * std::sin(a)));
   }
 }
@@ -262,11 +264,10 @@ std::vector<PartKeyframe> LowPlacement(const ScenePartDesign& part, double lift)
 // ---- scene files -------------------------------------------------------------------------
 
 // A number with at most `decimals` decimals, no trailing zeros.
-std::string Num(double value, int decimals) { return sim::FormatSceneNumber(value, decimals); }
 
 std::string Triple(const Vector3d& v, double factor, int decimals) {
-  return "[" + Num(v.x() * factor, decimals) + ", " + Num(v.y() * factor, decimals) + ", " +
-         Num(v.z() * factor, decimals) + "]";
+  return "[" + Trimmed(v.x() * factor, decimals) + ", " + Trimmed(v.y() * factor, decimals) + ", " +
+         Trimmed(v.z() * factor, decimals) + "]";
 }
 
 // URDF convention R = Rz(yaw) Ry(pitch) Rx(roll), in degrees.
@@ -274,25 +275,13 @@ Vector3d RpyDeg(const Eigen::Matrix3d& R) {
   const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
   const double roll = std::atan2(R(2, 1), R(2, 2));
   const double yaw = std::atan2(R(1, 0), R(0, 0));
-  return Vector3d(roll, pitch, yaw) * (180.0 / std::numbers::pi);
+  return Vector3d(roll, pitch, yaw) * (180.0 / kPi);
 }
 
 // "{position: [...], rpy_deg: [...]}" with positions scaled by `factor`.
 std::string Pose(const Isometry3d& X, double factor, int decimals) {
   return "{position: " + Triple(X.translation(), factor, decimals) +
          ", rpy_deg: " + Triple(RpyDeg(X.linear()), 1.0, 6) + "}";
-}
-
-void WriteText(const std::string& path, const std::string& text) {
-  const std::string temporary = path + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    out << text;
-    if (!out) throw Error(temporary + ": cannot write file");
-  }
-  std::error_code error;
-  std::filesystem::rename(temporary, path, error);
-  if (error) throw Error(path + ": cannot write file: " + error.message());
 }
 
 constexpr double kMmPerMetre = 1000.0;
@@ -331,8 +320,8 @@ std::string SceneYaml(const SceneDesign& design) {
         << "  - id: " << part.id << "\n"
         << "    mesh: meshes/" << part.id << ".stl\n"
         << "    collision:" << (part.collision_yaml.front() == '\n' ? "" : " ") << part.collision_yaml << "\n"
-        << "    density: " << Num(part.density_kg_m3, 1) << "\n"
-        << "    friction: " << Num(part.friction, 3) << "\n"
+        << "    density: " << Trimmed(part.density_kg_m3, 1) << "\n"
+        << "    friction: " << Trimmed(part.friction, 3) << "\n"
         << "    start_pose: " << Pose(part.X_WP_start, kMmPerMetre, 4) << "\n"
         << "    assembled_pose: " << Pose(part.X_WP_assembled, kMmPerMetre, 4) << "\n"
         << "    frames:\n";
@@ -351,14 +340,14 @@ std::string KeyframesYaml(const SceneDesign& design) {
       << "version: 1\n"
       << "rate_hz: 90\n"
       << "seed: 1\n";
-  if (design.release_angle_deg) out << "noise: {release_angle_deg: " << Num(*design.release_angle_deg, 3) << "}\n";
+  if (design.release_angle_deg) out << "noise: {release_angle_deg: " << Trimmed(*design.release_angle_deg, 3) << "}\n";
   out << "tasks:\n";
   for (const ScenePartDesign& part : design.parts) {
     out << "  - part: " << part.id << "   # " << part.paper_name << "\n"
         << "    grasp: " << Pose(part.X_PG, 1.0, 6) << "\n"
         << "    keyframes:\n";
     for (const PartKeyframe& k : part.keyframes) {
-      out << "      - {t: " << Num(k.t_s, 3) << ", position: " << Triple(k.X_WP.translation(), 1.0, 6)
+      out << "      - {t: " << Trimmed(k.t_s, 3) << ", position: " << Triple(k.X_WP.translation(), 1.0, 6)
           << ", rpy_deg: " << Triple(RpyDeg(k.X_WP.linear()), 1.0, 6) << "}\n";
     }
   }
@@ -371,7 +360,7 @@ void PlaceWorkstation(SceneDesign& design) {
   design.table_size_m = MmPoint(1200, 900, 50);
   design.X_WT = At(0, 300, -25);  // top surface at z = 0, the robot at its back edge
   design.X_WR = Isometry3d::Identity();
-  design.X_WR.linear() = Eigen::AngleAxisd(std::numbers::pi / 2, Vector3d::UnitZ()).toRotationMatrix();
+  design.X_WR.linear() = Eigen::AngleAxisd(kPi / 2, Vector3d::UnitZ()).toRotationMatrix();
 }
 
 // The assembly frame A in the world: 0.5 m in front of the robot base.
@@ -624,8 +613,8 @@ SceneDesign MakePendulum() {
     // Outline in the plate's plane (u = x, v = z, part frame at the bob's bottom centre):
     // bob 60 x 30, rod 10 wide, hub of radius 15 about (0, 95), grip tab 20 wide to z = 130.
     Polygon2d outline = {Mm2(-30, 0), Mm2(30, 0), Mm2(30, 30), Mm2(5, 30)};
-    const double rod_angle = std::asin(5.0 / 15.0) * 180.0 / std::numbers::pi;   // 19.47
-    const double tab_angle = std::acos(10.0 / 15.0) * 180.0 / std::numbers::pi;   // 48.19
+    const double rod_angle = std::asin(5.0 / 15.0) * 180.0 / kPi;   // 19.47
+    const double tab_angle = std::acos(10.0 / 15.0) * 180.0 / kPi;   // 48.19
     AppendArc(0, 95, 15, -90 + rod_angle, tab_angle, outline);
     outline.push_back(Mm2(10, 130));
     outline.push_back(Mm2(-10, 130));
@@ -699,8 +688,8 @@ void WriteSceneFolder(const SceneDesign& design, const std::string& directory) {
     parts::WriteBinaryStl(Scaled(part.mesh_P, kMmPerMetre),
                           (fs::path(directory) / "meshes" / (part.id + ".stl")).string());
   }
-  WriteText((fs::path(directory) / "scene.yaml").string(), SceneYaml(design));
-  WriteText((fs::path(directory) / "keyframes.yaml").string(), KeyframesYaml(design));
+  WriteFileAtomically((fs::path(directory) / "scene.yaml").string(), SceneYaml(design));
+  WriteFileAtomically((fs::path(directory) / "keyframes.yaml").string(), KeyframesYaml(design));
 }
 
 }  // namespace asmv::scenegen

@@ -1,6 +1,5 @@
 #pragma once
-// The project's one exception type, for bad input. It lives in planner/ because planner is
-// the bottom of the dependency order: every other module links it.
+// The project's one exception type for bad input, and the always-on invariant check.
 
 #include <stdexcept>
 #include <string>

@@ -1,11 +1,11 @@
-#include "planner/yaml_input.h"
+#include "tools/base/yaml_input.h"
 
 #include <algorithm>
 #include <fstream>
 #include <sstream>
 #include <vector>
 
-#include "planner/error.h"
+#include "tools/base/error.h"
 
 namespace asmv {
 namespace {

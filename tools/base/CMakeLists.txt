@@ -1,0 +1,10 @@
+# The project-wide basics every module uses: see tools/base/README.md.
+asmv_add_library(base
+  SOURCES
+    atomic_file.cc
+    error.cc
+    log.cc
+    number_format.cc
+    yaml_input.cc
+  PUBLIC_LIBS yaml-cpp
+)
