@@ -5,7 +5,6 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <cstdlib>
 #include <limits>
 #include <numeric>
 #include <sstream>
@@ -731,22 +730,10 @@ void ValidateOptions(const DecompositionOptions& options, const std::string& nam
 
 }  // namespace
 
-std::string DefaultDecompositionCacheDir() {
-  if (const char* dir = std::getenv("ASMV_CACHE_DIR"); dir && *dir) return dir;
-  if (const char* dir = std::getenv("XDG_CACHE_HOME"); dir && *dir)
-    return std::string(dir) + "/asmv";
-  if (const char* home = std::getenv("HOME"); home && *home)
-    return std::string(home) + "/.cache/asmv";
-  return "";
-}
-
 Decomposition Decompose(const TriangleMesh& mesh, const DecompositionOptions& options) {
   const std::string name = options.mesh_name.empty() ? std::string("mesh") : options.mesh_name;
   ValidateOptions(options, name);
-  const std::string cache_dir =
-      options.use_cache
-          ? (options.cache_dir.empty() ? DefaultDecompositionCacheDir() : options.cache_dir)
-          : std::string();
+  const std::string& cache_dir = options.cache_dir;
   const internal::CacheKey key = internal::MakeCacheKey(mesh, options);
   if (!cache_dir.empty()) {
     if (std::optional<Decomposition> cached = internal::LoadCachedDecomposition(cache_dir, key)) {

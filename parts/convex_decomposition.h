@@ -23,9 +23,10 @@
 // The fidelity counts the dropped slivers and their volume. Everything is
 // single-threaded and deterministic: same mesh and options, same pieces, bit for bit.
 //
-// Results are cached on disk, keyed by the mesh's bytes and the options that change the
-// result; a second run loads them. A cache file that is unreadable, of another format
-// version or fails its checksum is ignored and rewritten.
+// Results can be cached on disk in a directory the caller names (none by default), keyed by
+// the mesh's bytes and the options that change the result; a second run loads them. A cache
+// file that is unreadable, of another format version or fails its checksum is ignored and
+// rewritten.
 
 #include <string>
 #include <vector>
@@ -35,8 +36,8 @@
 
 namespace asmv::parts {
 
-/// Options of Decompose. Lengths in metres. All but cache_dir, use_cache and mesh_name
-/// are part of the cache key.
+/// Options of Decompose. Lengths in metres. All but cache_dir and mesh_name are part of the
+/// cache key.
 struct DecompositionOptions {
   /// Largest accepted concavity of a piece (see the file comment). A piece's hull reaches
   /// at most about this far into space the mesh leaves free, so choose at most half the
@@ -51,9 +52,8 @@ struct DecompositionOptions {
   int max_pieces = 2048;
   /// Reflex edges tried as cut planes per split (the deepest ones).
   int reflex_edge_candidates = 8;
-  /// Read and write the cache.
-  bool use_cache = true;
-  /// Cache directory; empty: DefaultDecompositionCacheDir(). Not part of the cache key.
+  /// Directory of the cache (created when missing), read and written; empty: no cache. Not
+  /// part of the cache key.
   std::string cache_dir;
   /// Name of the mesh (e.g. its file) used in error messages. Not part of the cache key.
   std::string mesh_name;
@@ -106,9 +106,5 @@ struct Decomposition {
 /// open edge in millimetres), is inward-oriented or has no volume, or when the options
 /// are invalid. A cache that cannot be written is not an error (the result is returned).
 Decomposition Decompose(const TriangleMesh& mesh, const DecompositionOptions& options = {});
-
-/// The default cache directory: $ASMV_CACHE_DIR, else $XDG_CACHE_HOME/asmv, else
-/// $HOME/.cache/asmv, else "" (no cache).
-std::string DefaultDecompositionCacheDir();
 
 }  // namespace asmv::parts

@@ -70,9 +70,25 @@ std::string WriteFile(const std::string& path, const std::string& text) {
   return path;
 }
 
-CommandResult RunAsmv(const std::vector<std::string>& args) {
+std::string CommandCacheDir() {
+  static const std::string dir = MakeTempDir();
+  return dir;
+}
+
+CommandResult RunAsmv(const std::vector<std::string>& args, const CommandEnvironment& environment) {
   const std::string dir = MakeTempDir();
-  std::string command = ShellQuote(ASMV_BINARY);
+  bool names_cache = false;
+  std::string command = "env";
+  for (const std::string& name : environment.unset) {
+    command += " -u " + ShellQuote(name);
+    names_cache |= name == "ASMV_CACHE_DIR";
+  }
+  for (const auto& [name, value] : environment.set) {
+    command += " " + ShellQuote(name + "=" + value);
+    names_cache |= name == "ASMV_CACHE_DIR";
+  }
+  if (!names_cache) command += " " + ShellQuote("ASMV_CACHE_DIR=" + CommandCacheDir());
+  command += " " + ShellQuote(ASMV_BINARY);
   for (const auto& a : args) command += " " + ShellQuote(a);
   command += " >" + ShellQuote(dir + "/out") + " 2>" + ShellQuote(dir + "/err") + " </dev/null";
   const int status = std::system(command.c_str());

@@ -1,11 +1,12 @@
 #pragma once
-// Helpers shared by the tests: the repository and shared-data locations, and running the
-// asmv command line.
+// Helpers shared by the tests: the repository and shared-data locations, temporary
+// directories, and running the asmv command line with its cache in a temporary directory.
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tools/base/error.h"
@@ -31,8 +32,21 @@ struct CommandResult {
   std::string err;  ///< standard error
 };
 
-/// Runs the built `asmv` binary with `args` (each passed as one argument).
-CommandResult RunAsmv(const std::vector<std::string>& args);
+/// Changes to the environment of one run of the command line, on top of the test's own.
+struct CommandEnvironment {
+  std::vector<std::pair<std::string, std::string>> set;  ///< (name, value) pairs
+  std::vector<std::string> unset;                        ///< names removed
+};
+
+/// The decomposition cache directory the command line gets in this test process: a
+/// temporary directory (see MakeTempDir), the same for every call.
+std::string CommandCacheDir();
+
+/// Runs the built `asmv` binary with `args` (each passed as one argument) and `environment`.
+/// Unless `environment` sets or unsets ASMV_CACHE_DIR, it is set to CommandCacheDir(), so
+/// the command never caches outside temporary directories.
+CommandResult RunAsmv(const std::vector<std::string>& args,
+                      const CommandEnvironment& environment = {});
 
 /// True when missing shared data must fail (CI sets ASMV_REQUIRE_SHARED_DATA=1).
 bool SharedDataRequired();

@@ -1,6 +1,7 @@
 # The asmv command line. Each command family lives in its own file; main.cc only wires them.
 add_executable(asmv
   asmv/main.cc
+  asmv/cache_dir.cc
   asmv/planner_commands.cc
   asmv/planner_report.cc
   asmv/robot_commands.cc

@@ -19,8 +19,7 @@ using asmv::parts::DecompositionOptions;
 using asmv::parts::TriangleMesh;
 
 void Run(benchmark::State& state, const TriangleMesh& mesh, double max_concavity_m) {
-  DecompositionOptions options;
-  options.use_cache = false;  // measure the decomposition, not the cache
+  DecompositionOptions options;  // no cache_dir: measure the decomposition, not the cache
   options.max_concavity_m = max_concavity_m;
   Decomposition d;
   for (auto _ : state) {

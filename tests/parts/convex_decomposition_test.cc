@@ -36,9 +36,9 @@ constexpr double kTouchTolerance = 0.02e-3;
 constexpr double kSampleStep = 20e-6;
 constexpr double kVolumeTarget = 0.01;  // the 1% volume-error target
 
+// Options without a cache (the default) and with the given concavity threshold.
 DecompositionOptions NoCache(double max_concavity_m = 0.05e-3) {
   DecompositionOptions options;
-  options.use_cache = false;
   options.max_concavity_m = max_concavity_m;
   return options;
 }

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "parts/shapes.h"
@@ -148,13 +149,19 @@ TEST(SceneCheckTest, ShippedScenesAreUsable) {
   }
 }
 
+// Writes `dir`/scene.yaml with one part, a 20 mm cube decomposed from `dir`/cube.stl, whose
+// entry ends with `part_extra` (YAML lines indented by 4), and returns its path.
+std::string CubeScene(const std::string& dir, const std::string& part_extra = "") {
+  parts::WriteBinaryStl(parts::MakeBox(Vector3d(0.02, 0.02, 0.02)), dir + "/cube.stl");
+  const std::string text =
+      "version: 1\nworkstation:\n  table: {size: [1, 1, 0.05]}\nparts:\n"
+      "  - id: cube\n    mesh: cube.stl\n    start_pose: {position: [0, 0, 0]}\n";
+  return testing::WriteFile(dir + "/scene.yaml", text + part_extra);
+}
+
 TEST(SceneCheckTest, UnusableSceneExitsNonZeroNamingThePlace) {
   const std::string dir = testing::MakeTempDir();
-  parts::WriteBinaryStl(parts::MakeBox(Vector3d(0.02, 0.02, 0.02)), dir + "/cube.stl");
-  const std::string scene = testing::WriteFile(
-      dir + "/scene.yaml",
-      "version: 1\nworkstation:\n  table: {size: [1, 1, 0.05]}\nparts:\n"
-      "  - id: cube\n    mesh: cube.stl\n    start_pose: {position: [0, 0, 0]}\n    frictoin: 0.3\n");
+  const std::string scene = CubeScene(dir, "    frictoin: 0.3\n");
   auto run = RunAsmv({"scene", "check", scene});
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_THAT(run.err, HasSubstr(scene + ":8:5: unknown key 'frictoin' (did you mean 'friction'?)"));
@@ -162,6 +169,62 @@ TEST(SceneCheckTest, UnusableSceneExitsNonZeroNamingThePlace) {
   run = RunAsmv({"scene", "check", dir + "/absent.yaml"});
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_THAT(run.err, HasSubstr("absent.yaml"));
+}
+
+// The number of decomposition cache files anywhere under `root` (0 when it is absent).
+int CacheFilesUnder(const fs::path& root) {
+  int count = 0;
+  if (!fs::exists(root)) return 0;
+  for (const auto& entry : fs::recursive_directory_iterator(root)) {
+    count += entry.path().extension() == ".asmvcd";
+  }
+  return count;
+}
+
+TEST(SceneCheckTest, DecompositionCacheGoesWhereTheEnvironmentSays) {
+  // docs/formats.md: $ASMV_CACHE_DIR, else $XDG_CACHE_HOME/asmv, else $HOME/.cache/asmv, an
+  // empty variable counting as unset; none of them: no cache. One decomposed cube, one file.
+  const std::string scene = CubeScene(testing::MakeTempDir());
+  struct Case {
+    const char* name;
+    std::vector<std::string> set;    // of ASMV_CACHE_DIR, XDG_CACHE_HOME, HOME: set under root
+    std::vector<std::string> empty;  // set to ""
+    std::string expected;            // cache directory under root; "" for none
+  };
+  const std::vector<Case> cases = {
+      {"all set", {"ASMV_CACHE_DIR", "XDG_CACHE_HOME", "HOME"}, {}, "ASMV_CACHE_DIR"},
+      {"ASMV_CACHE_DIR empty", {"XDG_CACHE_HOME", "HOME"}, {"ASMV_CACHE_DIR"}, "XDG_CACHE_HOME/asmv"},
+      {"HOME only", {"HOME"}, {"XDG_CACHE_HOME"}, "HOME/.cache/asmv"},
+      {"none", {}, {"HOME"}, ""},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const fs::path root = testing::MakeTempDir();
+    testing::CommandEnvironment environment;
+    for (const char* name : {"ASMV_CACHE_DIR", "XDG_CACHE_HOME", "HOME"}) {
+      if (std::count(c.set.begin(), c.set.end(), name)) {
+        environment.set.push_back({name, (root / name).string()});
+      } else if (std::count(c.empty.begin(), c.empty.end(), name)) {
+        environment.set.push_back({name, ""});
+      } else {
+        environment.unset.push_back(name);
+      }
+    }
+    const auto run = RunAsmv({"scene", "check", scene}, environment);
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    EXPECT_THAT(run.out, HasSubstr("usable: yes"));
+    EXPECT_EQ(CacheFilesUnder(root), c.expected.empty() ? 0 : 1);
+    if (c.expected.empty()) continue;
+    ASSERT_EQ(CacheFilesUnder(root / c.expected), 1);
+    // The next run reads the file: an invalid one is reported and rewritten.
+    for (const auto& entry : fs::directory_iterator(root / c.expected)) {
+      testing::WriteFile(entry.path().string(), "not a decomposition");
+    }
+    const auto again = RunAsmv({"scene", "check", scene}, environment);
+    EXPECT_EQ(again.exit_code, 0) << again.err;
+    EXPECT_THAT(again.err, HasSubstr("ignoring an invalid convex decomposition cache file"));
+    EXPECT_EQ(again.out, run.out);
+  }
 }
 
 }  // namespace

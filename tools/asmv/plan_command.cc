@@ -18,6 +18,7 @@
 #include "sim/scene.h"
 #include "sim/sweep_oracle.h"
 #include "sim/trace.h"
+#include "tools/asmv/cache_dir.h"
 #include "tools/asmv/commands.h"
 #include "tools/asmv/planner_report.h"
 #include "tools/base/constants.h"
@@ -120,6 +121,7 @@ void RunPlan(const PlanArguments& args) {
   const sim::Trace trace = sim::LoadTrace(scene.trace_path, trace_options);
   phases.Done("trace");
   sim::ReplayOptions replay_options;
+  replay_options.decomposition.cache_dir = CacheDirectory();
   for (const sim::ScenePart& part : scene.parts) {
     replay_options.part_shapes.push_back(sim::PartCollisionShapes(part, replay_options.decomposition));
   }

@@ -14,6 +14,7 @@
 #include "parts/mesh_import.h"
 #include "tools/base/error.h"
 #include "sim/scene.h"
+#include "tools/asmv/cache_dir.h"
 #include "tools/asmv/commands.h"
 #include "tools/base/number_format.h"
 #include "tools/base/atomic_file.h"
@@ -237,6 +238,7 @@ void RunCheck(const CheckOptions& options) {
     } else if (options.decompose) {
       parts::DecompositionOptions decomposition;
       decomposition.mesh_name = part.mesh_path;
+      decomposition.cache_dir = CacheDirectory();
       const parts::Decomposition result = parts::Decompose(part.mesh_P, decomposition);
       pieces = std::to_string(result.pieces.size());
       if (!result.fidelity.threshold_met) {
