@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <map>
 #include <set>
+#include <vector>
 
 #include "tests/planner/planner_test_util.h"
 
@@ -27,6 +30,17 @@ TEST(SubassemblyLatticeTest, NodesAreExactlyTheFeasibleSubassemblies) {
         if (mask >> p & 1) members.push_back(p);
       ideals.insert(members);
     }
+    // Sequences by brute force, and how many pass through each subassembly (as the set of
+    // their first k parts, k = 0..n).
+    const auto brute = testing::BruteForceSequences(g);
+    std::map<std::vector<int>, unsigned long> through;
+    for (const std::vector<int>& sequence : brute) {
+      for (int k = 0; k <= n; ++k) {
+        std::vector<int> prefix(sequence.begin(), sequence.begin() + k);
+        std::sort(prefix.begin(), prefix.end());
+        ++through[prefix];
+      }
+    }
     std::set<std::vector<int>> nodes;
     size_t transitions = 0;
     for (SubassemblyLattice::NodeId v = 0; v < lattice->size(); ++v) {
@@ -39,13 +53,15 @@ TEST(SubassemblyLatticeTest, NodesAreExactlyTheFeasibleSubassemblies) {
         EXPECT_EQ(lattice->Parts(t.target), next);
         ++transitions;
       }
-      // Every sequence passes through one subassembly of each size.
+      // A sequence through S is one that builds S followed by one that finishes it.
+      EXPECT_EQ(mpz_class(lattice->Arrivals(v) * lattice->Completions(v)),
+                mpz_class(through[parts.Members()]))
+          << "subassembly " << v;
     }
     EXPECT_EQ(nodes, ideals);
     EXPECT_EQ(lattice->transition_count(), transitions);
     EXPECT_TRUE(lattice->Parts(lattice->empty_node()).empty());
     EXPECT_EQ(lattice->Parts(lattice->full_node()).count(), n);
-    const auto brute = testing::BruteForceSequences(g);
     EXPECT_EQ(lattice->Completions(lattice->empty_node()),
               mpz_class(static_cast<unsigned long>(brute.size())));
     EXPECT_EQ(lattice->Arrivals(lattice->full_node()), lattice->Completions(lattice->empty_node()));

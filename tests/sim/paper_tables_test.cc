@@ -9,7 +9,6 @@
 #include <map>
 #include <set>
 #include <string>
-#include <tuple>
 #include <vector>
 
 #include "planner/assembly_tree.h"
@@ -20,6 +19,7 @@
 #include "sim/sweep_oracle.h"
 #include "sim/trace.h"
 #include "sim/trace_synth.h"
+#include "tests/sim/paper_tables.h"
 #include "tests/sim/sampled_overlap.h"
 #include "tests/test_support.h"
 
@@ -27,35 +27,8 @@ namespace asmv::sim {
 namespace {
 
 using Matrix = std::vector<std::vector<int>>;
+using ::asmv::testing::PaperTable;
 constexpr int X = planner::kUnset;
-
-// Table 1 of the paper (rows P0..P5, columns P1..P6), copied from the paper.
-const Matrix kTable1 = {
-    {1, -1, -1, -1, -1, -1},
-    {X, 1, 1, -1, -1, 1},
-    {X, X, 0, 1, -1, 0},
-    {X, X, X, 1, -1, 0},
-    {X, X, X, X, 1, 0},
-    {X, X, X, X, X, 0},
-};
-// Table 2 of the paper (rows tab, P1..P8, columns P1..P9).
-const Matrix kTable2 = {
-    {1, -1, -1, -1, -1, -1, -1, -1, -1},
-    {X, 1, 1, 1, 1, 1, -1, -1, -1},
-    {X, X, 0, 0, 0, 0, 1, 0, -1},
-    {X, X, X, 0, 0, 0, 1, 0, -1},
-    {X, X, X, X, 0, 0, 0, 0, 1},
-    {X, X, X, X, X, 0, 0, 0, 1},
-    {X, X, X, X, X, X, 0, 1, -1},
-    {X, X, X, X, X, X, X, 0, 1},
-    {X, X, X, X, X, X, X, X, 1},
-};
-
-struct Planned {
-  Scene scene;
-  ReplayResult replay;
-  planner::DeductionResult deduction;
-};
 
 // Loads a shipped scene and its shapes once per test binary.
 struct Shipped {
@@ -99,29 +72,28 @@ std::string Show(const Matrix& m) {
   return text;
 }
 
-class ShippedSceneTest : public ::testing::TestWithParam<std::tuple<std::string, int, int, int>> {};
+class ShippedSceneTest : public ::testing::TestWithParam<PaperTable> {};
 
 TEST_P(ShippedSceneTest, CommittedTraceGivesThePapersTable) {
-  const auto& [name, checks, sequences, unused] = GetParam();
-  const Shipped& shipped = LoadShipped(name);
+  const PaperTable& paper = GetParam();
+  const Shipped& shipped = LoadShipped(paper.scene);
   const Trace trace = LoadTrace(shipped.scene.trace_path);
   const ReplayResult replay = ReplayShipped(shipped, trace);
   ExpectUsable(replay);
   SweepOracle oracle(shipped.scene, replay);
   const planner::DeductionResult d = planner::Deduce(static_cast<int>(replay.tasks.size()), oracle);
-  const Matrix& table = name == "die-set" ? kTable1 : kTable2;
-  EXPECT_EQ(Cells(d), table) << "got\n" << Show(Cells(d)) << "paper\n" << Show(table);
-  EXPECT_EQ(d.geometric_checks, checks);
+  EXPECT_EQ(Cells(d), paper.cells) << "got\n" << Show(Cells(d)) << "paper\n" << Show(paper.cells);
+  EXPECT_EQ(d.geometric_checks, paper.geometric_checks);
   const planner::SequenceCount count = planner::CountSequences(d.Graph());
   EXPECT_TRUE(count.exact);
-  EXPECT_EQ(count.lower, sequences);
+  EXPECT_EQ(count.lower, paper.sequences);
 }
 
 TEST_P(ShippedSceneTest, DirectConstraintsHaveTheirDesignedReasons) {
   // The sweeps of each scene's README: the paper's PC(P3, P4) on the die-set; the second
   // pillar under the crossbar and the pendulum's slide under the cover on the pendulum.
   // Every other direct constraint is a mate, the cover's three included.
-  const auto& [name, checks, sequences, unused] = GetParam();
+  const std::string& name = GetParam().scene;
   const std::set<std::pair<int, int>> sweeps =
       name == "die-set" ? std::set<std::pair<int, int>>{{3, 4}} : std::set<std::pair<int, int>>{{3, 7}, {8, 9}};
   const Shipped& shipped = LoadShipped(name);
@@ -136,10 +108,9 @@ TEST_P(ShippedSceneTest, DirectConstraintsHaveTheirDesignedReasons) {
 }
 
 TEST_P(ShippedSceneTest, TenOtherNoiseSeedsGiveTheSameTable) {
-  const auto& [name, checks, sequences, unused] = GetParam();
-  const Shipped& shipped = LoadShipped(name);
+  const PaperTable& paper = GetParam();
+  const Shipped& shipped = LoadShipped(paper.scene);
   const KeyframeFile keyframes = LoadKeyframes(shipped.scene.keyframes_path);
-  const Matrix& table = name == "die-set" ? kTable1 : kTable2;
   for (std::uint64_t seed = 101; seed <= 110; ++seed) {
     SynthOptions options;
     options.seed = seed;
@@ -148,19 +119,18 @@ TEST_P(ShippedSceneTest, TenOtherNoiseSeedsGiveTheSameTable) {
     ExpectUsable(replay);
     SweepOracle oracle(shipped.scene, replay);
     const planner::DeductionResult d = planner::Deduce(static_cast<int>(replay.tasks.size()), oracle);
-    EXPECT_EQ(Cells(d), table) << "seed " << seed << ": got\n" << Show(Cells(d));
+    EXPECT_EQ(Cells(d), paper.cells) << "seed " << seed << ": got\n" << Show(Cells(d));
   }
 }
 
 TEST_P(ShippedSceneTest, EveryCellAgreesWithCheckAllAndDenseSampling) {
-  const auto& [name, checks, sequences, unused] = GetParam();
-  const Shipped& shipped = LoadShipped(name);
+  const PaperTable& paper = GetParam();
+  const Shipped& shipped = LoadShipped(paper.scene);
   const ReplayResult replay = ReplayShipped(shipped, LoadTrace(shipped.scene.trace_path), false);
   SweepOracle oracle(shipped.scene, replay);
   planner::DeductionOptions all;
   all.check_all = true;
   const planner::DeductionResult d = planner::Deduce(static_cast<int>(replay.tasks.size()), oracle, all);
-  const Matrix& table = name == "die-set" ? kTable1 : kTable2;
   const int n = static_cast<int>(replay.tasks.size());
   // Every cell asked (m(0,1) too): a 1 of the paper is a direct answer, a 0 is none.
   EXPECT_EQ(d.geometric_checks, n * (n + 1) / 2);
@@ -179,7 +149,7 @@ TEST_P(ShippedSceneTest, EveryCellAgreesWithCheckAllAndDenseSampling) {
   for (int j = 1; j <= n; ++j) {
     for (int i = 0; i < j; ++i) {
       const planner::DirectAnswer& answer = d.answers.at({i, j});
-      const int expected = table[i][j - 1];
+      const int expected = paper.cells[i][j - 1];
       const std::string cell = "m(" + std::to_string(i) + "," + std::to_string(j) + ")";
       if (expected == 1) {
         EXPECT_TRUE(answer.holds) << cell;
@@ -204,9 +174,8 @@ TEST_P(ShippedSceneTest, EveryCellAgreesWithCheckAllAndDenseSampling) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, ShippedSceneTest,
-                         ::testing::Values(std::make_tuple(std::string("die-set"), 11, 10, 0),
-                                           std::make_tuple(std::string("pendulum"), 30, 840, 0)),
-                         [](const auto& info) { return std::get<0>(info.param) == "die-set" ? std::string("DieSet") : std::string("Pendulum"); });
+                         ::testing::Values(::asmv::testing::PaperTable1(), ::asmv::testing::PaperTable2()),
+                         [](const auto& info) { return info.param.scene == "die-set" ? std::string("DieSet") : std::string("Pendulum"); });
 
 }  // namespace
 }  // namespace asmv::sim
