@@ -15,7 +15,9 @@ target_link_libraries(asmv PRIVATE
 set_target_properties(asmv PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 # scenegen: regenerates the shipped scenes' meshes and files (scenes/die-set, scenes/pendulum).
-asmv_add_library(scenegen SOURCES scenegen/shipped_scenes.cc PUBLIC_LIBS asmv::parts PRIVATE_LIBS asmv::sim)
+asmv_add_library(scenegen
+  SOURCES scenegen/shipped_scenes.cc scenegen/design_internal.cc
+  PUBLIC_LIBS asmv::parts PRIVATE_LIBS asmv::sim)
 add_executable(scenegen scenegen/main.cc)
 target_compile_options(scenegen PRIVATE ${ASMV_COMPILE_OPTIONS})
 target_link_libraries(scenegen PRIVATE asmv::scenegen CLI11::CLI11)

@@ -16,6 +16,7 @@
 #include "tools/base/constants.h"
 #include "tools/base/number_format.h"
 #include "tools/base/atomic_file.h"
+#include "tools/scenegen/design_internal.h"
 
 namespace asmv::scenegen {
 namespace {
@@ -28,17 +29,8 @@ using parts::MateFrame;
 using parts::Polygon2d;
 using parts::TriangleMesh;
 
-// Every dimension below is written in millimetres and converted here, once.
-constexpr double kMetresPerMm = 1e-3;
-double Mm(double v) { return v * kMetresPerMm; }
-Vector3d MmPoint(double x, double y, double z) { return Vector3d(Mm(x), Mm(y), Mm(z)); }
+// Every dimension below is written in millimetres and converted by Mm (design_internal.h).
 Vector2d Mm2(double u, double v) { return Vector2d(Mm(u), Mm(v)); }
-
-Isometry3d At(double x_mm, double y_mm, double z_mm) {
-  Isometry3d X = Isometry3d::Identity();
-  X.translation() = MmPoint(x_mm, y_mm, z_mm);
-  return X;
-}
 
 // Fits: 0.25 mm radial clearance for spigots, pins and the punch (a loose locating fit, which
 // a hand with a millimetre of tremor fades to within the touch tolerance), 0.3 mm for the
@@ -47,34 +39,6 @@ Isometry3d At(double x_mm, double y_mm, double z_mm) {
 // r = 12.5, n = 48).
 constexpr int kRoundSegments = 48;
 constexpr int kPinSegments = 32;
-
-// Taught motion: transfer and insertion speeds of the demonstrating hand.
-constexpr double kTransferSpeed_m_s = 0.25;
-constexpr double kInsertSpeed_m_s = 0.05;
-constexpr double kMinSegment_s = 0.5;
-// A vertical insertion slows down for its last stretch above the goal. The hand's tremor
-// fades over that stretch (sim/trace_synth.h), so a fit engaged over its last third or less
-// (spigots 15..20 mm, pins 25 mm) is entered with little tremor left.
-constexpr double kInsertStretch_mm = 60;
-
-// Top-down grasps: TCP z down; the gripper closes along TCP y (robots/ur5e/ur5e_gripper.urdf),
-// here along world y or world x.
-Isometry3d GraspClosingAlongY(double x_mm, double y_mm, double z_mm) {
-  Isometry3d X = At(x_mm, y_mm, z_mm);
-  X.linear() = Eigen::AngleAxisd(kPi, Vector3d::UnitX()).toRotationMatrix();
-  return X;
-}
-Isometry3d GraspClosingAlongX(double x_mm, double y_mm, double z_mm) {
-  Isometry3d X = At(x_mm, y_mm, z_mm);
-  X.linear() = (Eigen::AngleAxisd(kPi / 2, Vector3d::UnitZ()) *
-                Eigen::AngleAxisd(kPi, Vector3d::UnitX()))
-                   .toRotationMatrix();
-  return X;
-}
-
-MateFrame Frame(const std::string& name, FrameRole role, double x_mm, double y_mm, double z_mm) {
-  return MateFrame{name, role, At(x_mm, y_mm, z_mm)};
-}
 
 // ---- meshes ------------------------------------------------------------------------------
 
@@ -198,57 +162,6 @@ void RequireClosed(const ScenePartDesign& part) {
 
 // ---- taught motion -----------------------------------------------------------------------
 
-// Builds the keyframes of one task: the part keeps its orientation (start and assembled
-// orientations are the same in the shipped scenes) and moves on straight segments.
-class Motion {
- public:
-  Motion(const Isometry3d& X_WP_start) : rotation_(X_WP_start.linear()) {
-    keyframes_.push_back({0.0, X_WP_start});
-  }
-  // Straight move to `p_W` (metres) at `speed`; the duration is rounded up to 0.1 s.
-  Motion& To(const Vector3d& p_W, double speed_m_s) {
-    const PartKeyframe& last = keyframes_.back();
-    const double distance = (p_W - last.X_WP.translation()).norm();
-    if (distance == 0) return *this;  // already there
-    const double duration =
-        std::ceil(std::max(kMinSegment_s, distance / speed_m_s) * 10.0 - 1e-9) / 10.0;
-    Isometry3d X = Isometry3d::Identity();
-    X.linear() = rotation_;
-    X.translation() = p_W;
-    keyframes_.push_back({std::round((last.t_s + duration) * 10.0) / 10.0, X});
-    return *this;
-  }
-  Vector3d Last() const { return keyframes_.back().X_WP.translation(); }
-  std::vector<PartKeyframe> Done(const Isometry3d& X_WP_goal) {
-    if ((Last() - X_WP_goal.translation()).norm() > 1e-12) {
-      throw Error("scenegen: a taught motion does not end at the assembled pose");
-    }
-    return keyframes_;
-  }
-
- private:
-  Eigen::Matrix3d rotation_;
-  std::vector<PartKeyframe> keyframes_;
-};
-
-Vector3d WithZ(const Vector3d& p, double z) { return Vector3d(p.x(), p.y(), z); }
-
-// Pick, lift straight up until the part's lowest point is at `travel_bottom_z`, move above
-// the goal, go down, and insert the last kInsertStretch_mm slowly.
-std::vector<PartKeyframe> VerticalInsertion(const ScenePartDesign& part, double lowest_z_P,
-                                            double travel_bottom_z,
-                                            double stretch = Mm(kInsertStretch_mm)) {
-  const Vector3d start = part.X_WP_start.translation();
-  const Vector3d goal = part.X_WP_assembled.translation();
-  const double travel_z = travel_bottom_z - lowest_z_P;
-  Motion motion(part.X_WP_start);
-  motion.To(WithZ(start, travel_z), kTransferSpeed_m_s)
-      .To(WithZ(goal, travel_z), kTransferSpeed_m_s)
-      .To(WithZ(goal, goal.z() + stretch), kTransferSpeed_m_s)
-      .To(goal, kInsertSpeed_m_s);
-  return motion.Done(part.X_WP_assembled);
-}
-
 // The first part: lifted only `lift` above the table and carried low, so that its path
 // stays under the parts that later stand high above it.
 std::vector<PartKeyframe> LowPlacement(const ScenePartDesign& part, double lift) {
@@ -352,21 +265,6 @@ std::string KeyframesYaml(const SceneDesign& design) {
     }
   }
   return out.str();
-}
-
-// Robot base at the world origin on the table top, its reach direction (base_link +x)
-// turned towards +y, where the assembly and the parts are.
-void PlaceWorkstation(SceneDesign& design) {
-  design.table_size_m = MmPoint(1200, 900, 50);
-  design.X_WT = At(0, 300, -25);  // top surface at z = 0, the robot at its back edge
-  design.X_WR = Isometry3d::Identity();
-  design.X_WR.linear() = Eigen::AngleAxisd(kPi / 2, Vector3d::UnitZ()).toRotationMatrix();
-}
-
-// The assembly frame A in the world: 0.5 m in front of the robot base.
-constexpr double kAssemblyY_mm = 500;
-Isometry3d InAssembly(double x_mm, double y_mm, double z_mm) {
-  return At(x_mm, y_mm + kAssemblyY_mm, z_mm);
 }
 
 }  // namespace
