@@ -14,9 +14,10 @@ target_link_libraries(asmv PRIVATE
   CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(asmv PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
-# scenegen: regenerates the shipped scenes' meshes and files (scenes/die-set, scenes/pendulum).
+# scenegen: regenerates the shipped scenes' meshes and files (scenes/die-set, scenes/pendulum,
+# scenes/bridge).
 asmv_add_library(scenegen
-  SOURCES scenegen/shipped_scenes.cc scenegen/design_internal.cc
+  SOURCES scenegen/shipped_scenes.cc scenegen/bridge_scene.cc scenegen/design_internal.cc
   PUBLIC_LIBS asmv::parts PRIVATE_LIBS asmv::sim)
 add_executable(scenegen scenegen/main.cc)
 target_compile_options(scenegen PRIVATE ${ASMV_COMPILE_OPTIONS})

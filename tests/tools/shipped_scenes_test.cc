@@ -37,9 +37,10 @@ void ExpectSameFolder(const SceneDesign& design) {
 
 TEST(ShippedScenesTest, CommittedDieSetIsUpToDate) { ExpectSameFolder(MakeDieSet()); }
 TEST(ShippedScenesTest, CommittedPendulumIsUpToDate) { ExpectSameFolder(MakePendulum()); }
+TEST(ShippedScenesTest, CommittedBridgeIsUpToDate) { ExpectSameFolder(MakeBridge()); }
 
 TEST(ShippedScenesTest, PartsAreInTheTaughtOrderWithMotionsEndingAtTheGoal) {
-  for (const SceneDesign& design : {MakeDieSet(), MakePendulum()}) {
+  for (const SceneDesign& design : {MakeDieSet(), MakePendulum(), MakeBridge()}) {
     for (size_t i = 0; i < design.parts.size(); ++i) {
       const ScenePartDesign& part = design.parts[i];
       EXPECT_EQ(part.paper_name, "P" + std::to_string(i + 1));

@@ -1,6 +1,7 @@
 // scenegen: writes the meshes, scene.yaml and keyframes.yaml of the shipped scenes.
-//   scenegen SCENES_DIR [--only die-set|pendulum]
-// regenerates SCENES_DIR/die-set and SCENES_DIR/pendulum (normally the repository's scenes/).
+//   scenegen SCENES_DIR [--only die-set|pendulum|bridge]
+// regenerates SCENES_DIR/die-set, SCENES_DIR/pendulum and SCENES_DIR/bridge (normally the
+// repository's scenes/).
 
 #include <CLI/CLI.hpp>
 
@@ -17,10 +18,11 @@ int main(int argc, char** argv) {
   app.add_option("SCENES_DIR", scenes_dir, "Folder holding the scene folders (scenes/)")
       ->required();
   app.add_option("--only", only, "Regenerate one scene only")
-      ->check(CLI::IsMember({"die-set", "pendulum"}));
+      ->check(CLI::IsMember({"die-set", "pendulum", "bridge"}));
   CLI11_PARSE(app, argc, argv);
   try {
-    for (const auto& design : {asmv::scenegen::MakeDieSet(), asmv::scenegen::MakePendulum()}) {
+    for (const auto& design : {asmv::scenegen::MakeDieSet(), asmv::scenegen::MakePendulum(),
+                               asmv::scenegen::MakeBridge()}) {
       if (!only.empty() && only != design.name) continue;
       const std::string folder = (std::filesystem::path(scenes_dir) / design.name).string();
       asmv::scenegen::WriteSceneFolder(design, folder);

@@ -1,12 +1,14 @@
 #pragma once
-// The geometry of the shipped scenes (scenes/die-set, scenes/pendulum): every part's mesh,
-// start and assembled pose, mate frames, grasp and taught keyframes, and the writer that
-// turns a description into the scene folder (meshes/*.stl, scene.yaml, keyframes.yaml).
+// The geometry of the shipped scenes (scenes/die-set, scenes/pendulum, scenes/bridge): every
+// part's mesh, start and assembled pose, mate frames, grasp and taught keyframes, and the
+// writer that turns a description into the scene folder (meshes/*.stl, scene.yaml,
+// keyframes.yaml).
 // The scenes' READMEs explain the design; change the geometry here and regenerate.
 //
 // Frames: W the world (table top at z = 0, robot base at the origin), A the assembly frame
-// (the first part's bottom centre at its assembled pose), P a part, F a mate frame, G the
-// robot's TCP. Every pose here is in metres.
+// (on the table 0.5 m in front of the robot base: the first part's bottom centre at its
+// assembled pose; in the bridge, midway between the two posts), P a part, F a mate frame, G
+// the robot's TCP. Every pose here is in metres.
 
 #include <Eigen/Geometry>
 
@@ -61,6 +63,11 @@ SceneDesign MakeDieSet();
 
 /// The pendulum assembly of the paper's Table 2 (nine parts).
 SceneDesign MakePendulum();
+
+/// The bridge (four parts; tools/scenegen/bridge_scene.cc): a beam resting on two posts but
+/// located by one, a cantilever until both stand, and a tower beside the second post that
+/// the gripper placing that post would pass through.
+SceneDesign MakeBridge();
 
 /// Writes `design` into `directory` (created if needed): meshes/<id>.stl (binary STL in
 /// millimetres), scene.yaml (units mm) and keyframes.yaml (metres, degrees). Existing files
