@@ -39,16 +39,16 @@ class SeedGenerator {
 };
 
 struct Residual {
-  Eigen::Matrix<double, 6, 1> e;  // [p_target - p; rotation vector of R_target R^T], in B
+  Eigen::Matrix<double, 6, 1> e;  // [p_target - p; rotation vector of R_target R^T], in R
   double position_m = 0.0;
   double orientation_rad = 0.0;
   double energy = 0.0;  // e.e / 2
 };
 
-Residual ComputeResidual(const Eigen::Isometry3d& X_BT, const Eigen::Isometry3d& target) {
+Residual ComputeResidual(const Eigen::Isometry3d& X_RG, const Eigen::Isometry3d& target) {
   Residual r;
-  r.e.head<3>() = target.translation() - X_BT.translation();
-  Eigen::Quaterniond dq(Eigen::Matrix3d(target.linear() * X_BT.linear().transpose()));
+  r.e.head<3>() = target.translation() - X_RG.translation();
+  Eigen::Quaterniond dq(Eigen::Matrix3d(target.linear() * X_RG.linear().transpose()));
   if (dq.w() < 0) dq.coeffs() = -dq.coeffs();
   const double sin_half = dq.vec().norm();
   const double angle = 2.0 * std::atan2(sin_half, dq.w());
@@ -82,10 +82,10 @@ Attempt Descend(const KinematicChain& chain, const Eigen::Isometry3d& target,
   const int n = chain.num_joints();
   Attempt a;
   a.q = Clamp(chain, q0);
-  Eigen::Isometry3d X_BT;
+  Eigen::Isometry3d X_RG;
   Jacobian J(6, n);
-  chain.PoseAndJacobian(a.q, &X_BT, &J);
-  a.residual = ComputeResidual(X_BT, target);
+  chain.PoseAndJacobian(a.q, &X_RG, &J);
+  a.residual = ComputeResidual(X_RG, target);
   double damping_scale = 1.0;
   Eigen::MatrixXd A(n, n);
   Eigen::VectorXd g(n);
@@ -124,8 +124,8 @@ Attempt Descend(const KinematicChain& chain, const Eigen::Isometry3d& target,
     }
     q_new = Clamp(chain, a.q + dq);
     if ((q_new - a.q).squaredNorm() < 1e-30) break;  // no progress possible (limits, minimum)
-    chain.PoseAndJacobian(q_new, &X_BT, &J_new);
-    const Residual r_new = ComputeResidual(X_BT, target);
+    chain.PoseAndJacobian(q_new, &X_RG, &J_new);
+    const Residual r_new = ComputeResidual(X_RG, target);
     if (r_new.energy < a.residual.energy) {
       a.q = q_new;
       a.residual = r_new;
@@ -196,11 +196,11 @@ Eigen::Isometry3d CheckedPose(const KinematicChain& chain, const Eigen::Isometry
 }  // namespace
 
 KinematicChain::KinematicChain(const RobotModel& model, const std::string& base_link,
-                               const std::string& tip_link, const Eigen::Isometry3d& X_tip_T)
-    : model_(model), base_link_(base_link), tip_link_(tip_link), X_tip_T_(X_tip_T) {
+                               const std::string& tip_link, const Eigen::Isometry3d& X_EG)
+    : model_(model), base_link_(base_link), tip_link_(tip_link), X_EG_(X_EG) {
   base_index_ = model.LinkIndex(base_link);
   const int tip_index = model.LinkIndex(tip_link);
-  if (!X_tip_T.matrix().allFinite()) {
+  if (!X_EG.matrix().allFinite()) {
     throw Error(model.source() + ": the tool frame on '" + tip_link + "' is not finite");
   }
   // Walk up from the tip to the base.
@@ -257,7 +257,7 @@ KinematicChain::KinematicChain(const RobotModel& model, const std::string& base_
     steps_.push_back(step);
     X = Eigen::Isometry3d::Identity();
   }
-  X_last_T_ = X * X_tip_T;
+  X_last_G_ = X * X_EG;
   ur_wrist_ = internal::FitUrWrist(*this);
 }
 
@@ -293,14 +293,14 @@ Eigen::Isometry3d KinematicChain::Pose(const Eigen::VectorXd& q) const {
       X.linear() = X.linear() * Eigen::AngleAxisd(value, step.axis).toRotationMatrix();
     }
   }
-  return X * X_last_T_;
+  return X * X_last_G_;
 }
 
-void KinematicChain::PoseAndJacobian(const Eigen::VectorXd& q, Eigen::Isometry3d* X_BT,
+void KinematicChain::PoseAndJacobian(const Eigen::VectorXd& q, Eigen::Isometry3d* X_RG,
                                      Jacobian* J) const {
   CheckJointValues(q);
   J->setZero(6, num_joints());
-  // Joint axes and origins in B, then columns about the tool origin.
+  // Joint axes and origins in R, then columns about the TCP origin.
   Eigen::Matrix<double, 3, Eigen::Dynamic> axes(3, steps_.size());
   Eigen::Matrix<double, 3, Eigen::Dynamic> origins(3, steps_.size());
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
@@ -316,24 +316,24 @@ void KinematicChain::PoseAndJacobian(const Eigen::VectorXd& q, Eigen::Isometry3d
       X.linear() = X.linear() * Eigen::AngleAxisd(value, step.axis).toRotationMatrix();
     }
   }
-  *X_BT = X * X_last_T_;
-  const Eigen::Vector3d p_BT = X_BT->translation();
+  *X_RG = X * X_last_G_;
+  const Eigen::Vector3d p_RG = X_RG->translation();
   for (size_t s = 0; s < steps_.size(); ++s) {
     const Step& step = steps_[s];
     const Eigen::Vector3d z = axes.col(s);
     if (step.prismatic) {
       J->col(step.variable).head<3>() += step.multiplier * z;
     } else {
-      J->col(step.variable).head<3>() += step.multiplier * z.cross(p_BT - origins.col(s));
+      J->col(step.variable).head<3>() += step.multiplier * z.cross(p_RG - origins.col(s));
       J->col(step.variable).tail<3>() += step.multiplier * z;
     }
   }
 }
 
 double KinematicChain::Manipulability(const Eigen::VectorXd& q) const {
-  Eigen::Isometry3d X_BT;
+  Eigen::Isometry3d X_RG;
   Jacobian J(6, num_joints());
-  PoseAndJacobian(q, &X_BT, &J);
+  PoseAndJacobian(q, &X_RG, &J);
   const double det =
       num_joints() >= 6 ? (J * J.transpose()).determinant() : (J.transpose() * J).determinant();
   return std::sqrt(std::max(0.0, det));
@@ -355,15 +355,16 @@ Eigen::VectorXd KinematicChain::ModelPositions(const Eigen::VectorXd& q,
 
 std::vector<Eigen::Isometry3d> KinematicChain::LinkPoses(const Eigen::VectorXd& q,
                                                          const Eigen::VectorXd& others) const {
-  std::vector<Eigen::Isometry3d> X_RL = model_.LinkPoses(ModelPositions(q, others));
-  const Eigen::Isometry3d X_BR = X_RL[base_index_].inverse();
-  for (Eigen::Isometry3d& X : X_RL) X = X_BR * X;
-  return X_RL;
+  // The model gives link poses in its root link M; the chain's base R may lie below it.
+  std::vector<Eigen::Isometry3d> X_L = model_.LinkPoses(ModelPositions(q, others));  // X_ML
+  const Eigen::Isometry3d X_RM = X_L[base_index_].inverse();
+  for (Eigen::Isometry3d& X : X_L) X = X_RM * X;  // X_RL = X_RM * X_ML
+  return X_L;
 }
 
-IkResult SolveIk(const KinematicChain& chain, const Eigen::Isometry3d& X_BT_requested,
+IkResult SolveIk(const KinematicChain& chain, const Eigen::Isometry3d& X_RG_requested,
                  const Eigen::VectorXd& seed, const IkOptions& options) {
-  const Eigen::Isometry3d X_BT_target = CheckedPose(chain, X_BT_requested, "the target pose");
+  const Eigen::Isometry3d X_RG_target = CheckedPose(chain, X_RG_requested, "the target pose");
   chain.CheckJointValues(seed);
   std::vector<Eigen::VectorXd> solutions;
   auto add_solution = [&](Eigen::VectorXd q) {
@@ -376,9 +377,9 @@ IkResult SolveIk(const KinematicChain& chain, const Eigen::Isometry3d& X_BT_requ
   IkResult result;
   Attempt closest;
   if (options.use_closed_form && chain.has_closed_form()) {
-    for (Eigen::VectorXd q : internal::UrWristSolutions(*chain.ur_wrist(), X_BT_target, seed[5])) {
+    for (Eigen::VectorXd q : internal::UrWristSolutions(*chain.ur_wrist(), X_RG_target, seed[5])) {
       if (!NearestTurns(chain, &q, seed)) continue;  // outside the limits
-      const Attempt refined = Descend(chain, X_BT_target, q, options);
+      const Attempt refined = Descend(chain, X_RG_target, q, options);
       if (refined.converged) add_solution(refined.q);
     }
     result.closed_form = !solutions.empty();
@@ -387,7 +388,7 @@ IkResult SolveIk(const KinematicChain& chain, const Eigen::Isometry3d& X_BT_requ
     SeedGenerator generator(options.random_seed);
     for (int s = 0; s <= options.num_random_seeds; ++s) {
       const Eigen::VectorXd start = s == 0 ? seed : RandomStart(chain, generator);
-      Attempt a = Descend(chain, X_BT_target, start, options);
+      Attempt a = Descend(chain, X_RG_target, start, options);
       ++result.seeds_tried;
       if (a.converged) {
         add_solution(a.q);
@@ -411,7 +412,7 @@ IkResult SolveIk(const KinematicChain& chain, const Eigen::Isometry3d& X_BT_requ
       });
   result.status = IkStatus::kSolved;
   result.q = *nearest;
-  const Residual r = ComputeResidual(chain.Pose(result.q), X_BT_target);
+  const Residual r = ComputeResidual(chain.Pose(result.q), X_RG_target);
   result.position_error_m = r.position_m;
   result.orientation_error_rad = r.orientation_rad;
   return result;
@@ -425,7 +426,7 @@ PathResult FollowPath(const KinematicChain& chain, const std::vector<TimedPose>&
   for (size_t i = 0; i < path.size(); ++i) {
     const std::string what =
         "path sample " + std::to_string(i) + " (t = " + std::to_string(path[i].t_s) + " s)";
-    targets.push_back(CheckedPose(chain, path[i].X_BT, what));
+    targets.push_back(CheckedPose(chain, path[i].X_RG, what));
     if (!std::isfinite(path[i].t_s)) {
       throw Error(chain.model().source() + ": " + what + " has a time that is not finite");
     }

@@ -1,10 +1,11 @@
 #pragma once
-// Kinematics of a serial chain of a robot model: forward kinematics of the tool and of every
-// link, the Jacobian, inverse kinematics within joint limits, and following a path of tool
+// Kinematics of a serial chain of a robot model: forward kinematics of the TCP and of every
+// link, the Jacobian, inverse kinematics within joint limits, and following a path of TCP
 // poses sample by sample.
 //
-// Frames: B is the chain's base link, T the tool (TCP) frame, fixed on the tip link at
-// X_tip_T. Poses are X_BT (tool in base). Joint values q are radians (revolute, continuous)
+// Frames (docs/notation.md): R is the chain's base link (the robot base), E its tip link (the
+// end effector), G the TCP, fixed on the tip link at X_EG, L any link. Poses are X_RG (TCP in
+// the base). Joint values q are radians (revolute, continuous)
 // or metres (prismatic), one per independent movable joint between base and tip, in order
 // from base to tip. Mimic joints on the chain follow their master's value.
 
@@ -23,23 +24,23 @@ namespace internal {
 struct UrWrist;
 }
 
-/// Geometric Jacobian of the tool in B: rows are the linear velocity of T's origin and the
-/// angular velocity, both expressed in B; one column per chain joint.
+/// Geometric Jacobian of the TCP in R: rows are the linear velocity of G's origin and the
+/// angular velocity, both expressed in R; one column per chain joint.
 using Jacobian = Eigen::Matrix<double, 6, Eigen::Dynamic>;
 
 class KinematicChain {
  public:
-  /// The chain from `base_link` down to `tip_link`, with the tool frame at X_tip_T on the tip.
+  /// The chain from `base_link` (R) down to `tip_link` (E), with the TCP G at X_EG on the tip.
   /// Copies what it needs of `model`. Throws asmv::Error naming the model's file when a link
   /// is unknown, when base is not an ancestor of tip (the chain does not connect them), or
   /// when a mimic joint on the chain follows a joint that is not on it.
   KinematicChain(const RobotModel& model, const std::string& base_link, const std::string& tip_link,
-                 const Eigen::Isometry3d& X_tip_T = Eigen::Isometry3d::Identity());
+                 const Eigen::Isometry3d& X_EG = Eigen::Isometry3d::Identity());
 
   const RobotModel& model() const { return model_; }
   const std::string& base_link() const { return base_link_; }
   const std::string& tip_link() const { return tip_link_; }
-  const Eigen::Isometry3d& X_tip_T() const { return X_tip_T_; }
+  const Eigen::Isometry3d& X_EG() const { return X_EG_; }
 
   /// Number of chain joint values.
   int num_joints() const { return static_cast<int>(joint_indices_.size()); }
@@ -52,10 +53,10 @@ class KinematicChain {
   /// True when every value lies within its limits (widened by `tolerance`).
   bool WithinLimits(const Eigen::VectorXd& q, double tolerance = 0.0) const;
 
-  /// X_BT at joint values q. Throws asmv::Error when q has the wrong size or is not finite.
+  /// X_RG at joint values q. Throws asmv::Error when q has the wrong size or is not finite.
   Eigen::Isometry3d Pose(const Eigen::VectorXd& q) const;
-  /// X_BT and the tool Jacobian in B at q (sizes checked like Pose).
-  void PoseAndJacobian(const Eigen::VectorXd& q, Eigen::Isometry3d* X_BT, Jacobian* J) const;
+  /// X_RG and the TCP Jacobian in R at q (sizes checked like Pose).
+  void PoseAndJacobian(const Eigen::VectorXd& q, Eigen::Isometry3d* X_RG, Jacobian* J) const;
   /// Yoshikawa's manipulability sqrt(det(J J^T)) (sqrt(det(J^T J)) for fewer than 6
   /// joints): zero at a singularity. Mixed units (m and rad), so compare it only across
   /// configurations of one chain.
@@ -65,9 +66,9 @@ class KinematicChain {
   /// q and every other joint taken from `others` (RobotModel::DefaultPositions() when empty).
   Eigen::VectorXd ModelPositions(const Eigen::VectorXd& q,
                                  const Eigen::VectorXd& others = Eigen::VectorXd()) const;
-  /// X_BL of every link L of the model (model().links() order), in the chain base frame B,
+  /// X_RL of every link L of the model (model().links() order), in the chain base frame R,
   /// with the chain at q and the other joints from `others` as in ModelPositions. Collision
-  /// shape S of link L is then at X_BL * shape.X_LS.
+  /// shape S of link L is then at X_RL * shape.X_LS.
   std::vector<Eigen::Isometry3d> LinkPoses(const Eigen::VectorXd& q,
                                            const Eigen::VectorXd& others = Eigen::VectorXd()) const;
 
@@ -95,10 +96,10 @@ class KinematicChain {
   RobotModel model_;
   std::string base_link_;
   std::string tip_link_;
-  Eigen::Isometry3d X_tip_T_;
+  Eigen::Isometry3d X_EG_;
   std::vector<int> joint_indices_;
   std::vector<Step> steps_;
-  Eigen::Isometry3d X_last_T_ = Eigen::Isometry3d::Identity();  // after the last step
+  Eigen::Isometry3d X_last_G_ = Eigen::Isometry3d::Identity();  // after the last step
   Eigen::VectorXd lower_;
   Eigen::VectorXd upper_;
   int base_index_ = 0;
@@ -131,27 +132,27 @@ struct IkOptions {
 struct IkResult {
   IkStatus status = IkStatus::kUnreachable;
   Eigen::VectorXd q;                   ///< the solution, or the closest attempt when unreachable
-  double position_error_m = 0.0;       ///< |p_BT(q) - p_target|
-  double orientation_error_rad = 0.0;  ///< angle of R_BT(q)^T R_target
+  double position_error_m = 0.0;       ///< |p_RG(q) - p_target|
+  double orientation_error_rad = 0.0;  ///< angle of R_RG(q)^T R_target
   int seeds_tried = 0;                 ///< numerical seeds tried (0 when the closed form answered)
   int solutions_found = 0;             ///< distinct solutions found
   bool closed_form = false;            ///< the solutions came from the closed form
   bool solved() const { return status == IkStatus::kSolved; }
 };
 
-/// Inverse kinematics of the tool pose X_BT_target within joint limits: the closed form when
+/// Inverse kinematics of the TCP pose X_RG_target within joint limits: the closed form when
 /// the chain has one, else (or when it finds nothing) damped least squares
 /// (Levenberg-Marquardt with the damping tied to the residual, joint limits kept by the step)
 /// from `seed` and then from random seeds. Of several solutions the one nearest to `seed`. Throws
 /// asmv::Error when the pose or the seed is not finite or the seed has the wrong size. An
 /// unreachable pose is a result, not an error.
-IkResult SolveIk(const KinematicChain& chain, const Eigen::Isometry3d& X_BT_target,
+IkResult SolveIk(const KinematicChain& chain, const Eigen::Isometry3d& X_RG_target,
                  const Eigen::VectorXd& seed, const IkOptions& options = {});
 
-/// A tool pose at a time.
+/// A TCP pose at a time.
 struct TimedPose {
   double t_s = 0.0;
-  Eigen::Isometry3d X_BT = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d X_RG = Eigen::Isometry3d::Identity();
 };
 
 struct PathOptions {
@@ -196,7 +197,7 @@ struct PathResult {
   bool all_reachable() const { return unreachable.empty(); }
 };
 
-/// Follows tool poses sample by sample from the joint values `seed` (the robot's
+/// Follows TCP poses sample by sample from the joint values `seed` (the robot's
 /// configuration before the path). Each sample is solved warm-started from the previous
 /// reachable solution; when that fails, or lands farther than the jump threshold, every seed
 /// of options.ik is explored and the solution nearest to the previous one is taken (the

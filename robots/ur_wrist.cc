@@ -27,9 +27,9 @@ constexpr std::array<double, 6> kAlpha = {kPi / 2, 0, 0, kPi / 2, -kPi / 2, 0};
 Eigen::Isometry3d Forward(const UrWrist& ur, const std::array<double, 6>& theta) {
   const std::array<double, 6> d = {0, 0, 0, ur.d4, ur.d5, 0};
   const std::array<double, 6> a = {0, ur.a2, ur.a3, 0, 0, 0};
-  Eigen::Isometry3d X = ur.X_B0;
+  Eigen::Isometry3d X = ur.X_R0;
   for (int i = 0; i < 6; ++i) X = X * Dh(theta[i], d[i], a[i], kAlpha[i]);
-  return X * ur.X_6T;
+  return X * ur.X_6G;
 }
 
 struct Line {
@@ -64,17 +64,17 @@ std::shared_ptr<const UrWrist> FitUrWrist(const KinematicChain& chain) {
     const JointType type = chain.model().joints()[j].type;
     if (type != JointType::kRevolute && type != JointType::kContinuous) return nullptr;
   }
-  // Joint axis lines at q = 0 from the Jacobian: w = z and v = z x (p_T - p), so that
-  // p_T + z x v lies on the axis.
+  // Joint axis lines at q = 0 from the Jacobian: w = z and v = z x (p_G - p), so that
+  // p_G + z x v lies on the axis.
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
-  Eigen::Isometry3d X_BT0;
+  Eigen::Isometry3d X_RG0;
   Jacobian J;
-  chain.PoseAndJacobian(zero, &X_BT0, &J);
+  chain.PoseAndJacobian(zero, &X_RG0, &J);
   std::array<Line, 6> axis;
   for (int i = 0; i < 6; ++i) {
     const Eigen::Vector3d z = J.col(i).tail<3>();
     if (std::abs(z.norm() - 1) > kGeometry) return nullptr;
-    axis[i] = {X_BT0.translation() + z.cross(J.col(i).head<3>()), z};
+    axis[i] = {X_RG0.translation() + z.cross(J.col(i).head<3>()), z};
   }
   auto parallel = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
     return a.cross(b).norm() < kGeometry;
@@ -121,16 +121,16 @@ std::shared_ptr<const UrWrist> FitUrWrist(const KinematicChain& chain) {
   o[6] = o[5];
   for (int i = 0; i < 6; ++i) ur.offset[i] = AngleAbout(x[i], x[i + 1], z[i]);
 
-  ur.X_B0.linear().col(0) = x[0];
-  ur.X_B0.linear().col(1) = z[0].cross(x[0]);
-  ur.X_B0.linear().col(2) = z[0];
-  ur.X_B0.translation() = o[0];
-  Eigen::Isometry3d X_B6 = Eigen::Isometry3d::Identity();
-  X_B6.linear().col(0) = x[6];
-  X_B6.linear().col(1) = z[6].cross(x[6]);
-  X_B6.linear().col(2) = z[6];
-  X_B6.translation() = o[6];
-  ur.X_6T = X_B6.inverse() * X_BT0;
+  ur.X_R0.linear().col(0) = x[0];
+  ur.X_R0.linear().col(1) = z[0].cross(x[0]);
+  ur.X_R0.linear().col(2) = z[0];
+  ur.X_R0.translation() = o[0];
+  Eigen::Isometry3d X_R6 = Eigen::Isometry3d::Identity();
+  X_R6.linear().col(0) = x[6];
+  X_R6.linear().col(1) = z[6].cross(x[6]);
+  X_R6.linear().col(2) = z[6];
+  X_R6.translation() = o[6];
+  ur.X_6G = X_R6.inverse() * X_RG0;
 
   // The table must reproduce the chain (this also catches any sign left wrong above).
   std::uint64_t state = 12345;
@@ -149,10 +149,10 @@ std::shared_ptr<const UrWrist> FitUrWrist(const KinematicChain& chain) {
   return std::make_shared<const UrWrist>(ur);
 }
 
-std::vector<Eigen::VectorXd> UrWristSolutions(const UrWrist& ur, const Eigen::Isometry3d& X_BT,
+std::vector<Eigen::VectorXd> UrWristSolutions(const UrWrist& ur, const Eigen::Isometry3d& X_RG,
                                               double q6_hint) {
   std::vector<Eigen::VectorXd> solutions;
-  const Eigen::Isometry3d X_06 = ur.X_B0.inverse() * X_BT * ur.X_6T.inverse();
+  const Eigen::Isometry3d X_06 = ur.X_R0.inverse() * X_RG * ur.X_6G.inverse();
   const Eigen::Vector3d p = X_06.translation();  // origin 5 (d6 = 0)
   // Shoulder: origin 5 lies d4 along z1 = (sin t1, -cos t1, 0) from the first axis.
   const double r = std::hypot(p.x(), p.y());

@@ -325,7 +325,7 @@ ReplayResult Replay(const Scene& scene, const Trace& trace, const ReplayOptions&
       for (int s = task.grasp_sample; s <= task.release_sample; ++s) {
         tcp.push_back({task.samples[s].t_s, robot.X_WR.inverse() * task.samples[s].X_WG});
       }
-      q_robot = StartConfiguration(world, robot, link_body, tcp.front().X_BT, q_robot, {part_obstacle[p]}, sweep);
+      q_robot = StartConfiguration(world, robot, link_body, tcp.front().X_RG, q_robot, {part_obstacle[p]}, sweep);
       const robots::PathResult path = robots::FollowPath(*robot.chain, tcp, q_robot);
       for (const robots::PathEvent& e : path.unreachable) replay.unreachable.push_back({e.index + replay.first_sample, e.t_s});
       for (const robots::PathEvent& e : path.jumps) replay.joint_jumps.push_back({e.index + replay.first_sample, e.t_s});

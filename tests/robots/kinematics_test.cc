@@ -125,8 +125,8 @@ TEST(ConformanceTest, SharedUrdfsMatchPublishedParameters) {
   };
   for (const Case& c : cases) {
     const RobotModel model = RobotModel::LoadFile(c.urdf, options);
-    Eigen::Isometry3d X_tip_T = Eigen::Isometry3d::Identity();
-    X_tip_T.translation().z() = c.tool_z;
+    Eigen::Isometry3d X_EG = Eigen::Isometry3d::Identity();
+    X_EG.translation().z() = c.tool_z;
     for (const ReferencePose& reference : ReadReference(c.reference)) {
       if (std::string(c.base) == "base") {
         // UR 'base' is a child of base_link, not an ancestor of tool0: compare link poses.
@@ -135,7 +135,7 @@ TEST(ConformanceTest, SharedUrdfsMatchPublishedParameters) {
                          KinematicChain(model, "base_link", c.tip).ModelPositions(reference.q)),
             reference.X, c.reference);
       } else {
-        const KinematicChain chain(model, c.base, c.tip, X_tip_T);
+        const KinematicChain chain(model, c.base, c.tip, X_EG);
         ASSERT_EQ(chain.num_joints(), reference.q.size()) << c.reference;
         ExpectMatchesReference(chain.Pose(reference.q), reference.X, c.reference);
       }
@@ -153,24 +153,24 @@ TEST(KinematicChainTest, LinkPosesAgreeWithChainPose) {
                                       "wrist_1_joint", "wrist_2_joint", "wrist_3_joint"}));
   Eigen::VectorXd q(6);
   q << 0.3, -1.1, 1.4, -0.8, 1.2, 0.5;
-  const auto X_BL = chain.LinkPoses(q);
-  ASSERT_EQ(X_BL.size(), model.links().size());
-  EXPECT_LT((X_BL[model.LinkIndex("tcp")].matrix() - chain.Pose(q).matrix()).norm(), 1e-12);
-  EXPECT_TRUE(X_BL[model.LinkIndex("base_link")].isApprox(Eigen::Isometry3d::Identity()));
+  const auto X_RL = chain.LinkPoses(q);
+  ASSERT_EQ(X_RL.size(), model.links().size());
+  EXPECT_LT((X_RL[model.LinkIndex("tcp")].matrix() - chain.Pose(q).matrix()).norm(), 1e-12);
+  EXPECT_TRUE(X_RL[model.LinkIndex("base_link")].isApprox(Eigen::Isometry3d::Identity()));
   // The tcp is 0.115 m out of the flange along the flange's z.
   const Eigen::Isometry3d X_tool0_tcp =
-      X_BL[model.LinkIndex("tool0")].inverse() * X_BL[model.LinkIndex("tcp")];
+      X_RL[model.LinkIndex("tool0")].inverse() * X_RL[model.LinkIndex("tcp")];
   EXPECT_LT((X_tool0_tcp.translation() - Eigen::Vector3d(0, 0, 0.115)).norm(), 1e-12);
 }
 
 TEST(KinematicChainTest, ToolFrameOffsetsTheTip) {
   const RobotModel model = RobotModel::LoadFile(ShippedArm());
-  Eigen::Isometry3d X_tip_T = Eigen::Isometry3d::Identity();
-  X_tip_T.translation() = Eigen::Vector3d(0.01, 0.02, 0.1);
+  Eigen::Isometry3d X_EG = Eigen::Isometry3d::Identity();
+  X_EG.translation() = Eigen::Vector3d(0.01, 0.02, 0.1);
   const KinematicChain bare(model, "base_link", "tool0");
-  const KinematicChain tool(model, "base_link", "tool0", X_tip_T);
+  const KinematicChain tool(model, "base_link", "tool0", X_EG);
   const Eigen::VectorXd q = (Eigen::VectorXd(6) << 0.1, -0.5, 1.0, 0.2, 0.7, -0.4).finished();
-  EXPECT_LT((tool.Pose(q).matrix() - (bare.Pose(q) * X_tip_T).matrix()).norm(), 1e-12);
+  EXPECT_LT((tool.Pose(q).matrix() - (bare.Pose(q) * X_EG).matrix()).norm(), 1e-12);
 }
 
 TEST(KinematicChainTest, JacobianMatchesFiniteDifferences) {
@@ -549,7 +549,7 @@ TEST(FollowPathTest, NanSampleIsAnErrorNamingIt) {
   const RobotModel model = RobotModel::LoadFile(ShippedArm());
   const KinematicChain chain(model, "base_link", "tool0");
   std::vector<TimedPose> path(3);
-  path[2].X_BT.translation().y() = NAN;
+  path[2].X_RG.translation().y() = NAN;
   ExpectError([&] { FollowPath(chain, path, Eigen::VectorXd::Zero(6)); },
               {"ur5e.urdf", "path sample 2", "not finite"});
 }

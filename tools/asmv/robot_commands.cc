@@ -230,14 +230,14 @@ void RunFk(const RobotOptions& o) {
   const RobotModel model = Load(o);
   const KinematicChain chain(model, BaseOf(model, o), o.tip);
   const Eigen::VectorXd q = ChainValues(chain, o.q, "--q");
-  const Eigen::Isometry3d X_BT = chain.Pose(q);
+  const Eigen::Isometry3d X_RG = chain.Pose(q);
   if (o.json) {
-    nlohmann::json out = PoseJson(X_BT);
+    nlohmann::json out = PoseJson(X_RG);
     out["base"] = chain.base_link();
     out["tip"] = chain.tip_link();
     std::cout << out.dump(2) << '\n';
   } else {
-    std::cout << PoseText(X_BT);
+    std::cout << PoseText(X_RG);
   }
 }
 
