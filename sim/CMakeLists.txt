@@ -1,7 +1,9 @@
 # The sim module: see sim/README.md. Bullet is seen by sim/bullet/ only.
 asmv_add_library(sim
   SOURCES
+    alignment.cc
     bullet/collision_world.cc
+    plan_pipeline.cc
     replay.cc
     scene.cc
     sweep_oracle.cc

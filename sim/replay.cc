@@ -2,20 +2,18 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <random>
 #include <set>
-#include <sstream>
 #include <tuple>
 #include <type_traits>
+#include <utility>
 #include <variant>
 
 #include "parts/convex_hull.h"
-#include "tools/base/error.h"
-#include "tools/base/log.h"
 #include "sim/bullet/collision_world.h"
 #include "tools/base/constants.h"
-#include "tools/base/number_format.h"
+#include "tools/base/error.h"
+#include "tools/base/log.h"
 
 namespace asmv::sim {
 namespace {
@@ -23,17 +21,6 @@ namespace {
 // A snapped pose this close to the scene's assembled pose is the same pose.
 constexpr double kSamePoseM = 1e-6;
 constexpr double kSamePoseRad = 1e-6;
-// Once snapped, a further alignment frame mates too when it lies this close to a free
-// reference frame: well under any fit clearance, well above rounding in frame poses.
-constexpr double kFurtherMateM = 1e-4;
-constexpr double kFurtherMateRad = 1e-3;
-
-std::string Mm(double metres) { return Fixed(metres * 1000, 3) + " mm"; }
-
-double AxisAngle(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
-  const double c = std::clamp(a.linear().col(2).dot(b.linear().col(2)), -1.0, 1.0);
-  return std::acos(c);
-}
 
 // Collision shapes of a robot link in its frame, from its URDF collision elements.
 std::vector<parts::CollisionShape> LinkShapes(const robots::Link& link) {
@@ -70,30 +57,6 @@ bool LinkMoves(const robots::RobotModel& model, int link) {
   }
   return false;
 }
-
-ReplayRobot MakeRobot(const SceneRobot& scene_robot) {
-  const robots::RobotModel model = robots::RobotModel::LoadFile(scene_robot.urdf_path);
-  ReplayRobot robot;
-  robot.chain = std::make_shared<robots::KinematicChain>(model, model.links()[0].name, scene_robot.tcp_link);
-  robot.X_WR = scene_robot.X_WR;
-  for (int l = 0; l < static_cast<int>(model.links().size()); ++l) {
-    if (!LinkMoves(model, l)) continue;
-    std::vector<parts::CollisionShape> shapes = LinkShapes(model.links()[l]);
-    if (shapes.empty()) continue;
-    robot.links.push_back({l, model.links()[l].name, std::move(shapes)});
-  }
-  return robot;
-}
-
-// Frames lined up at release: the reference frame (on the workstation or a placed part)
-// nearest to one of the released part's alignment frames.
-struct Candidate {
-  int owner = 0;  // 0 workstation, else Pk
-  std::string owner_name, reference, alignment;
-  Eigen::Isometry3d X_WF_reference;
-  Eigen::Isometry3d X_PF_alignment;
-  double distance_m = 0, angle_rad = 0;
-};
 
 // Total penetration depth of the robot's moving links into the world at joint values q.
 double RobotPenetration(const CollisionWorld& world, const ReplayRobot& robot, const std::vector<BodyId>& link_body,
@@ -148,6 +111,131 @@ Eigen::VectorXd StartConfiguration(const CollisionWorld& world, const ReplayRobo
   return best ? *best : previous;
 }
 
+// The scene part taught by each task (trace order). Throws asmv::Error naming the trace unless
+// every scene part is taught exactly once with its grasp and release samples in range.
+std::vector<int> TaughtParts(const Scene& scene, const Trace& trace) {
+  const std::string where = trace.path.empty() ? std::string("trace") : trace.path;
+  std::vector<int> scene_index;
+  for (const TraceTask& task : trace.tasks) {
+    const int p = scene.FindPart(task.part);
+    if (p < 0) throw Error(where + ": task names unknown part '" + task.part + "'");
+    if (std::count(scene_index.begin(), scene_index.end(), p)) {
+      throw Error(where + ": part '" + task.part + "' is taught twice");
+    }
+    if (task.grasp_sample < 0 || task.release_sample < task.grasp_sample ||
+        task.release_sample >= static_cast<int>(task.samples.size())) {
+      throw Error(where + ": task '" + task.part + "': grasp or release sample out of range");
+    }
+    scene_index.push_back(p);
+  }
+  for (int p = 0; p < static_cast<int>(scene.parts.size()); ++p) {
+    if (!std::count(scene_index.begin(), scene_index.end(), p)) {
+      throw Error(where + ": part '" + scene.parts[p].id + "' of " + scene.path + " is not taught");
+    }
+  }
+  return scene_index;
+}
+
+// The world a replay moves through: the workstation and every part at its start pose as
+// obstacles (obstacle 0 the workstation, 1 + p scene part p), each part and each moving robot
+// link as a body.
+struct ReplayWorld {
+  ReplayWorld(const Scene& scene,
+              const std::vector<std::vector<parts::CollisionShape>>& part_shapes,
+              const std::optional<ReplayRobot>& robot) {
+    world.AddObstacle(kWorkstationName, scene.workstation.mesh_T, scene.workstation.X_WT);
+    for (size_t p = 0; p < scene.parts.size(); ++p) {
+      part_obstacle.push_back(
+          world.AddObstacle(scene.parts[p].id, scene.parts[p].mesh_P, scene.parts[p].X_WP_start));
+      part_body.push_back(world.AddMovingBody(scene.parts[p].id, part_shapes[p]));
+    }
+    if (robot) {
+      for (const ReplayRobot::MovingLink& link : robot->links) {
+        link_body.push_back(world.AddMovingBody(link.name, link.shapes_L));
+      }
+    }
+  }
+
+  CollisionWorld world;
+  std::vector<ObstacleId> part_obstacle;  // by scene part
+  std::vector<BodyId> part_body;          // by scene part
+  std::vector<BodyId> link_body;          // by ReplayRobot::links
+};
+
+// Task k (scene part p) up to the release: the part carried rigidly from the grasp sample,
+// keeping the pose it had relative to the TCP there.
+TaskReplay CarryPart(const TraceTask& task, const ScenePart& part, int k, int p) {
+  TaskReplay replay;
+  replay.part = part.id;
+  replay.part_index = k + 1;
+  replay.scene_part = p;
+  replay.first_sample = task.grasp_sample;
+  replay.X_GP = task.samples[task.grasp_sample].X_WG.inverse() * part.X_WP_start;
+  for (int s = task.grasp_sample; s <= task.release_sample; ++s) {
+    replay.X_WP.push_back(task.samples[s].X_WG * replay.X_GP);
+    replay.time_s.push_back(task.samples[s].t_s);
+  }
+  return replay;
+}
+
+// Takes the mates' reference frames out of the free ones.
+void TakeReferences(const std::vector<Mate>& mates, std::vector<ReferenceFrame>& free_references) {
+  for (const Mate& mate : mates) {
+    std::erase_if(free_references, [&](const ReferenceFrame& r) {
+      return r.owner == mate.reference_owner && r.frame == mate.reference_frame;
+    });
+  }
+}
+
+// How far the snapped pose lies from the part's assembled pose, when it has one and they differ.
+std::optional<SnapOffAssembled> SnapOffset(const ScenePart& part, const TaskReplay& replay) {
+  if (replay.mates.empty() || !part.X_WP_assembled) return std::nullopt;
+  const Eigen::Isometry3d X_diff = part.X_WP_assembled->inverse() * replay.X_WP_final;
+  const double distance_m = X_diff.translation().norm();
+  const double angle_rad = Eigen::AngleAxisd(X_diff.linear()).angle();
+  if (!(distance_m > kSamePoseM || angle_rad > kSamePoseRad)) return std::nullopt;
+  return SnapOffAssembled{replay.mates[0].reference_owner_name, replay.mates[0].reference_frame,
+                          distance_m, angle_rad};
+}
+
+// Records the hits of a sweep along the task's path as collisions of `moving`.
+void AddCollisions(const SweepResult& swept, const std::string& moving, TaskReplay& replay) {
+  for (const ObstacleHit& hit : swept.hits) {
+    replay.collisions.push_back({moving, hit.obstacle_name, TraceSample(replay, hit.sample),
+                                 hit.time_s, hit.point_W, hit.depth_m});
+  }
+}
+
+// The arm through task `task`: the start configuration (StartConfiguration from `q_robot`),
+// then the TCP path followed by IK; the joint path, unreachable samples and jumps go into
+// `replay`, the sweeps' hits into its collisions. `q_robot` becomes the last configuration.
+void MoveArm(const TraceTask& task, const ReplayRobot& robot, const ReplayWorld& world,
+             ObstacleId held, const SweepOptions& sweep, Eigen::VectorXd& q_robot,
+             TaskReplay& replay) {
+  std::vector<robots::TimedPose> tcp;
+  for (int s = task.grasp_sample; s <= task.release_sample; ++s) {
+    tcp.push_back({task.samples[s].t_s, robot.X_WR.inverse() * task.samples[s].X_WG});
+  }
+  q_robot = StartConfiguration(world.world, robot, world.link_body, tcp.front().X_RG, q_robot,
+                               {held}, sweep);
+  const robots::PathResult path = robots::FollowPath(*robot.chain, tcp, q_robot);
+  for (const robots::PathEvent& e : path.unreachable) {
+    replay.unreachable.push_back({e.index + replay.first_sample, e.t_s});
+  }
+  for (const robots::PathEvent& e : path.jumps) {
+    replay.joint_jumps.push_back({e.index + replay.first_sample, e.t_s});
+  }
+  for (const robots::PathSample& s : path.samples) replay.q.push_back(s.q);
+  replay.q.push_back(replay.q.back());  // the snap moves the part, not the arm
+  q_robot = replay.q.back();
+  // The fingers hold the part: it is no obstacle to the links.
+  const std::vector<SweepRequest> link_paths =
+      RobotLinkSweeps(robot, replay, world.link_body, {held});
+  for (size_t l = 0; l < robot.links.size(); ++l) {
+    AddCollisions(world.world.Sweep(link_paths[l], sweep), robot.links[l].name, replay);
+  }
+}
+
 }  // namespace
 
 std::vector<parts::CollisionShape> PartCollisionShapes(const ScenePart& part,
@@ -171,197 +259,128 @@ std::vector<parts::CollisionShape> PartCollisionShapes(const ScenePart& part,
   return shapes;
 }
 
-ReplayResult Replay(const Scene& scene, const Trace& trace, const ReplayOptions& options) {
-  const int n = static_cast<int>(scene.parts.size());
-  const std::string where = trace.path.empty() ? std::string("trace") : trace.path;
-  // Taught order from the trace; every scene part exactly once.
-  std::vector<int> scene_index;
-  for (const TraceTask& task : trace.tasks) {
-    const int p = scene.FindPart(task.part);
-    if (p < 0) throw Error(where + ": task names unknown part '" + task.part + "'");
-    if (std::count(scene_index.begin(), scene_index.end(), p)) throw Error(where + ": part '" + task.part + "' is taught twice");
-    if (task.grasp_sample < 0 || task.release_sample < task.grasp_sample ||
-        task.release_sample >= static_cast<int>(task.samples.size())) {
-      throw Error(where + ": task '" + task.part + "': grasp or release sample out of range");
-    }
-    scene_index.push_back(p);
+ReplayRobot MakeReplayRobot(const SceneRobot& scene_robot) {
+  const std::shared_ptr<const robots::RobotModel> loaded =
+      scene_robot.model ? scene_robot.model
+                        : std::make_shared<const robots::RobotModel>(
+                              robots::RobotModel::LoadFile(scene_robot.urdf_path));
+  const robots::RobotModel& model = *loaded;
+  ReplayRobot robot;
+  robot.chain =
+      std::make_shared<robots::KinematicChain>(model, model.links()[0].name, scene_robot.tcp_link);
+  robot.X_WR = scene_robot.X_WR;
+  for (int l = 0; l < static_cast<int>(model.links().size()); ++l) {
+    if (!LinkMoves(model, l)) continue;
+    std::vector<parts::CollisionShape> shapes = LinkShapes(model.links()[l]);
+    if (shapes.empty()) continue;
+    robot.links.push_back({l, model.links()[l].name, std::move(shapes)});
   }
-  for (int p = 0; p < n; ++p) {
-    if (!std::count(scene_index.begin(), scene_index.end(), p)) {
-      throw Error(where + ": part '" + scene.parts[p].id + "' of " + scene.path + " is not taught");
-    }
-  }
+  return robot;
+}
 
+std::vector<SweepRequest> RobotLinkSweeps(const ReplayRobot& robot, const TaskReplay& task,
+                                          const std::vector<BodyId>& link_bodies,
+                                          const std::set<ObstacleId>& ignore) {
+  ASMV_CHECK(link_bodies.size() == robot.links.size());
+  ASMV_CHECK(task.q.size() == task.time_s.size());
+  std::vector<SweepRequest> paths(robot.links.size());
+  for (size_t l = 0; l < robot.links.size(); ++l) {
+    paths[l].body = link_bodies[l];
+    paths[l].ignore = ignore;
+  }
+  for (size_t s = 0; s + 1 < task.q.size(); ++s) {
+    const std::vector<Eigen::Isometry3d> X_RL = robot.chain->LinkPoses(task.q[s]);
+    for (size_t l = 0; l < robot.links.size(); ++l) {
+      paths[l].X_WB.push_back(robot.X_WR * X_RL[robot.links[l].link]);
+      paths[l].time_s.push_back(task.time_s[s]);
+    }
+  }
+  return paths;
+}
+
+int TraceSample(const TaskReplay& task, int path_sample) {
+  return task.first_sample + std::min(path_sample, static_cast<int>(task.X_WP.size()) - 2);
+}
+
+std::vector<ReplayFinding> ReplayFindings(const ReplayResult& replay) {
+  std::vector<ReplayFinding> findings;
+  for (const TaskReplay& task : replay.tasks) {
+    if (task.snap_off_assembled) {
+      findings.push_back({task.part_index, task.part, *task.snap_off_assembled});
+    }
+    for (const ReplayCollision& c : task.collisions) {
+      findings.push_back({task.part_index, task.part, c});
+    }
+  }
+  return findings;
+}
+
+ReplayResult Replay(const Scene& scene, const Trace& trace, const ReplayOptions& options) {
+  const std::vector<int> scene_index = TaughtParts(scene, trace);
   ReplayResult result;
-  SweepOptions sweep;
-  sweep.touch_tolerance_m = scene.physics.touch_tolerance_m;
-  CollisionWorld world;
-  world.AddObstacle(kWorkstationName, scene.workstation.mesh_T, scene.workstation.X_WT);
-  std::vector<ObstacleId> part_obstacle(n);
-  std::vector<BodyId> part_body(n);
-  if (!options.part_shapes.empty()) {
-    ASMV_CHECK(static_cast<int>(options.part_shapes.size()) == n);
+  if (options.part_shapes.empty()) {
+    for (const ScenePart& part : scene.parts) {
+      result.part_shapes.push_back(PartCollisionShapes(part, options.decomposition));
+    }
+  } else {
+    ASMV_CHECK(options.part_shapes.size() == scene.parts.size());
     result.part_shapes = options.part_shapes;
   }
-  for (int p = 0; p < n; ++p) {
-    part_obstacle[p] = world.AddObstacle(scene.parts[p].id, scene.parts[p].mesh_P, scene.parts[p].X_WP_start);
-    if (options.part_shapes.empty()) result.part_shapes.push_back(PartCollisionShapes(scene.parts[p], options.decomposition));
-    part_body[p] = world.AddMovingBody(scene.parts[p].id, result.part_shapes[p]);
-  }
-  std::vector<BodyId> link_body;
+  if (options.use_robot && scene.robot) result.robot = MakeReplayRobot(*scene.robot);
+  ReplayWorld world(scene, result.part_shapes, result.robot);
   Eigen::VectorXd q_robot;
-  if (options.use_robot && scene.robot) {
-    result.robot = MakeRobot(*scene.robot);
-    for (const ReplayRobot::MovingLink& link : result.robot->links) {
-      link_body.push_back(world.AddMovingBody(link.name, link.shapes_L));
-    }
-    q_robot = Eigen::VectorXd::Zero(result.robot->chain->num_joints());
-  }
+  if (result.robot) q_robot = Eigen::VectorXd::Zero(result.robot->chain->num_joints());
+  SweepOptions sweep;
+  sweep.touch_tolerance_m = scene.physics.touch_tolerance_m;
+  AlignmentTolerances tolerances;
+  tolerances.distance_m = scene.physics.alignment_distance_m;
+  tolerances.angle_rad = scene.physics.alignment_angle_rad;
 
-  // Reference frames of what is in place: the workstation's, then each placed part's.
-  std::vector<Candidate> references;
+  // Reference frames of what is in place and not yet mated: the workstation's (given in W),
+  // then each placed part's.
+  std::vector<ReferenceFrame> free_references;
   for (const parts::MateFrame& f : scene.workstation.frames) {
-    if (f.role == parts::FrameRole::kReference) references.push_back({0, kWorkstationName, f.name, "", f.X_PF, {}, 0, 0});
+    if (f.role == parts::FrameRole::kReference) {
+      free_references.push_back({0, kWorkstationName, f.name, f.X_PF});
+    }
   }
-  std::set<std::pair<int, std::string>> occupied;
-
   for (int k = 0; k < static_cast<int>(trace.tasks.size()); ++k) {
     const TraceTask& task = trace.tasks[k];
     const int p = scene_index[k];
     const ScenePart& part = scene.parts[p];
-    TaskReplay replay;
-    replay.part = part.id;
-    replay.part_index = k + 1;
-    replay.scene_part = p;
-    replay.first_sample = task.grasp_sample;
-    // Rigid grasp: the part keeps the pose it had relative to the TCP at the grasp sample.
-    const Eigen::Isometry3d X_GP = task.samples[task.grasp_sample].X_WG.inverse() * part.X_WP_start;
-    for (int s = task.grasp_sample; s <= task.release_sample; ++s) {
-      replay.X_WP.push_back(task.samples[s].X_WG * X_GP);
-      replay.time_s.push_back(task.samples[s].t_s);
-    }
+    TaskReplay replay = CarryPart(task, part, k, p);
 
-    // Alignment completion: the free reference frame nearest to an alignment frame.
-    const Eigen::Isometry3d& X_WP_release = replay.X_WP.back();
-    std::optional<Candidate> best, nearest;
-    for (const parts::MateFrame& a : part.frames) {
-      if (a.role != parts::FrameRole::kAlignment) continue;
-      const Eigen::Isometry3d X_WA = X_WP_release * a.X_PF;
-      for (const Candidate& r : references) {
-        if (occupied.count({r.owner, r.reference})) continue;
-        Candidate c = r;
-        c.alignment = a.name;
-        c.X_PF_alignment = a.X_PF;
-        c.distance_m = (X_WA.translation() - r.X_WF_reference.translation()).norm();
-        c.angle_rad = AxisAngle(X_WA, r.X_WF_reference);
-        const auto closer = [](const Candidate& x, const std::optional<Candidate>& y) {
-          return !y || x.distance_m < y->distance_m || (x.distance_m == y->distance_m && x.angle_rad < y->angle_rad);
-        };
-        if (closer(c, nearest)) nearest = c;
-        if (c.distance_m <= scene.physics.alignment_distance_m && c.angle_rad <= scene.physics.alignment_angle_rad &&
-            closer(c, best)) {
-          best = c;
-        }
-      }
-    }
-    if (best) {
-      replay.mates.push_back(
-          Mate{best->owner, best->owner_name, best->reference, best->alignment, best->distance_m, best->angle_rad});
-      replay.X_WP_final = best->X_WF_reference * best->X_PF_alignment.inverse();
-      occupied.insert({best->owner, best->reference});
-      for (const parts::MateFrame& a : part.frames) {
-        if (a.role != parts::FrameRole::kAlignment || a.name == best->alignment) continue;
-        const Eigen::Isometry3d X_WA_final = replay.X_WP_final * a.X_PF;
-        for (const Candidate& r : references) {
-          if (occupied.count({r.owner, r.reference})) continue;
-          if ((X_WA_final.translation() - r.X_WF_reference.translation()).norm() > kFurtherMateM ||
-              AxisAngle(X_WA_final, r.X_WF_reference) > kFurtherMateRad) {
-            continue;
-          }
-          const Eigen::Isometry3d X_WA_release = X_WP_release * a.X_PF;
-          replay.mates.push_back(Mate{r.owner, r.owner_name, r.reference, a.name,
-                                      (X_WA_release.translation() - r.X_WF_reference.translation()).norm(),
-                                      AxisAngle(X_WA_release, r.X_WF_reference)});
-          occupied.insert({r.owner, r.reference});
-          break;
-        }
-      }
-      if (part.X_WP_assembled) {
-        const Eigen::Isometry3d X_diff = part.X_WP_assembled->inverse() * replay.X_WP_final;
-        if (X_diff.translation().norm() > kSamePoseM || Eigen::AngleAxisd(X_diff.linear()).angle() > kSamePoseRad) {
-          result.warnings.push_back("part '" + part.id + "': snapped onto " + best->owner_name + "." + best->reference +
-                                    ", " + Mm(X_diff.translation().norm()) + " from its assembled pose");
-        }
-      }
-    } else {
-      replay.X_WP_final = X_WP_release;
-      if (nearest) {
-        replay.miss = AlignmentMiss{nearest->owner_name, nearest->reference, nearest->alignment, nearest->distance_m,
-                                    nearest->angle_rad};
-      } else {
-        replay.miss = AlignmentMiss{};
-      }
-    }
+    AlignmentResult aligned =
+        FindMate(free_references, part.frames, replay.X_WP.back(), tolerances);
+    replay.mates = std::move(aligned.mates);
+    replay.X_WP_final = aligned.X_WP_final;
+    replay.miss = std::move(aligned.miss);
+    TakeReferences(replay.mates, free_references);
+    replay.snap_off_assembled = SnapOffset(part, replay);
     // The swept path ends with the snap into the final pose.
     replay.X_WP.push_back(replay.X_WP_final);
     replay.time_s.push_back(replay.time_s.back());
 
-    const auto add_collisions = [&](const SweepResult& sweep_result, const std::string& moving) {
-      for (const ObstacleHit& hit : sweep_result.hits) {
-        const int sample = replay.first_sample + std::min(hit.sample, static_cast<int>(replay.X_WP.size()) - 2);
-        replay.collisions.push_back({moving, hit.obstacle_name, sample, hit.time_s, hit.point_W, hit.depth_m});
-      }
-    };
     SweepRequest part_path;
-    part_path.body = part_body[p];
+    part_path.body = world.part_body[p];
     part_path.X_WB = replay.X_WP;
     part_path.time_s = replay.time_s;
-    part_path.ignore = {part_obstacle[p]};
-    add_collisions(world.Sweep(part_path, sweep), part.id);
-
+    part_path.ignore = {world.part_obstacle[p]};
+    AddCollisions(world.world.Sweep(part_path, sweep), part.id, replay);
     if (result.robot) {
-      const ReplayRobot& robot = *result.robot;
-      std::vector<robots::TimedPose> tcp;
-      for (int s = task.grasp_sample; s <= task.release_sample; ++s) {
-        tcp.push_back({task.samples[s].t_s, robot.X_WR.inverse() * task.samples[s].X_WG});
-      }
-      q_robot = StartConfiguration(world, robot, link_body, tcp.front().X_RG, q_robot, {part_obstacle[p]}, sweep);
-      const robots::PathResult path = robots::FollowPath(*robot.chain, tcp, q_robot);
-      for (const robots::PathEvent& e : path.unreachable) replay.unreachable.push_back({e.index + replay.first_sample, e.t_s});
-      for (const robots::PathEvent& e : path.jumps) replay.joint_jumps.push_back({e.index + replay.first_sample, e.t_s});
-      for (const robots::PathSample& s : path.samples) replay.q.push_back(s.q);
-      replay.q.push_back(replay.q.back());  // the snap moves the part, not the arm
-      q_robot = replay.q.back();
-      std::vector<SweepRequest> link_paths(robot.links.size());
-      for (size_t l = 0; l < robot.links.size(); ++l) {
-        link_paths[l].body = link_body[l];
-        link_paths[l].ignore = {part_obstacle[p]};  // the fingers hold the part
-      }
-      for (size_t s = 0; s + 1 < replay.q.size(); ++s) {
-        const std::vector<Eigen::Isometry3d> X_RL = robot.chain->LinkPoses(replay.q[s]);
-        for (size_t l = 0; l < robot.links.size(); ++l) {
-          link_paths[l].X_WB.push_back(robot.X_WR * X_RL[robot.links[l].link]);
-          link_paths[l].time_s.push_back(replay.time_s[s]);
-        }
-      }
-      for (size_t l = 0; l < robot.links.size(); ++l) add_collisions(world.Sweep(link_paths[l], sweep), robot.links[l].name);
+      MoveArm(task, *result.robot, world, world.part_obstacle[p], sweep, q_robot, replay);
     }
-    std::sort(replay.collisions.begin(), replay.collisions.end(), [](const ReplayCollision& a, const ReplayCollision& b) {
-      return std::tie(a.sample, a.moving, a.obstacle) < std::tie(b.sample, b.moving, b.obstacle);
-    });
-    for (const ReplayCollision& c : replay.collisions) {
-      std::ostringstream line;
-      line.precision(4);
-      line << "task " << k + 1 << " (" << part.id << "): " << c.moving << " collides with " << c.obstacle
-           << " at sample " << c.sample << " (t = " << c.time_s << " s), depth " << Mm(c.depth_m);
-      result.warnings.push_back(line.str());
-    }
+    std::sort(replay.collisions.begin(), replay.collisions.end(),
+              [](const ReplayCollision& a, const ReplayCollision& b) {
+                return std::tie(a.sample, a.moving, a.obstacle) <
+                       std::tie(b.sample, b.moving, b.obstacle);
+              });
 
     // The part is in place: it becomes an obstacle there and offers its reference frames.
-    world.SetObstaclePose(part_obstacle[p], replay.X_WP_final);
+    world.world.SetObstaclePose(world.part_obstacle[p], replay.X_WP_final);
     for (const parts::MateFrame& f : part.frames) {
       if (f.role == parts::FrameRole::kReference) {
-        references.push_back({k + 1, part.id, f.name, "", replay.X_WP_final * f.X_PF, {}, 0, 0});
+        free_references.push_back({k + 1, part.id, f.name, replay.X_WP_final * f.X_PF});
       }
     }
     result.tasks.push_back(std::move(replay));

@@ -2,28 +2,30 @@
 // Replaying a teaching trace in a collision world built from the scene: each task in taught
 // order, the arm following the hand by inverse kinematics, the part carried rigidly from its
 // grasp, collisions along the way recorded, and the alignment completed at release (the part
-// snapped onto the reference frame it lines up with). The result keeps each part's swept
-// path and final pose for the precedence oracle (sim/sweep_oracle.h).
+// snapped onto the reference frame it lines up with, sim/alignment.h). The result keeps each
+// part's swept path and final pose for the precedence oracle (sim/sweep_oracle.h), and what
+// the replay met on the way as data (collisions, snaps off the assembled pose) for reports
+// to word.
 //
 // Frames: W world, P part, G TCP, R robot base, L a robot link, F a mate frame.
 
 #include <Eigen/Geometry>
-
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "parts/collision_shape.h"
 #include "parts/convex_decomposition.h"
 #include "robots/kinematics.h"
+#include "sim/alignment.h"
+#include "sim/bullet/collision_world.h"
 #include "sim/scene.h"
 #include "sim/trace.h"
 
 namespace asmv::sim {
-
-/// Name of the workstation (P0) in reports.
-inline constexpr const char* kWorkstationName = "workstation";
 
 struct ReplayOptions {
   /// Follow the trace with the scene's robot (IK per sample, arm and gripper collisions).
@@ -46,23 +48,20 @@ struct ReplayCollision {
   double depth_m = 0;
 };
 
-/// A reference frame a released part was mated to.
-struct Mate {
-  int reference_owner = 0;           ///< 0 for the workstation, else the part's taught index k (Pk)
-  std::string reference_owner_name;  ///< kWorkstationName or the part id
+/// A part that snapped onto a reference frame away from the assembled pose the scene gives
+/// for it (farther than rounding).
+struct SnapOffAssembled {
+  std::string reference_owner_name;  ///< of the frame it snapped onto (the task's first mate)
   std::string reference_frame;
-  std::string alignment_frame;  ///< the released part's frame
-  double distance_m = 0;        ///< between the two frames' origins at release
-  double angle_rad = 0;         ///< between their z axes at release
+  double distance_m = 0;  ///< between the snapped and the assembled pose's origins
+  double angle_rad = 0;   ///< rotation between them
 };
 
-/// Why no mate was found: the nearest pair of frames and how far apart they were.
-struct AlignmentMiss {
-  std::string reference_owner_name;
-  std::string reference_frame;
-  std::string alignment_frame;
-  double distance_m = 0;
-  double angle_rad = 0;
+/// Something met while replaying a task that does not stop the replay, for reports to word.
+struct ReplayFinding {
+  int part_index = 0;  ///< k of the task's part Pk
+  std::string part;    ///< its id
+  std::variant<SnapOffAssembled, ReplayCollision> what;
 };
 
 /// One replayed task.
@@ -72,7 +71,10 @@ struct TaskReplay {
   int scene_part = 0;  ///< index into Scene::parts
   /// Trace sample index of path[0] (the grasp); path[s] is sample first_sample + s.
   int first_sample = 0;
-  std::vector<double> time_s;            ///< per path pose
+  /// The grasp: the part in the TCP frame G, fixed from the grasp sample to the release
+  /// (X_WP = X_WG * X_GP on the way; the TCP in the part frame is X_PG = X_GP^-1).
+  Eigen::Isometry3d X_GP = Eigen::Isometry3d::Identity();
+  std::vector<double> time_s;  ///< per path pose
   /// The part's swept path: X_WP at every sample from grasp to release, then the final
   /// (snapped) pose, at the release time.
   std::vector<Eigen::Isometry3d> X_WP;
@@ -88,6 +90,8 @@ struct TaskReplay {
   std::vector<robots::PathEvent> unreachable;  ///< trace sample index and time
   std::vector<robots::PathEvent> joint_jumps;
   std::vector<ReplayCollision> collisions;  ///< sorted by sample, then moving, then obstacle
+  /// Set when the part snapped away from its assembled pose.
+  std::optional<SnapOffAssembled> snap_off_assembled;
 };
 
 /// The robot as the replay moved it.
@@ -109,12 +113,35 @@ struct ReplayResult {
   /// Collision shapes of each scene part (Scene::parts order), in its frame P.
   std::vector<std::vector<parts::CollisionShape>> part_shapes;
   std::optional<ReplayRobot> robot;
-  std::vector<std::string> warnings;  ///< readable lines (collisions, snaps off the CAD pose)
 };
+
+/// What the replay met that did not stop it, per task in taught order: its snap off the
+/// assembled pose, then its collisions (TaskReplay::snap_off_assembled and collisions in one
+/// list). Reports word them (tools/report).
+std::vector<ReplayFinding> ReplayFindings(const ReplayResult& replay);
 
 /// The collision shapes physics uses for `part`: the explicit ones, or its mesh decomposed.
 std::vector<parts::CollisionShape> PartCollisionShapes(const ScenePart& part,
                                                        const parts::DecompositionOptions& options);
+
+/// The trace sample index (of the task's CSV) of the task's path pose `path_sample`; the
+/// last path pose, the snap into the final pose, counts as the release sample.
+int TraceSample(const TaskReplay& task, int path_sample);
+
+/// The robot of `scene_robot` as a replay moves it: the chain from the model's root link to
+/// the TCP link, and every link that moves with a joint and has collision geometry (a mesh
+/// as the convex hull of its vertices). Uses scene_robot.model, or reads the URDF when the
+/// scene holds none. Throws asmv::Error naming the URDF when it or a mesh cannot be read.
+ReplayRobot MakeReplayRobot(const SceneRobot& scene_robot);
+
+/// The paths of the robot's moving links during `task`: one request per link of
+/// `robot.links` (for body `link_bodies[l]`, ignoring `ignore`), with the link frame's pose
+/// X_WL at every joint sample of the task from grasp to release. The last entry of
+/// task.q, the snap into the final pose, moves the part and not the arm, and is left out.
+/// task.q and task.time_s must have the same length (one per path pose).
+std::vector<SweepRequest> RobotLinkSweeps(const ReplayRobot& robot, const TaskReplay& task,
+                                          const std::vector<BodyId>& link_bodies,
+                                          const std::set<ObstacleId>& ignore);
 
 /// Replays `trace` in `scene`. Throws asmv::Error (naming the trace) when the trace does not
 /// teach every part of the scene exactly once, or a grasp or release index is out of range.

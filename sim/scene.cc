@@ -347,8 +347,9 @@ class SceneReader {
       robot.gripper_opening_m = Positive(node["gripper_opening"], "a gripper opening") * length_scale_;
     }
     try {
-      const robots::RobotModel model = robots::RobotModel::LoadFile(robot.urdf_path);
-      if (model.FindLink(robot.tcp_link) < 0) {
+      robot.model =
+          std::make_shared<const robots::RobotModel>(robots::RobotModel::LoadFile(robot.urdf_path));
+      if (robot.model->FindLink(robot.tcp_link) < 0) {
         file_.Fail(node["tcp_link"] ? node["tcp_link"] : node,
                    "robot " + robot.urdf_path + " has no link '" + robot.tcp_link + "'");
       }

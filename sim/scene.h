@@ -7,7 +7,7 @@
 // `units`; angles in radians.
 
 #include <Eigen/Geometry>
-
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -18,6 +18,7 @@
 #include "parts/mass_properties.h"
 #include "parts/mesh.h"
 #include "parts/mesh_check.h"
+#include "robots/robot_model.h"
 #include "tools/base/constants.h"
 
 namespace asmv::sim {
@@ -81,6 +82,8 @@ struct Workstation {
 /// The robot that assembles the product.
 struct SceneRobot {
   std::string urdf_path;  ///< resolved path
+  /// The URDF as LoadScene read it (null for a scene made in code: readers load urdf_path).
+  std::shared_ptr<const robots::RobotModel> model;
   Eigen::Isometry3d X_WR = Eigen::Isometry3d::Identity();  ///< base link in W
   std::string tcp_link = "tcp";
   double gripper_opening_m = 0.08;  ///< widest opening between the finger pads

@@ -22,7 +22,7 @@ struct TaskSweeps {
 
 planner::SweepHit ToHit(const ObstacleHit& hit, const TaskReplay& task, const std::string& moving) {
   planner::SweepHit out;
-  out.sample = task.first_sample + std::min(hit.sample, static_cast<int>(task.X_WP.size()) - 2);
+  out.sample = TraceSample(task, hit.sample);
   out.time_s = hit.time_s;
   out.point_W = {hit.point_W.x(), hit.point_W.y(), hit.point_W.z()};
   out.depth_m = hit.depth_m;
@@ -67,18 +67,7 @@ void SweepTasks(const Scene& scene, const ReplayResult& replay, bool robot_sweep
       for (const ObstacleHit& hit : swept.hits) result.part[hit.obstacle + 1] = ToHit(hit, task, task.part);
       if (!link_body.empty() && !task.q.empty()) {
         const ReplayRobot& robot = *replay.robot;
-        std::vector<SweepRequest> paths(robot.links.size());
-        for (size_t l = 0; l < robot.links.size(); ++l) {
-          paths[l].body = link_body[l];
-          paths[l].ignore = earlier;
-        }
-        for (size_t s = 0; s + 1 < task.q.size(); ++s) {
-          const std::vector<Eigen::Isometry3d> X_RL = robot.chain->LinkPoses(task.q[s]);
-          for (size_t l = 0; l < robot.links.size(); ++l) {
-            paths[l].X_WB.push_back(robot.X_WR * X_RL[robot.links[l].link]);
-            paths[l].time_s.push_back(task.time_s[s]);
-          }
-        }
+        const std::vector<SweepRequest> paths = RobotLinkSweeps(robot, task, link_body, earlier);
         for (size_t l = 0; l < robot.links.size(); ++l) {
           const SweepResult link_swept = world.Sweep(paths[l], options);
           result.casts += link_swept.casts;
@@ -96,9 +85,11 @@ void SweepTasks(const Scene& scene, const ReplayResult& replay, bool robot_sweep
 
 }  // namespace
 
-SweepOracle::SweepOracle(const Scene& scene, const ReplayResult& replay, const SweepOracleOptions& options)
-    : replay_(replay), robot_sweeps_(options.robot_sweeps) {
+SweepOracle::SweepOracle(const Scene& scene, const ReplayResult& replay,
+                         const SweepOracleOptions& options)
+    : robot_sweeps_(options.robot_sweeps) {
   const int n = static_cast<int>(replay.tasks.size());
+  for (const TaskReplay& task : replay.tasks) tasks_.push_back({task.part, task.mates});
   int threads = options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
   threads = std::clamp(threads, 1, std::max(1, n));
   std::vector<TaskSweeps> results(n);
@@ -126,10 +117,10 @@ SweepOracle::SweepOracle(const Scene& scene, const ReplayResult& replay, const S
 }
 
 planner::DirectAnswer SweepOracle::Check(planner::PartIndex i, planner::PartIndex j) {
-  const int n = static_cast<int>(replay_.tasks.size());
+  const int n = static_cast<int>(tasks_.size());
   ASMV_CHECK(0 <= i && i < j && j <= n);
   planner::DirectAnswer answer;
-  const TaskReplay& later = replay_.tasks[j - 1];
+  const TaskMates& later = tasks_[j - 1];
   for (const Mate& mate : later.mates) {
     if (mate.reference_owner != i) continue;
     answer.holds = true;
@@ -139,7 +130,7 @@ planner::DirectAnswer SweepOracle::Check(planner::PartIndex i, planner::PartInde
     return answer;
   }
   if (i == 0) return answer;  // the workstation does not move
-  const std::string mover = replay_.tasks[i - 1].part;
+  const std::string mover = tasks_[i - 1].part;
   if (auto it = part_hits_.find({i, j}); it != part_hits_.end()) {
     answer.holds = true;
     answer.reason = planner::Reason::kPartSweep;

@@ -14,6 +14,7 @@
 
 #include <map>
 #include <optional>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -31,7 +32,9 @@ struct SweepOracleOptions {
 };
 
 /// Implements planner::GeometricOracle over a replay. All sweeps are made on construction
-/// (one per taught task, and one per task and robot link with robot sweeps), in parallel.
+/// (one per taught task, and one per task and robot link with robot sweeps), in parallel; the
+/// oracle then keeps the answers and each task's part and mates, and refers to neither
+/// `scene` nor `replay` (either may be a temporary).
 class SweepOracle : public planner::GeometricOracle {
  public:
   SweepOracle(const Scene& scene, const ReplayResult& replay, const SweepOracleOptions& options = {});
@@ -44,7 +47,12 @@ class SweepOracle : public planner::GeometricOracle {
   int sweeps() const { return sweeps_; }
 
  private:
-  const ReplayResult& replay_;
+  // What Check needs of each task (taught order).
+  struct TaskMates {
+    std::string part;
+    std::vector<Mate> mates;
+  };
+  std::vector<TaskMates> tasks_;
   // First hit of Pj by Pi's motion (part) or by a robot link during Pi's task, keyed (i, j).
   std::map<std::pair<int, int>, planner::SweepHit> part_hits_;
   std::map<std::pair<int, int>, planner::SweepHit> robot_hits_;

@@ -1,8 +1,9 @@
+add_subdirectory(report)
+
 # The asmv command line. Each command family lives in its own file; main.cc only wires them.
 add_executable(asmv
   asmv/main.cc
   asmv/planner_commands.cc
-  asmv/planner_report.cc
   asmv/robot_commands.cc
   asmv/scene_commands.cc
   asmv/trace_commands.cc
@@ -10,7 +11,7 @@ add_executable(asmv
 )
 target_compile_options(asmv PRIVATE ${ASMV_COMPILE_OPTIONS})
 target_link_libraries(asmv PRIVATE
-  asmv::sim asmv::robots asmv::parts asmv::planner asmv::base
+  asmv::report asmv::sim asmv::robots asmv::parts asmv::planner asmv::base
   CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(asmv PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 

@@ -8,3 +8,6 @@ asmv_add_test(sweep_oracle_test SOURCES sweep_oracle_test.cc sampled_overlap.cc 
 asmv_add_test(paper_tables_test SOURCES paper_tables_test.cc sampled_overlap.cc LIBS asmv::sim asmv::planner)
 asmv_add_test(replay_hash_test SOURCES replay_hash_test.cc LIBS asmv::sim)
 asmv_add_test(robot_sweep_test SOURCES robot_sweep_test.cc LIBS asmv::sim)
+asmv_add_test(alignment_test SOURCES alignment_test.cc LIBS asmv::sim)
+asmv_add_test(replay_robot_test SOURCES replay_robot_test.cc LIBS asmv::sim asmv::robots)
+asmv_add_test(plan_pipeline_test SOURCES plan_pipeline_test.cc LIBS asmv::sim)

@@ -44,6 +44,13 @@ TEST(ReplayTest, MatesAreFoundAndPartsSnapped) {
   EXPECT_EQ(pin.X_WP.size(), 62u);  // 3 legs of 20 segments: 61 samples, plus the snap
   EXPECT_TRUE(pin.X_WP.back().isApprox(pin.X_WP_final));
   EXPECT_NEAR(pin.time_s.back(), 6.0, kTimeTolerance);
+  // The grasp: the hand-built trace holds each part at its origin, so X_GP is the identity,
+  // and it carries the part along the whole path up to the release.
+  const Trace trace = MakeTrace();
+  EXPECT_TRUE(pin.X_GP.isApprox(Eigen::Isometry3d::Identity()));
+  for (size_t s = 0; s + 1 < pin.X_WP.size(); ++s) {
+    EXPECT_EQ(pin.X_WP[s].matrix(), (trace.tasks[1].samples[s].X_WG * pin.X_GP).matrix()) << s;
+  }
   // A clean trace collides with nothing.
   for (const TaskReplay& task : replay.tasks) EXPECT_TRUE(task.collisions.empty()) << task.part;
 }
@@ -62,7 +69,12 @@ TEST(ReplayTest, TwoRunsGiveTheSameBits) {
       EXPECT_EQ(a.tasks[k].collisions[c].depth_m, b.tasks[k].collisions[c].depth_m);
     }
   }
-  EXPECT_EQ(a.warnings, b.warnings);
+  const std::vector<ReplayFinding> found_a = ReplayFindings(a), found_b = ReplayFindings(b);
+  ASSERT_EQ(found_a.size(), found_b.size());
+  for (size_t f = 0; f < found_a.size(); ++f) {
+    EXPECT_EQ(found_a[f].part_index, found_b[f].part_index);
+    EXPECT_EQ(found_a[f].what.index(), found_b[f].what.index());
+  }
 }
 
 TEST(ReplayTest, ReleaseFarFromAnyFrameNamesTheNearest) {
@@ -93,7 +105,15 @@ TEST(ReplayTest, CollisionsOnTheWayAreReported) {
   // at the segment's end it is 20 mm in.
   EXPECT_EQ(pin.collisions[0].sample, 32);  // contact exactly at sample 32, the tolerance just after
   EXPECT_NEAR(pin.collisions[0].depth_m, 0.02, 1e-6);
-  EXPECT_THAT(replay.warnings, ::testing::Contains(HasSubstr("pin collides with block at sample 32")));
+  // The block's task is clean and no part has an assembled pose: the first finding is this.
+  const std::vector<ReplayFinding> findings = ReplayFindings(replay);
+  ASSERT_FALSE(findings.empty());
+  EXPECT_EQ(findings[0].part_index, 2);
+  EXPECT_EQ(findings[0].part, "pin");
+  const auto* collision = std::get_if<ReplayCollision>(&findings[0].what);
+  ASSERT_NE(collision, nullptr);
+  EXPECT_EQ(collision->sample, 32);
+  EXPECT_EQ(collision->obstacle, "block");
 }
 
 TEST(ReplayTest, TraceMustTeachEveryPartOnce) {

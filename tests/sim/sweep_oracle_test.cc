@@ -46,6 +46,23 @@ TEST(SweepOracleTest, OracleGivesMatesAndThePartSweep) {
   EXPECT_EQ(d.at(1, 3), planner::kImplied);
 }
 
+TEST(SweepOracleTest, KeepsWhatItNeedsOfTheSceneAndTheReplay) {
+  // Changed after construction: the answers stay those of the replay it was built from.
+  Scene scene = MakeScene();
+  ReplayResult replay = Replay(scene, MakeTrace());
+  SweepOracle oracle(scene, replay);
+  replay.tasks[1].mates.clear();
+  replay.tasks[1].part = "renamed";
+  scene.parts.clear();
+  const planner::DirectAnswer block_pin = oracle.Check(1, 2);
+  EXPECT_TRUE(block_pin.holds);
+  EXPECT_EQ(block_pin.detail, "pin.bottom -> block.hole");
+  EXPECT_EQ(oracle.Check(2, 3).detail, "pin passes through lid");
+  // Built from temporaries, gone before it is asked.
+  SweepOracle from_temporaries(MakeScene(), Replay(MakeScene(), MakeTrace()));
+  EXPECT_EQ(from_temporaries.Check(1, 2).detail, "pin.bottom -> block.hole");
+  EXPECT_EQ(from_temporaries.Check(2, 3).reason, planner::Reason::kPartSweep);
+}
 
 TEST(SweepOracleTest, AnswersDoNotDependOnThreads) {
   const Scene scene = MakeScene();

@@ -5,14 +5,23 @@
 
 #include "planner/assembly_tree.h"
 #include "planner/deduction.h"
-#include "tools/base/error.h"
 #include "planner/precedence_file.h"
 #include "planner/sequence_count.h"
 #include "tools/asmv/commands.h"
-#include "tools/asmv/planner_report.h"
+#include "tools/base/error.h"
+#include "tools/report/planner_report.h"
 
 namespace asmv::cli {
 namespace {
+
+using report::AddCountJson;
+using report::ConstraintList;
+using report::CountText;
+using report::DeductionJson;
+using report::Json;
+using report::MatrixTable;
+using report::SequenceJson;
+using report::SequenceText;
 
 struct SequencesOptions {
   std::string precedence;

@@ -1,11 +1,12 @@
-#include "tools/asmv/planner_report.h"
-#include "tools/base/number_format.h"
+#include "tools/report/planner_report.h"
 
 #include <algorithm>
 #include <cstdio>
 #include <sstream>
 
-namespace asmv::cli {
+#include "tools/base/number_format.h"
+
+namespace asmv::report {
 namespace {
 
 using planner::DeductionResult;
@@ -22,9 +23,9 @@ std::string EvidenceText(const planner::DirectAnswer& answer) {
   if (answer.hit) {
     const planner::SweepHit& hit = *answer.hit;
     text += ": " + hit.moving_body + " at sample " + std::to_string(hit.sample) +
-            " (t = " + Fixed(hit.time_s, 3) + " s), depth " +
-            Fixed(hit.depth_m * 1e3, 2) + " mm at (" + Fixed(hit.point_W[0], 4) + ", " +
-            Fixed(hit.point_W[1], 4) + ", " + Fixed(hit.point_W[2], 4) + ") m";
+            " (t = " + Fixed(hit.time_s, 3) + " s), depth " + Fixed(hit.depth_m * 1e3, 2) +
+            " mm at (" + Fixed(hit.point_W[0], 4) + ", " + Fixed(hit.point_W[1], 4) + ", " +
+            Fixed(hit.point_W[2], 4) + ") m";
   }
   if (!answer.detail.empty()) text += (answer.hit ? "; " : ": ") + answer.detail;
   return text;
@@ -152,4 +153,4 @@ Json SequenceJson(std::span<const int> sequence, const std::vector<std::string>&
   return names;
 }
 
-}  // namespace asmv::cli
+}  // namespace asmv::report

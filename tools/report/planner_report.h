@@ -1,7 +1,8 @@
 #pragma once
 // Planner results for people (tables in the paper's layout) and for machines (JSON with
 // the documented keys: parts, matrix, geometric_checks, inferred, constraints,
-// sequence_count, sequences). Shared by `asmv matrix`, `asmv sequences` and `asmv plan`.
+// sequence_count, sequences). Shared by `asmv matrix`, `asmv sequences` and the plan report
+// (tools/report/plan_report.h).
 
 #include <nlohmann/json.hpp>
 #include <span>
@@ -11,7 +12,7 @@
 #include "planner/deduction.h"
 #include "planner/sequence_count.h"
 
-namespace asmv::cli {
+namespace asmv::report {
 
 using Json = nlohmann::ordered_json;
 
@@ -37,4 +38,4 @@ void AddCountJson(const planner::SequenceCount& count, Json& out);
 /// A sequence as a list of part names.
 Json SequenceJson(std::span<const int> sequence, const std::vector<std::string>& parts);
 
-}  // namespace asmv::cli
+}  // namespace asmv::report

@@ -1,0 +1,108 @@
+// The robot as replays move it (MakeReplayRobot) and its links' sweep requests
+// (RobotLinkSweeps), on a one-joint turntable arm written here.
+
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "robots/robot_model.h"
+#include "sim/replay.h"
+#include "tests/test_support.h"
+#include "tools/base/constants.h"
+
+namespace asmv::sim {
+namespace {
+
+// Poses are products of a few exact translations and one quarter turn.
+constexpr double kPoseTolerance = 1e-15;
+
+// A base box, an arm turning about z 0.1 m above the base frame with a 0.5 m bar along its
+// x, a link without geometry fixed to the arm, and the TCP at the bar's end.
+constexpr const char* kTurntable = R"(<robot name="turntable">
+  <link name="base"><collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision></link>
+  <link name="arm"><collision><origin xyz="0.25 0 0"/><geometry><box size="0.5 0.05 0.05"/></geometry></collision></link>
+  <link name="bare"/>
+  <link name="tcp"/>
+  <joint name="turn" type="revolute"><parent link="base"/><child link="arm"/><origin xyz="0 0 0.1"/>
+    <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="bare_fixed" type="fixed"><parent link="arm"/><child link="bare"/></joint>
+  <joint name="tip" type="fixed"><parent link="arm"/><child link="tcp"/><origin xyz="0.5 0 0"/></joint>
+</robot>)";
+
+Eigen::Isometry3d At(double x, double y, double z) {
+  return Eigen::Isometry3d(Eigen::Translation3d(x, y, z));
+}
+
+SceneRobot Turntable() {
+  SceneRobot robot;
+  robot.urdf_path = "turntable.urdf";  // never read: the model is given
+  robot.model = std::make_shared<const robots::RobotModel>(
+      robots::RobotModel::FromString(kTurntable, "turntable.urdf", "."));
+  robot.X_WR = At(1, 0, 0);
+  robot.tcp_link = "tcp";
+  return robot;
+}
+
+TEST(MakeReplayRobotTest, KeepsTheLinksThatMoveAndHaveGeometry) {
+  const SceneRobot scene_robot = Turntable();
+  const ReplayRobot robot = MakeReplayRobot(scene_robot);
+  // The base has geometry but does not move; 'bare' and 'tcp' move but have none.
+  ASSERT_EQ(robot.links.size(), 1u);
+  EXPECT_EQ(robot.links[0].name, "arm");
+  EXPECT_EQ(robot.links[0].link, scene_robot.model->LinkIndex("arm"));
+  ASSERT_EQ(robot.links[0].shapes_L.size(), 1u);
+  const auto* bar = std::get_if<parts::BoxShape>(&robot.links[0].shapes_L[0]);
+  ASSERT_NE(bar, nullptr);
+  EXPECT_TRUE(bar->half_extents_m.isApprox(Eigen::Vector3d(0.25, 0.025, 0.025)));
+  EXPECT_TRUE(bar->X_PS.isApprox(At(0.25, 0, 0)));
+  EXPECT_EQ(robot.chain->num_joints(), 1);
+  EXPECT_EQ(robot.chain->base_link(), "base");
+  EXPECT_EQ(robot.chain->tip_link(), "tcp");
+  EXPECT_TRUE(robot.X_WR.isApprox(At(1, 0, 0)));
+}
+
+TEST(MakeReplayRobotTest, ReadsTheUrdfWhenTheSceneHoldsNoModel) {
+  SceneRobot scene_robot = Turntable();
+  scene_robot.model = nullptr;
+  scene_robot.urdf_path =
+      ::asmv::testing::WriteFile(::asmv::testing::MakeTempDir() + "/turntable.urdf", kTurntable);
+  const ReplayRobot robot = MakeReplayRobot(scene_robot);
+  ASSERT_EQ(robot.links.size(), 1u);
+  EXPECT_EQ(robot.links[0].name, "arm");
+  scene_robot.urdf_path += ".missing";
+  EXPECT_THROW(MakeReplayRobot(scene_robot), Error);
+}
+
+TEST(RobotLinkSweepsTest, OnePathPerLinkWithoutTheSnap) {
+  const ReplayRobot robot = MakeReplayRobot(Turntable());
+  // A task of two samples, the arm turning a quarter turn; the third pose is the snap.
+  TaskReplay task;
+  task.q = {Eigen::VectorXd::Constant(1, 0.0), Eigen::VectorXd::Constant(1, kPi / 2),
+            Eigen::VectorXd::Constant(1, kPi / 2)};
+  task.time_s = {0.0, 0.5, 0.5};
+  const std::vector<SweepRequest> paths = RobotLinkSweeps(robot, task, {7}, {3});
+  ASSERT_EQ(paths.size(), 1u);
+  const SweepRequest& arm = paths[0];
+  EXPECT_EQ(arm.body, 7);
+  EXPECT_EQ(arm.ignore, std::set<ObstacleId>{3});
+  ASSERT_EQ(arm.X_WB.size(), 2u);
+  EXPECT_EQ(arm.time_s, (std::vector<double>{0.0, 0.5}));
+  // X_WL = X_WR * X_RL(q) with X_RL(q) = Translation(0, 0, 0.1) * Rz(q): at q = 0 the arm
+  // frame is at (1, 0, 0.1) unturned; at a quarter turn its x axis points along world y.
+  EXPECT_TRUE(arm.X_WB[0].isApprox(At(1, 0, 0.1), kPoseTolerance));
+  Eigen::Isometry3d turned = At(1, 0, 0.1);
+  turned.linear() << 0, -1, 0, 1, 0, 0, 0, 0, 1;
+  EXPECT_LT((arm.X_WB[1].matrix() - turned.matrix()).cwiseAbs().maxCoeff(), kPoseTolerance);
+  // The bar's far end (0.5 m along the arm's x) is then at (1, 0.5, 0.1).
+  EXPECT_TRUE((arm.X_WB[1] * Eigen::Vector3d(0.5, 0, 0)).isApprox(Eigen::Vector3d(1, 0.5, 0.1)));
+}
+
+TEST(RobotLinkSweepsTest, ATaskWithoutJointSamplesGivesEmptyPaths) {
+  const ReplayRobot robot = MakeReplayRobot(Turntable());
+  const std::vector<SweepRequest> paths = RobotLinkSweeps(robot, TaskReplay{}, {0}, {});
+  ASSERT_EQ(paths.size(), 1u);
+  EXPECT_TRUE(paths[0].X_WB.empty());
+}
+
+}  // namespace
+}  // namespace asmv::sim

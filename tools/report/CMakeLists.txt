@@ -1,0 +1,8 @@
+# Reports of planner and plan results (text and JSON), shared by the command line and later
+# stages (validation, batch runs). See tools/report/README.md.
+asmv_add_library(report
+  SOURCES
+    plan_report.cc
+    planner_report.cc
+  PUBLIC_LIBS asmv::sim asmv::planner asmv::base nlohmann_json::nlohmann_json
+)
