@@ -57,7 +57,7 @@ std::string Names(const Bridge& b, const std::vector<int>& taught_indices) {
 TEST(BridgeSceneTest, TaughtReplayIsReachableMatedAndCollisionFree) {
   const Bridge& b = Load();
   ASSERT_EQ(b.replay.tasks.size(), 4u);
-  EXPECT_TRUE(b.replay.warnings.empty()) << b.replay.warnings.front();
+  EXPECT_TRUE(ReplayFindings(b.replay).empty());
   const std::vector<std::string> ids = {"post_a", "post_b", "beam", "tower"};
   for (size_t k = 0; k < b.replay.tasks.size(); ++k) {
     const TaskReplay& task = b.replay.tasks[k];
