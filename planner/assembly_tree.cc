@@ -13,8 +13,8 @@ AssemblyTree::AssemblyTree(const PrecedenceGraph& graph)
   // The reduction enables each part at the same moment as the full graph, with fewer edges
   // to walk per step.
   for (const auto& [before, after] : graph.TransitiveReduction()) {
-    successors_[before].push_back(after);
-    ++predecessor_count_[after];
+    successors_[before.value()].push_back(after);
+    ++predecessor_count_[after.value()];
   }
 }
 
@@ -27,34 +27,34 @@ AssemblyTree::Cursor::Cursor(const AssemblyTree& tree)
       missing_preds_(tree.predecessor_count_) {
   path_.reserve(n_);
   for (int p = 0; p < n_; ++p) {
-    if (missing_preds_[p] == 0) children_[child_count_[0]++] = p;
+    if (missing_preds_[p] == 0) children_[child_count_[0]++] = Vertex(p);
   }
 }
 
 // Chooses child `position` at `depth`, places it and builds the child list one level down:
 // the remaining children of this level in order, then the parts the choice enables.
 void AssemblyTree::Cursor::Place(int depth, int position) {
-  const int* row = &children_[static_cast<size_t>(depth) * n_];
-  const int part = row[position];
+  const Vertex* row = &children_[static_cast<size_t>(depth) * n_];
+  const Vertex part = row[position];
   position_[depth] = position;
   path_.push_back(part);
   if (depth + 1 == n_) return;
-  int* next = &children_[static_cast<size_t>(depth + 1) * n_];
+  Vertex* next = &children_[static_cast<size_t>(depth + 1) * n_];
   int count = 0;
   for (int k = 0; k < child_count_[depth]; ++k) {
     if (k != position) next[count++] = row[k];
   }
-  for (int s : tree_->successors_[part]) {
-    if (--missing_preds_[s] == 0) next[count++] = s;
+  for (Vertex s : tree_->successors_[part.value()]) {
+    if (--missing_preds_[s.value()] == 0) next[count++] = s;
   }
   child_count_[depth + 1] = count;
 }
 
 void AssemblyTree::Cursor::Unplace(int depth) {
-  const int part = path_.back();
+  const Vertex part = path_.back();
   path_.pop_back();
   if (depth + 1 == n_) return;
-  for (int s : tree_->successors_[part]) ++missing_preds_[s];
+  for (Vertex s : tree_->successors_[part.value()]) ++missing_preds_[s.value()];
 }
 
 void AssemblyTree::Cursor::DescendLeftmost(int depth) {
@@ -95,7 +95,7 @@ AssemblyTree::Cursor AssemblyTree::At(const SequenceIndex& index, const mpz_clas
   mpz_class remaining = rank;
   PartSet placed(part_count_);
   for (int d = 0; d < part_count_; ++d) {
-    const int* row = &cursor.children_[static_cast<size_t>(d) * part_count_];
+    const Vertex* row = &cursor.children_[static_cast<size_t>(d) * part_count_];
     int chosen = -1;
     for (int k = 0; k < cursor.child_count_[d]; ++k) {
       placed.insert(row[k]);
@@ -113,19 +113,20 @@ AssemblyTree::Cursor AssemblyTree::At(const SequenceIndex& index, const mpz_clas
   return cursor;
 }
 
-std::vector<int> AssemblyTree::Sequence(const SequenceIndex& index, const mpz_class& rank) const {
+std::vector<Vertex> AssemblyTree::Sequence(const SequenceIndex& index,
+                                           const mpz_class& rank) const {
   Cursor cursor = At(index, rank);
   ASMV_CHECK(!cursor.done());
   return {cursor.sequence().begin(), cursor.sequence().end()};
 }
 
-std::vector<std::vector<int>> AssemblyTree::Sample(const SequenceIndex& index, int count,
-                                                   uint64_t seed) const {
+std::vector<std::vector<Vertex>> AssemblyTree::Sample(const SequenceIndex& index, int count,
+                                                      uint64_t seed) const {
   // A uniform rank below the total, by rejection on random bits from a standard engine
   // (std::mt19937_64's output is fixed by the standard, so samples are portable).
   std::mt19937_64 engine(seed);
   const size_t bits = mpz_sizeinbase(index.total().get_mpz_t(), 2);
-  std::vector<std::vector<int>> samples;
+  std::vector<std::vector<Vertex>> samples;
   for (int s = 0; s < count; ++s) {
     mpz_class rank;
     do {

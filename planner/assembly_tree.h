@@ -23,11 +23,11 @@ class AssemblyTree {
 
   int part_count() const { return part_count_; }
 
-  /// Walks the leaves (complete sequences) in tree order.
+  /// Walks the leaves (complete sequences, as graph vertices) in tree order.
   class Cursor {
    public:
     /// The current sequence (valid until the next call to Next()).
-    std::span<const int> sequence() const { return {path_.data(), path_.size()}; }
+    std::span<const Vertex> sequence() const { return {path_.data(), path_.size()}; }
     /// Moves to the next sequence; false when there is none.
     bool Next();
     bool done() const { return done_; }
@@ -42,11 +42,11 @@ class AssemblyTree {
 
     const AssemblyTree* tree_;
     int n_;
-    std::vector<int> children_;       // n_ rows of n_ slots: the child list at each depth
+    std::vector<Vertex> children_;    // n_ rows of n_ slots: the child list at each depth
     std::vector<int> child_count_;    // number of children at each depth
     std::vector<int> position_;       // chosen child at each depth
-    std::vector<int> missing_preds_;  // per part: predecessors not yet placed
-    std::vector<int> path_;
+    std::vector<int> missing_preds_;  // per vertex: predecessors not yet placed
+    std::vector<Vertex> path_;
     bool done_ = false;
   };
 
@@ -56,15 +56,16 @@ class AssemblyTree {
   /// visiting the ones before it. `rank` must be below `index.total()`; done() when not.
   Cursor At(const SequenceIndex& index, const mpz_class& rank) const;
   /// The sequence of rank `rank` in tree order.
-  std::vector<int> Sequence(const SequenceIndex& index, const mpz_class& rank) const;
+  std::vector<Vertex> Sequence(const SequenceIndex& index, const mpz_class& rank) const;
   /// `count` sequences drawn uniformly at random (with replacement) from a generator
   /// seeded with `seed`; the same seed gives the same sequences.
-  std::vector<std::vector<int>> Sample(const SequenceIndex& index, int count, uint64_t seed) const;
+  std::vector<std::vector<Vertex>> Sample(const SequenceIndex& index, int count,
+                                          uint64_t seed) const;
 
  private:
   int part_count_;
-  std::vector<std::vector<int>> successors_;  // of the transitive reduction, sorted
-  std::vector<int> predecessor_count_;        // in the transitive reduction
+  std::vector<std::vector<Vertex>> successors_;  // of the transitive reduction, sorted
+  std::vector<int> predecessor_count_;           // in the transitive reduction
 };
 
 }  // namespace asmv::planner

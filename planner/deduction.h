@@ -35,7 +35,7 @@ struct DeductionResult {
   std::map<std::pair<PartIndex, PartIndex>, PartIndex> implied_via;
 
   /// m(i, j) for 0 <= i <= n-1, 1 <= j <= n.
-  int at(PartIndex i, PartIndex j) const { return cells[i][j - 1]; }
+  int at(PartIndex i, PartIndex j) const { return cells[i.value()][j.value() - 1]; }
   /// The precedence graph of the direct constraints between parts (workstation row
   /// dropped: the workstation precedes everything). Vertex k is part P(k+1).
   PrecedenceGraph Graph() const;

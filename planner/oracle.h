@@ -6,10 +6,9 @@
 #include <optional>
 #include <string>
 
-namespace asmv::planner {
+#include "planner/part_index.h"
 
-/// Index of a part in the taught order: 0 is the workstation P0, 1..n the parts P1..Pn.
-using PartIndex = int;
+namespace asmv::planner {
 
 /// Why a direct precedence constraint PC(Pi, Pj) holds.
 enum class Reason {

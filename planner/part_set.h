@@ -1,22 +1,24 @@
 #pragma once
-// A set of parts as a bitset over part indices 0..n-1.
+// A set of parts (a subassembly) as a bitset over precedence-graph vertices 0..n-1.
 
 #include <bit>
 #include <cstdint>
 #include <vector>
 
+#include "planner/part_index.h"
+
 namespace asmv::planner {
 
-/// A fixed-size set of part indices 0..size()-1.
+/// A fixed-size set of graph vertices 0..size()-1 (vertex k is part P(k+1)).
 class PartSet {
  public:
   PartSet() = default;
   explicit PartSet(int size) : size_(size), words_((size + 63) / 64, 0) {}
 
   int size() const { return size_; }
-  bool contains(int part) const { return (words_[part >> 6] >> (part & 63)) & 1u; }
-  void insert(int part) { words_[part >> 6] |= uint64_t{1} << (part & 63); }
-  void erase(int part) { words_[part >> 6] &= ~(uint64_t{1} << (part & 63)); }
+  bool contains(Vertex v) const { return (words_[v.value() >> 6] >> (v.value() & 63)) & 1u; }
+  void insert(Vertex v) { words_[v.value() >> 6] |= uint64_t{1} << (v.value() & 63); }
+  void erase(Vertex v) { words_[v.value() >> 6] &= ~(uint64_t{1} << (v.value() & 63)); }
 
   int count() const {
     int total = 0;
@@ -36,11 +38,11 @@ class PartSet {
     return *this;
   }
   /// Members in increasing order.
-  std::vector<int> Members() const {
-    std::vector<int> out;
+  std::vector<Vertex> Members() const {
+    std::vector<Vertex> out;
     for (size_t k = 0; k < words_.size(); ++k) {
       for (uint64_t w = words_[k]; w != 0; w &= w - 1) {
-        out.push_back(static_cast<int>(k * 64) + std::countr_zero(w));
+        out.push_back(Vertex(static_cast<int>(k * 64) + std::countr_zero(w)));
       }
     }
     return out;

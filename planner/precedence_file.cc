@@ -10,7 +10,7 @@
 namespace asmv::planner {
 namespace {
 
-constexpr std::string_view kWorkstation = "workstation";
+constexpr std::string_view kWorkstationName = "workstation";
 
 Reason ParseReason(const YamlFile& file, const YAML::Node& node) {
   const std::string name = file.As<std::string>(node, "a reason");
@@ -36,9 +36,9 @@ PrecedenceSpec ReadSpec(const YamlFile& file) {
   for (const YAML::Node& part : parts) {
     const std::string name = file.As<std::string>(part, "a part name");
     if (name.empty()) file.Fail(part, "empty part name");
-    if (name == kWorkstation)
+    if (name == kWorkstationName)
       file.Fail(part, "'workstation' is reserved for P0 and cannot be a part");
-    if (!index.emplace(name, static_cast<PartIndex>(spec.parts.size()) + 1).second) {
+    if (!index.emplace(name, PartIndex(static_cast<int>(spec.parts.size()) + 1)).second) {
       file.Fail(part, "duplicate part '" + name + "'");
     }
     spec.parts.push_back(name);
@@ -46,10 +46,10 @@ PrecedenceSpec ReadSpec(const YamlFile& file) {
 
   auto lookup = [&](const YAML::Node& node, bool allow_workstation) -> PartIndex {
     const std::string name = file.As<std::string>(node, "a part name");
-    if (name == kWorkstation) {
+    if (name == kWorkstationName) {
       if (!allow_workstation)
         file.Fail(node, "the workstation can only come first in a constraint");
-      return 0;
+      return kWorkstation;
     }
     const auto found = index.find(name);
     if (found == index.end()) file.Fail(node, "unknown part '" + name + "' (not in 'parts')");
@@ -80,14 +80,14 @@ PrecedenceSpec ReadSpec(const YamlFile& file) {
       c.before = lookup(before, true);
       c.after = lookup(after, false);
       if (c.before == c.after)
-        file.Fail(entry, "part '" + spec.parts[c.after - 1] + "' cannot come before itself");
+        file.Fail(entry, "part '" + spec.Name(c.after) + "' cannot come before itself");
       spec.direct.push_back(std::move(c));
     }
   }
 
   if (const auto cycle = spec.Graph().FindCycle()) {
     std::string names;
-    for (int v : *cycle) names += (names.empty() ? "" : " -> ") + spec.parts[v];
+    for (Vertex v : *cycle) names += (names.empty() ? "" : " -> ") + spec.Name(PartOf(v));
     file.Fail(direct, "the constraints form a cycle: " + names);
   }
   return spec;
@@ -95,10 +95,14 @@ PrecedenceSpec ReadSpec(const YamlFile& file) {
 
 }  // namespace
 
+std::string PrecedenceSpec::Name(PartIndex part) const {
+  return part.is_workstation() ? std::string(kWorkstationName) : parts[part.value() - 1];
+}
+
 PrecedenceGraph PrecedenceSpec::Graph() const {
   std::vector<Edge> edges;
   for (const StatedConstraint& c : direct) {
-    if (c.before > 0) edges.push_back({c.before - 1, c.after - 1});
+    if (!c.before.is_workstation()) edges.push_back({VertexOf(c.before), VertexOf(c.after)});
   }
   return PrecedenceGraph(static_cast<int>(parts.size()), edges);
 }
@@ -106,7 +110,7 @@ PrecedenceGraph PrecedenceSpec::Graph() const {
 void PrecedenceSpec::RequireTaughtOrderFeasible() const {
   for (const StatedConstraint& c : direct) {
     if (c.before > c.after) {
-      throw Error(c.where + ": '" + parts[c.before - 1] + "' before '" + parts[c.after - 1] +
+      throw Error(c.where + ": '" + Name(c.before) + "' before '" + Name(c.after) +
                   "' contradicts the taught order in 'parts' (the deduction matrix needs the "
                   "taught order to be feasible)");
     }
@@ -122,15 +126,14 @@ PrecedenceSpec ParsePrecedence(std::string_view text, const std::string& name) {
 }
 
 std::string FormatPrecedence(const PrecedenceSpec& spec) {
-  auto name = [&](PartIndex i) { return i == 0 ? std::string(kWorkstation) : spec.parts[i - 1]; };
   YAML::Emitter out;
   out << YAML::BeginMap << YAML::Key << "version" << YAML::Value << 1;
   out << YAML::Key << "parts" << YAML::Value << YAML::Flow << spec.parts;
   out << YAML::Key << "direct" << YAML::Value << YAML::BeginSeq;
   for (const StatedConstraint& c : spec.direct) {
-    out << YAML::Flow << YAML::BeginMap << YAML::Key << "before" << YAML::Value << name(c.before)
-        << YAML::Key << "after" << YAML::Value << name(c.after) << YAML::Key << "reason"
-        << YAML::Value << ReasonName(c.reason);
+    out << YAML::Flow << YAML::BeginMap << YAML::Key << "before" << YAML::Value
+        << spec.Name(c.before) << YAML::Key << "after" << YAML::Value << spec.Name(c.after)
+        << YAML::Key << "reason" << YAML::Value << ReasonName(c.reason);
     if (!c.detail.empty()) out << YAML::Key << "detail" << YAML::Value << c.detail;
     out << YAML::EndMap;
   }

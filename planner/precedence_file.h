@@ -14,8 +14,8 @@ namespace asmv::planner {
 /// One stated direct constraint PC(before, after) with indices in taught order (0 is the
 /// workstation), and where it was stated.
 struct StatedConstraint {
-  PartIndex before = 0;
-  PartIndex after = 0;
+  PartIndex before;
+  PartIndex after;
   Reason reason = Reason::kGiven;
   std::string detail;
   std::string where;  ///< "file:line:column"
@@ -23,9 +23,11 @@ struct StatedConstraint {
 
 /// The contents of a precedence file.
 struct PrecedenceSpec {
-  std::vector<std::string> parts;  ///< P1..Pn in taught order
+  std::vector<std::string> parts;  ///< P1..Pn in taught order: Pk at position k - 1
   std::vector<StatedConstraint> direct;
 
+  /// "workstation" for P0, else the name of Pk. `part` must be at most n.
+  std::string Name(PartIndex part) const;
   /// The graph of the constraints between parts (vertex k is P(k+1)).
   PrecedenceGraph Graph() const;
   /// Throws asmv::Error naming the first constraint that puts a part before one taught

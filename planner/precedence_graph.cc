@@ -12,42 +12,43 @@ PrecedenceGraph::PrecedenceGraph(int part_count, const std::vector<Edge>& edges)
   ASMV_CHECK(part_count >= 0);
   std::sort(edges_.begin(), edges_.end());
   edges_.erase(std::unique(edges_.begin(), edges_.end()), edges_.end());
+  const Vertex end(part_count);
   for (const auto& [before, after] : edges_) {
-    ASMV_CHECK(before >= 0 && before < part_count && after >= 0 && after < part_count);
+    ASMV_CHECK(before >= Vertex(0) && before < end && after >= Vertex(0) && after < end);
     ASMV_CHECK(before != after);
-    successors_[before].push_back(after);
-    predecessors_[after].push_back(before);
+    successors_[before.value()].push_back(after);
+    predecessors_[after.value()].push_back(before);
   }
   for (auto& list : predecessors_) std::sort(list.begin(), list.end());
 }
 
-std::optional<std::vector<int>> PrecedenceGraph::FindCycle() const {
+std::optional<std::vector<Vertex>> PrecedenceGraph::FindCycle() const {
   // Iterative depth-first search; a back edge to a vertex on the stack closes a cycle.
   enum Color : char { kWhite, kGrey, kBlack };
   std::vector<Color> color(part_count_, kWhite);
-  std::vector<int> parent(part_count_, -1);
-  for (int root = 0; root < part_count_; ++root) {
-    if (color[root] != kWhite) continue;
-    std::vector<std::pair<int, size_t>> stack{{root, 0}};
-    color[root] = kGrey;
+  std::vector<Vertex> parent(part_count_);
+  for (Vertex root(0); root.value() < part_count_; ++root) {
+    if (color[root.value()] != kWhite) continue;
+    std::vector<std::pair<Vertex, size_t>> stack{{root, 0}};
+    color[root.value()] = kGrey;
     while (!stack.empty()) {
       auto& [v, next] = stack.back();
-      if (next == successors_[v].size()) {
-        color[v] = kBlack;
+      if (next == successors(v).size()) {
+        color[v.value()] = kBlack;
         stack.pop_back();
         continue;
       }
-      const int w = successors_[v][next++];
-      if (color[w] == kGrey) {
-        std::vector<int> cycle{w};
-        for (int u = v; u != w; u = parent[u]) cycle.push_back(u);
+      const Vertex w = successors(v)[next++];
+      if (color[w.value()] == kGrey) {
+        std::vector<Vertex> cycle{w};
+        for (Vertex u = v; u != w; u = parent[u.value()]) cycle.push_back(u);
         std::reverse(cycle.begin() + 1, cycle.end());
         cycle.push_back(w);
         return cycle;
       }
-      if (color[w] == kWhite) {
-        color[w] = kGrey;
-        parent[w] = v;
+      if (color[w.value()] == kWhite) {
+        color[w.value()] = kGrey;
+        parent[w.value()] = v;
         stack.push_back({w, 0});
       }
     }
@@ -59,21 +60,22 @@ std::vector<PartSet> PrecedenceGraph::AncestorSets() const {
   ASMV_CHECK(!FindCycle());
   // Kahn's order guarantees every predecessor's set is complete before it is used.
   std::vector<int> indegree(part_count_);
-  for (int v = 0; v < part_count_; ++v) indegree[v] = static_cast<int>(predecessors_[v].size());
-  std::vector<int> order;
-  for (int v = 0; v < part_count_; ++v) {
-    if (indegree[v] == 0) order.push_back(v);
+  std::vector<Vertex> order;
+  for (Vertex v(0); v.value() < part_count_; ++v) {
+    indegree[v.value()] = static_cast<int>(predecessors(v).size());
+    if (indegree[v.value()] == 0) order.push_back(v);
   }
   for (size_t k = 0; k < order.size(); ++k) {
-    for (int w : successors_[order[k]]) {
-      if (--indegree[w] == 0) order.push_back(w);
+    for (Vertex w : successors(order[k])) {
+      if (--indegree[w.value()] == 0) order.push_back(w);
     }
   }
   std::vector<PartSet> ancestors(part_count_, PartSet(part_count_));
-  for (int v : order) {
-    for (int u : predecessors_[v]) {
-      ancestors[v] |= ancestors[u];
-      ancestors[v].insert(u);
+  for (Vertex v : order) {
+    PartSet& set = ancestors[v.value()];
+    for (Vertex u : predecessors(v)) {
+      set |= ancestors[u.value()];
+      set.insert(u);
     }
   }
   return ancestors;
@@ -82,8 +84,8 @@ std::vector<PartSet> PrecedenceGraph::AncestorSets() const {
 std::vector<Edge> PrecedenceGraph::TransitiveClosure() const {
   const std::vector<PartSet> ancestors = AncestorSets();
   std::vector<Edge> closure;
-  for (int v = 0; v < part_count_; ++v) {
-    for (int u : ancestors[v].Members()) closure.push_back({u, v});
+  for (Vertex v(0); v.value() < part_count_; ++v) {
+    for (Vertex u : ancestors[v.value()].Members()) closure.push_back({u, v});
   }
   std::sort(closure.begin(), closure.end());
   return closure;
@@ -93,10 +95,12 @@ std::vector<Edge> PrecedenceGraph::TransitiveReduction() const {
   // u -> v is redundant exactly when u is an ancestor of another direct predecessor of v.
   const std::vector<PartSet> ancestors = AncestorSets();
   std::vector<Edge> reduction;
-  for (int v = 0; v < part_count_; ++v) {
-    for (int u : predecessors_[v]) {
-      const bool redundant = std::any_of(predecessors_[v].begin(), predecessors_[v].end(),
-                                         [&](int w) { return w != u && ancestors[w].contains(u); });
+  for (Vertex v(0); v.value() < part_count_; ++v) {
+    const std::vector<Vertex>& preds = predecessors(v);
+    for (Vertex u : preds) {
+      const bool redundant = std::any_of(preds.begin(), preds.end(), [&](Vertex w) {
+        return w != u && ancestors[w.value()].contains(u);
+      });
       if (!redundant) reduction.push_back({u, v});
     }
   }
@@ -104,20 +108,20 @@ std::vector<Edge> PrecedenceGraph::TransitiveReduction() const {
   return reduction;
 }
 
-std::vector<std::vector<int>> PrecedenceGraph::Components() const {
+std::vector<std::vector<Vertex>> PrecedenceGraph::Components() const {
   std::vector<int> component(part_count_, -1);
-  std::vector<std::vector<int>> components;
-  for (int root = 0; root < part_count_; ++root) {
-    if (component[root] >= 0) continue;
+  std::vector<std::vector<Vertex>> components;
+  for (Vertex root(0); root.value() < part_count_; ++root) {
+    if (component[root.value()] >= 0) continue;
     const int id = static_cast<int>(components.size());
-    std::vector<int> members{root};
-    component[root] = id;
+    std::vector<Vertex> members{root};
+    component[root.value()] = id;
     for (size_t k = 0; k < members.size(); ++k) {
-      const int v = members[k];
-      for (const auto* neighbours : {&successors_[v], &predecessors_[v]}) {
-        for (int w : *neighbours) {
-          if (component[w] < 0) {
-            component[w] = id;
+      const Vertex v = members[k];
+      for (const auto* neighbours : {&successors(v), &predecessors(v)}) {
+        for (Vertex w : *neighbours) {
+          if (component[w.value()] < 0) {
+            component[w.value()] = id;
             members.push_back(w);
           }
         }
@@ -129,12 +133,17 @@ std::vector<std::vector<int>> PrecedenceGraph::Components() const {
   return components;
 }
 
-PrecedenceGraph PrecedenceGraph::Subgraph(const std::vector<int>& vertices) const {
-  std::vector<int> local(part_count_, -1);
-  for (size_t k = 0; k < vertices.size(); ++k) local[vertices[k]] = static_cast<int>(k);
+PrecedenceGraph PrecedenceGraph::Subgraph(const std::vector<Vertex>& vertices) const {
+  // Local vertex of each vertex of this graph, or nothing outside `vertices`.
+  std::vector<std::optional<Vertex>> local(part_count_);
+  for (size_t k = 0; k < vertices.size(); ++k) {
+    local[vertices[k].value()] = Vertex(static_cast<int>(k));
+  }
   std::vector<Edge> edges;
   for (const auto& [before, after] : edges_) {
-    if (local[before] >= 0 && local[after] >= 0) edges.push_back({local[before], local[after]});
+    const std::optional<Vertex>& b = local[before.value()];
+    const std::optional<Vertex>& a = local[after.value()];
+    if (b && a) edges.push_back({*b, *a});
   }
   return PrecedenceGraph(static_cast<int>(vertices.size()), edges);
 }

@@ -5,16 +5,18 @@
 #include <utility>
 #include <vector>
 
+#include "planner/part_index.h"
 #include "planner/part_set.h"
 
 namespace asmv::planner {
 
 /// A directed edge `before -> after` between graph vertices.
-using Edge = std::pair<int, int>;
+using Edge = std::pair<Vertex, Vertex>;
 
 /// Directed graph over the parts. Vertices 0..n-1 stand for the parts P1..Pn in taught
-/// order (the workstation P0 precedes every part and is not a vertex). An edge u -> v says
-/// u must be assembled before v. Immutable once built.
+/// order (the workstation P0 precedes every part and is not a vertex; VertexOf() and
+/// PartOf() convert). An edge u -> v says u must be assembled before v. Immutable once
+/// built.
 class PrecedenceGraph {
  public:
   /// A graph with `part_count` vertices and the given edges (duplicates are merged). Edges
@@ -25,16 +27,16 @@ class PrecedenceGraph {
   int part_count() const { return part_count_; }
   /// Edges sorted by (before, after), without duplicates.
   const std::vector<Edge>& edges() const { return edges_; }
-  /// Direct predecessors and successors of `part`, in increasing order.
-  const std::vector<int>& predecessors(int part) const { return predecessors_[part]; }
-  const std::vector<int>& successors(int part) const { return successors_[part]; }
+  /// Direct predecessors and successors of `v`, in increasing order.
+  const std::vector<Vertex>& predecessors(Vertex v) const { return predecessors_[v.value()]; }
+  const std::vector<Vertex>& successors(Vertex v) const { return successors_[v.value()]; }
 
   /// A cycle as the list of its vertices in order (the first one repeats the last edge's
   /// target), or nothing when the graph is acyclic.
-  std::optional<std::vector<int>> FindCycle() const;
+  std::optional<std::vector<Vertex>> FindCycle() const;
 
-  /// For each vertex, every vertex that must come before it (transitively). Requires an
-  /// acyclic graph.
+  /// For each vertex k (at position k), every vertex that must come before it
+  /// (transitively). Requires an acyclic graph.
   std::vector<PartSet> AncestorSets() const;
   /// The transitive closure's edges (u -> v whenever u must precede v), sorted.
   std::vector<Edge> TransitiveClosure() const;
@@ -42,15 +44,16 @@ class PrecedenceGraph {
   std::vector<Edge> TransitiveReduction() const;
 
   /// Weakly connected components, each a sorted vertex list, ordered by smallest vertex.
-  std::vector<std::vector<int>> Components() const;
-  /// The subgraph induced by `vertices` (sorted), renumbered 0..k-1 in that order.
-  PrecedenceGraph Subgraph(const std::vector<int>& vertices) const;
+  std::vector<std::vector<Vertex>> Components() const;
+  /// The subgraph induced by `vertices` (sorted), renumbered 0..k-1 in that order: vertex
+  /// `vertices[m]` of this graph is vertex m of the subgraph.
+  PrecedenceGraph Subgraph(const std::vector<Vertex>& vertices) const;
 
  private:
   int part_count_;
   std::vector<Edge> edges_;
-  std::vector<std::vector<int>> predecessors_;
-  std::vector<std::vector<int>> successors_;
+  std::vector<std::vector<Vertex>> predecessors_;
+  std::vector<std::vector<Vertex>> successors_;
 };
 
 }  // namespace asmv::planner

@@ -25,13 +25,13 @@ mpz_class LevelLowerBound(const PrecedenceGraph& graph) {
   std::vector<int> indegree(n);
   std::vector<int> order;
   for (int v = 0; v < n; ++v) {
-    indegree[v] = static_cast<int>(graph.predecessors(v).size());
+    indegree[v] = static_cast<int>(graph.predecessors(Vertex(v)).size());
     if (indegree[v] == 0) order.push_back(v);
   }
   for (size_t k = 0; k < order.size(); ++k) {
-    for (int w : graph.successors(order[k])) {
-      level[w] = std::max(level[w], level[order[k]] + 1);
-      if (--indegree[w] == 0) order.push_back(w);
+    for (Vertex w : graph.successors(Vertex(order[k]))) {
+      level[w.value()] = std::max(level[w.value()], level[order[k]] + 1);
+      if (--indegree[w.value()] == 0) order.push_back(w.value());
     }
   }
   std::vector<int> level_sizes(n, 0);
@@ -55,7 +55,7 @@ mpz_class ChainUpperBound(const PrecedenceGraph& graph) {
   for (int v : order) {
     size_t chosen = chain_tail.size();
     for (size_t c = 0; c < chain_tail.size(); ++c) {
-      if (ancestors[v].contains(chain_tail[c])) {
+      if (ancestors[v].contains(Vertex(chain_tail[c]))) {
         chosen = c;
         break;
       }
@@ -83,7 +83,7 @@ SequenceIndex::SequenceIndex(const PrecedenceGraph& graph, const LatticeOptions&
     : component_of_(graph.part_count()) {
   std::vector<int> sizes;
   total_ = 1;
-  for (const std::vector<int>& parts : graph.Components()) {
+  for (const std::vector<Vertex>& parts : graph.Components()) {
     std::optional<SubassemblyLattice> lattice =
         SubassemblyLattice::Build(graph.Subgraph(parts), options);
     if (!lattice) {
@@ -92,7 +92,7 @@ SequenceIndex::SequenceIndex(const PrecedenceGraph& graph, const LatticeOptions&
                   std::to_string(options.memory_budget_bytes >> 20) + " MiB");
     }
     for (size_t k = 0; k < parts.size(); ++k) {
-      component_of_[parts[k]] = {static_cast<int>(components_.size()), static_cast<int>(k)};
+      component_of_[parts[k].value()] = {static_cast<int>(components_.size()), static_cast<int>(k)};
     }
     total_ *= lattice->Completions(lattice->empty_node());
     sizes.push_back(static_cast<int>(parts.size()));
@@ -109,7 +109,7 @@ mpz_class SequenceIndex::Completions(const PartSet& placed) const {
   for (const Component& component : components_) {
     PartSet local(static_cast<int>(component.parts.size()));
     for (size_t k = 0; k < component.parts.size(); ++k) {
-      if (placed.contains(component.parts[k])) local.insert(static_cast<int>(k));
+      if (placed.contains(component.parts[k])) local.insert(Vertex(static_cast<int>(k)));
     }
     const auto node = component.lattice.Find(local);
     if (!node) return 0;
@@ -136,7 +136,7 @@ SequenceCount CountSequences(const PrecedenceGraph& graph, const LatticeOptions&
   count.exact = true;
   count.lower = 1;
   count.upper = 1;
-  for (const std::vector<int>& parts : graph.Components()) {
+  for (const std::vector<Vertex>& parts : graph.Components()) {
     const PrecedenceGraph component = graph.Subgraph(parts);
     count.component_sizes.push_back(static_cast<int>(parts.size()));
     if (std::optional<SubassemblyLattice> lattice = SubassemblyLattice::Build(component, options)) {

@@ -34,7 +34,7 @@ class SequenceIndex {
 
  private:
   struct Component {
-    std::vector<int> parts;  // global part indices, sorted
+    std::vector<Vertex> parts;  // vertices of the whole graph, sorted
     SubassemblyLattice lattice;
   };
   std::vector<Component> components_;

@@ -35,8 +35,8 @@ std::optional<SubassemblyLattice> SubassemblyLattice::Build(const PrecedenceGrap
 
   std::vector<uint64_t> predecessor_words(n * words, 0);
   for (int p = 0; p < n; ++p) {
-    for (int q : graph.predecessors(p))
-      predecessor_words[p * words + (q >> 6)] |= uint64_t{1} << (q & 63);
+    for (Vertex q : graph.predecessors(Vertex(p)))
+      predecessor_words[p * words + (q.value() >> 6)] |= uint64_t{1} << (q.value() & 63);
   }
   const size_t node_bytes = words * sizeof(uint64_t) + kNodeOverheadBytes;
   const size_t transition_bytes = sizeof(Transition);
@@ -84,7 +84,7 @@ std::optional<SubassemblyLattice> SubassemblyLattice::Build(const PrecedenceGrap
       current[p >> 6] |= uint64_t{1} << (p & 63);
       const NodeId target = insert(current.data());
       current[p >> 6] &= ~(uint64_t{1} << (p & 63));
-      lattice.transitions_.push_back({p, target});
+      lattice.transitions_.push_back({Vertex(p), target});
     }
   }
   lattice.transitions_begin_.push_back(lattice.transitions_.size());
@@ -110,7 +110,7 @@ std::optional<SubassemblyLattice> SubassemblyLattice::Build(const PrecedenceGrap
 PartSet SubassemblyLattice::Parts(NodeId node) const {
   PartSet parts(part_count_);
   for (int p = 0; p < part_count_; ++p) {
-    if ((node_words_[node * words_per_node_ + (p >> 6)] >> (p & 63)) & 1u) parts.insert(p);
+    if ((node_words_[node * words_per_node_ + (p >> 6)] >> (p & 63)) & 1u) parts.insert(Vertex(p));
   }
   return parts;
 }

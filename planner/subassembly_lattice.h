@@ -29,7 +29,7 @@ class SubassemblyLattice {
 
   /// One transition: `part` added to a subassembly gives subassembly `target`.
   struct Transition {
-    int part;
+    Vertex part;
     NodeId target;
   };
 

@@ -11,11 +11,17 @@
 namespace asmv::sim {
 namespace {
 
+// Task k of the replay is part P(k+1), and so is obstacle k of a worker's world (the parts
+// are added in task order): the one conversion between the replay's numbering from 0 and
+// the planner's part indices.
+planner::PartIndex PartOfTask(int k) { return planner::PartIndex(k + 1); }
+int TaskOfPart(planner::PartIndex part) { return part.value() - 1; }
+
 // The sweeps of one task: the part's path and (optionally) each robot link's path against
 // the later parts at their final poses.
 struct TaskSweeps {
-  std::map<int, planner::SweepHit> part;   // by j
-  std::map<int, planner::SweepHit> robot;  // by j: the earliest over links
+  std::map<planner::PartIndex, planner::SweepHit> part;   // by j
+  std::map<planner::PartIndex, planner::SweepHit> robot;  // by j: the earliest over links
   long casts = 0;
   int sweeps = 0;
 };
@@ -34,7 +40,7 @@ bool Earlier(const planner::SweepHit& a, const planner::SweepHit& b) {
   return a.time_s < b.time_s || (a.time_s == b.time_s && a.moving_body < b.moving_body);
 }
 
-// One worker: a world of its own with every part at its final pose, obstacle k = Pk+1.
+// One worker: a world of its own with every part at its final pose, obstacle k = P(k+1).
 void SweepTasks(const Scene& scene, const ReplayResult& replay, bool robot_sweeps, int first, int stride,
                 std::vector<TaskSweeps>& out) {
   const int n = static_cast<int>(replay.tasks.size());
@@ -64,7 +70,7 @@ void SweepTasks(const Scene& scene, const ReplayResult& replay, bool robot_sweep
       const SweepResult swept = world.Sweep(request, options);
       result.casts += swept.casts;
       ++result.sweeps;
-      for (const ObstacleHit& hit : swept.hits) result.part[hit.obstacle + 1] = ToHit(hit, task, task.part);
+      for (const ObstacleHit& hit : swept.hits) result.part[PartOfTask(hit.obstacle)] = ToHit(hit, task, task.part);
       if (!link_body.empty() && !task.q.empty()) {
         const ReplayRobot& robot = *replay.robot;
         std::vector<SweepRequest> paths(robot.links.size());
@@ -85,8 +91,8 @@ void SweepTasks(const Scene& scene, const ReplayResult& replay, bool robot_sweep
           ++result.sweeps;
           for (const ObstacleHit& hit : link_swept.hits) {
             const planner::SweepHit h = ToHit(hit, task, robot.links[l].name);
-            auto it = result.robot.find(hit.obstacle + 1);
-            if (it == result.robot.end() || Earlier(h, it->second)) result.robot[hit.obstacle + 1] = h;
+            auto it = result.robot.find(PartOfTask(hit.obstacle));
+            if (it == result.robot.end() || Earlier(h, it->second)) result.robot[PartOfTask(hit.obstacle)] = h;
           }
         }
       }
@@ -118,8 +124,8 @@ SweepOracle::SweepOracle(const Scene& scene, const ReplayResult& replay, const S
     if (e) std::rethrow_exception(e);
   }
   for (int k = 0; k < n; ++k) {
-    for (const auto& [j, hit] : results[k].part) part_hits_[{k + 1, j}] = hit;
-    for (const auto& [j, hit] : results[k].robot) robot_hits_[{k + 1, j}] = hit;
+    for (const auto& [j, hit] : results[k].part) part_hits_[{PartOfTask(k), j}] = hit;
+    for (const auto& [j, hit] : results[k].robot) robot_hits_[{PartOfTask(k), j}] = hit;
     casts_ += results[k].casts;
     sweeps_ += results[k].sweeps;
   }
@@ -127,19 +133,19 @@ SweepOracle::SweepOracle(const Scene& scene, const ReplayResult& replay, const S
 
 planner::DirectAnswer SweepOracle::Check(planner::PartIndex i, planner::PartIndex j) {
   const int n = static_cast<int>(replay_.tasks.size());
-  ASMV_CHECK(0 <= i && i < j && j <= n);
+  ASMV_CHECK(planner::kWorkstation <= i && i < j && j <= PartOfTask(n - 1));
   planner::DirectAnswer answer;
-  const TaskReplay& later = replay_.tasks[j - 1];
+  const TaskReplay& later = replay_.tasks[TaskOfPart(j)];
   for (const Mate& mate : later.mates) {
-    if (mate.reference_owner != i) continue;
+    if (planner::PartIndex(mate.reference_owner) != i) continue;
     answer.holds = true;
     answer.reason = planner::Reason::kMate;
     answer.detail =
         later.part + "." + mate.alignment_frame + " -> " + mate.reference_owner_name + "." + mate.reference_frame;
     return answer;
   }
-  if (i == 0) return answer;  // the workstation does not move
-  const std::string mover = replay_.tasks[i - 1].part;
+  if (i.is_workstation()) return answer;  // the workstation does not move
+  const std::string mover = replay_.tasks[TaskOfPart(i)].part;
   if (auto it = part_hits_.find({i, j}); it != part_hits_.end()) {
     answer.holds = true;
     answer.reason = planner::Reason::kPartSweep;

@@ -46,8 +46,8 @@ class SweepOracle : public planner::GeometricOracle {
  private:
   const ReplayResult& replay_;
   // First hit of Pj by Pi's motion (part) or by a robot link during Pi's task, keyed (i, j).
-  std::map<std::pair<int, int>, planner::SweepHit> part_hits_;
-  std::map<std::pair<int, int>, planner::SweepHit> robot_hits_;
+  std::map<std::pair<planner::PartIndex, planner::PartIndex>, planner::SweepHit> part_hits_;
+  std::map<std::pair<planner::PartIndex, planner::PartIndex>, planner::SweepHit> robot_hits_;
   bool robot_sweeps_ = false;
   long casts_ = 0;
   int sweeps_ = 0;

@@ -29,8 +29,8 @@ PrecedenceGraph AssemblyLike(Shape shape, int n) {
         std::uniform_int_distribution<size_t> pick(0, below.size() - 1);
         const int a = below[pick(rng)];
         const int b = below[pick(rng)];
-        edges.push_back({a, p});
-        if (b != a) edges.push_back({b, p});
+        edges.push_back({Vertex(a), Vertex(p)});
+        if (b != a) edges.push_back({Vertex(b), Vertex(p)});
       }
       below = layer;
     }
@@ -42,8 +42,9 @@ PrecedenceGraph AssemblyLike(Shape shape, int n) {
     case Shape::kChains: {
       const int stacks = 6;
       const int cover = n - 1;
-      for (int p = 1; p < cover; ++p) edges.push_back({p <= stacks ? 0 : p - stacks, p});
-      for (int s = 0; s < 3; ++s) edges.push_back({cover - 1 - s, cover});
+      for (int p = 1; p < cover; ++p)
+        edges.push_back({Vertex(p <= stacks ? 0 : p - stacks), Vertex(p)});
+      for (int s = 0; s < 3; ++s) edges.push_back({Vertex(cover - 1 - s), Vertex(cover)});
       break;
     }
     case Shape::kGroups:
@@ -78,18 +79,11 @@ BENCHMARK(BM_ExactCount)
 
 PrecedenceGraph Pendulum() {
   // Table 2's direct constraints between parts (P1 = vertex 0).
-  return PrecedenceGraph(9, {{0, 1},
-                             {0, 2},
-                             {0, 3},
-                             {0, 4},
-                             {0, 5},
-                             {1, 6},
-                             {2, 6},
-                             {5, 7},
-                             {3, 8},
-                             {4, 8},
-                             {6, 8},
-                             {7, 8}});
+  constexpr std::pair<int, int> kEdges[] = {{0, 1}, {0, 2}, {0, 3}, {0, 4}, {0, 5}, {1, 6},
+                                            {2, 6}, {5, 7}, {3, 8}, {4, 8}, {6, 8}, {7, 8}};
+  std::vector<Edge> edges;
+  for (const auto& [before, after] : kEdges) edges.push_back({Vertex(before), Vertex(after)});
+  return PrecedenceGraph(9, edges);
 }
 
 void BM_StreamPendulum(benchmark::State& state) {

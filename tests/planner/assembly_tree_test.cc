@@ -12,8 +12,8 @@
 namespace asmv::planner {
 namespace {
 
-std::vector<std::vector<int>> Enumerate(const AssemblyTree& tree) {
-  std::vector<std::vector<int>> all;
+std::vector<std::vector<Vertex>> Enumerate(const AssemblyTree& tree) {
+  std::vector<std::vector<Vertex>> all;
   AssemblyTree::Cursor cursor = tree.Begin();
   do {
     all.emplace_back(cursor.sequence().begin(), cursor.sequence().end());
@@ -24,37 +24,38 @@ std::vector<std::vector<int>> Enumerate(const AssemblyTree& tree) {
 // A second, recursive construction of the tree straight from the paper's Fig. 2 with the
 // prefix-tree admission rule of paper-notes.md: a node's children are its inherited
 // siblings (in order) followed by the parts whose last missing predecessor it is (by index).
-std::vector<std::vector<int>> RecursiveTree(const PrecedenceGraph& g) {
+std::vector<std::vector<Vertex>> RecursiveTree(const PrecedenceGraph& g) {
   const int n = g.part_count();
-  std::vector<std::vector<int>> out;
-  std::vector<int> path;
+  std::vector<std::vector<Vertex>> out;
+  std::vector<Vertex> path;
   std::vector<bool> placed(n, false);
-  std::function<void(const std::vector<int>&)> expand = [&](const std::vector<int>& children) {
-    if (static_cast<int>(path.size()) == n) {
-      out.push_back(path);
-      return;
-    }
-    for (size_t k = 0; k < children.size(); ++k) {
-      const int c = children[k];
-      std::vector<int> next;
-      for (size_t m = 0; m < children.size(); ++m)
-        if (m != k) next.push_back(children[m]);
-      placed[c] = true;
-      path.push_back(c);
-      for (int v = 0; v < n; ++v) {
-        if (placed[v] || std::find(next.begin(), next.end(), v) != next.end()) continue;
-        const auto& preds = g.predecessors(v);
-        const bool ready =
-            std::all_of(preds.begin(), preds.end(), [&](int p) { return placed[p]; });
-        if (ready) next.push_back(v);
-      }
-      expand(next);
-      path.pop_back();
-      placed[c] = false;
-    }
-  };
-  std::vector<int> roots;
-  for (int v = 0; v < n; ++v)
+  std::function<void(const std::vector<Vertex>&)> expand =
+      [&](const std::vector<Vertex>& children) {
+        if (static_cast<int>(path.size()) == n) {
+          out.push_back(path);
+          return;
+        }
+        for (size_t k = 0; k < children.size(); ++k) {
+          const Vertex c = children[k];
+          std::vector<Vertex> next;
+          for (size_t m = 0; m < children.size(); ++m)
+            if (m != k) next.push_back(children[m]);
+          placed[c.value()] = true;
+          path.push_back(c);
+          for (Vertex v(0); v.value() < n; ++v) {
+            if (placed[v.value()] || std::find(next.begin(), next.end(), v) != next.end()) continue;
+            const auto& preds = g.predecessors(v);
+            const bool ready = std::all_of(preds.begin(), preds.end(),
+                                           [&](Vertex p) { return placed[p.value()]; });
+            if (ready) next.push_back(v);
+          }
+          expand(next);
+          path.pop_back();
+          placed[c.value()] = false;
+        }
+      };
+  std::vector<Vertex> roots;
+  for (Vertex v(0); v.value() < n; ++v)
     if (g.predecessors(v).empty()) roots.push_back(v);
   expand(roots);
   return out;
@@ -69,7 +70,7 @@ TEST(AssemblyTreeTest, DieSetHasTenSequencesAndThePapersFirst) {
   const auto all = Enumerate(tree);
   EXPECT_EQ(all.size(), 10u);  // Fig. 3 of the paper: ten sequences
   // Equation (4): P1 P2 P3 P6 P4 P5 is the first sequence in the tree.
-  EXPECT_EQ(all.front(), (std::vector<int>{0, 1, 2, 5, 3, 4}));
+  EXPECT_EQ(all.front(), testing::Vertices({0, 1, 2, 5, 3, 4}));
 }
 
 TEST(AssemblyTreeTest, PendulumHas840Sequences) {
@@ -85,10 +86,10 @@ TEST(AssemblyTreeTest, RandomGraphsMatchBruteForceAndFig2Order) {
     const AssemblyTree tree(g);
     const auto walked = Enumerate(tree);
     // Same set as filtering all n! permutations, without duplicates.
-    const std::set<std::vector<int>> unique(walked.begin(), walked.end());
+    const std::set<std::vector<Vertex>> unique(walked.begin(), walked.end());
     EXPECT_EQ(unique.size(), walked.size());
     const auto brute = testing::BruteForceSequences(g);
-    EXPECT_EQ(std::set<std::vector<int>>(brute.begin(), brute.end()), unique);
+    EXPECT_EQ(std::set<std::vector<Vertex>>(brute.begin(), brute.end()), unique);
     // Same order as the recursive construction.
     EXPECT_EQ(walked, RecursiveTree(g)) << "trial " << trial;
 
@@ -103,7 +104,7 @@ TEST(AssemblyTreeTest, RandomGraphsMatchBruteForceAndFig2Order) {
     AssemblyTree::Cursor cursor = tree.At(index, mpz_class(static_cast<unsigned long>(middle)));
     for (size_t k = middle; k < walked.size(); ++k) {
       ASSERT_FALSE(cursor.done());
-      EXPECT_EQ(std::vector<int>(cursor.sequence().begin(), cursor.sequence().end()), walked[k]);
+      EXPECT_EQ(std::vector<Vertex>(cursor.sequence().begin(), cursor.sequence().end()), walked[k]);
       cursor.Next();
     }
     EXPECT_TRUE(cursor.done());
@@ -119,7 +120,7 @@ TEST(AssemblyTreeTest, SamplesAreFeasibleSeededAndCoverTheSet) {
   EXPECT_EQ(a, tree.Sample(index, 400, 11));
   EXPECT_NE(a, tree.Sample(index, 400, 12));
   const auto all = Enumerate(tree);
-  std::map<std::vector<int>, int> hits;
+  std::map<std::vector<Vertex>, int> hits;
   for (const auto& s : a) {
     EXPECT_TRUE(std::find(all.begin(), all.end(), s) != all.end());
     ++hits[s];

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "planner/precedence_file.h"
+#include "tests/planner/planner_test_util.h"
 #include "tests/test_support.h"
 
 namespace asmv::planner {
@@ -33,10 +34,10 @@ class TableOracle : public GeometricOracle {
   DirectAnswer Check(PartIndex i, PartIndex j) override {
     ++calls;
     asked.push_back({i, j});
-    return {table_[i][j - 1] == kDirect, Reason::kGiven, "", std::nullopt};
+    return {table_[i.value()][j.value() - 1] == kDirect, Reason::kGiven, "", std::nullopt};
   }
   int calls = 0;
-  std::vector<std::pair<int, int>> asked;
+  std::vector<std::pair<PartIndex, PartIndex>> asked;
 
  private:
   const std::vector<std::vector<int>>& table_;
@@ -73,7 +74,7 @@ TEST(DeductionTest, NeverAsksAboutFirstPartOnWorkstationOrInferableCells) {
   TableOracle oracle(kTable1);
   const DeductionResult result = Deduce(6, oracle);
   for (const auto& [i, j] : oracle.asked) {
-    EXPECT_FALSE(i == 0 && j == 1);
+    EXPECT_FALSE(i == kWorkstation && j == PartIndex(1));
     EXPECT_NE(result.at(i, j), kImplied) << "asked about inferable cell " << i << "," << j;
   }
 }
@@ -82,7 +83,7 @@ TEST(DeductionTest, ImpliedCellsNameTheirIntermediatePart) {
   TableOracle oracle(kTable1);
   const DeductionResult result = Deduce(6, oracle);
   // m(2,5) = -1 through P4: PC(P2,P4) and PC(P4,P5); paper-notes.md's example.
-  EXPECT_EQ(result.implied_via.at({2, 5}), 4);
+  EXPECT_EQ(result.implied_via.at({PartIndex(2), PartIndex(5)}), PartIndex(4));
   for (const auto& [cell, u] : result.implied_via) {
     EXPECT_NE(result.at(cell.first, u), kNone);
     EXPECT_NE(result.at(u, cell.second), kNone);
@@ -103,15 +104,15 @@ TEST(DeductionTest, CheckAllAsksEveryCellAndKeepsTheClosure) {
   EXPECT_EQ(checked.geometric_checks, 9 * 10 / 2);  // every cell of the upper triangle
   EXPECT_EQ(checked.answers.size(), 45u);
   EXPECT_EQ(checked.Graph().TransitiveClosure(), normal.Graph().TransitiveClosure());
-  EXPECT_EQ(checked.at(2, 9), kDirect);
-  EXPECT_EQ(normal.at(2, 9), kImplied);
+  EXPECT_EQ(checked.at(PartIndex(2), PartIndex(9)), kDirect);
+  EXPECT_EQ(normal.at(PartIndex(2), PartIndex(9)), kImplied);
 }
 
 TEST(DeductionTest, GraphDropsWorkstationRow) {
   TableOracle oracle(kTable1);
   const PrecedenceGraph graph = Deduce(6, oracle).Graph();
-  const std::vector<Edge> expected = {{0, 1}, {0, 2}, {0, 5}, {1, 3}, {2, 3}, {3, 4}};
-  EXPECT_EQ(graph.edges(), expected);
+  // Vertex k is P(k+1): PC(P1, P2) is the edge 0 -> 1.
+  EXPECT_EQ(graph.edges(), testing::Edges({{0, 1}, {0, 2}, {0, 5}, {1, 3}, {2, 3}, {3, 4}}));
 }
 
 }  // namespace

@@ -28,8 +28,10 @@ TEST(PrecedenceFileTest, ReadsPairsAndMaps) {
       "ok.yaml");
   ASSERT_EQ(spec.parts.size(), 2u);
   ASSERT_EQ(spec.direct.size(), 2u);
-  EXPECT_EQ(spec.direct[0].before, 0);
-  EXPECT_EQ(spec.direct[1].after, 2);
+  EXPECT_EQ(spec.direct[0].before, kWorkstation);
+  EXPECT_EQ(spec.direct[1].after, PartIndex(2));
+  EXPECT_EQ(spec.Name(kWorkstation), "workstation");
+  EXPECT_EQ(spec.Name(PartIndex(2)), "peg");
   EXPECT_EQ(spec.direct[1].reason, Reason::kMate);
   EXPECT_EQ(spec.direct[1].where, "ok.yaml:4:5");
   // Written and read back, the file says the same.

@@ -11,7 +11,7 @@ namespace {
 std::vector<std::vector<bool>> Reachable(const PrecedenceGraph& g) {
   const int n = g.part_count();
   std::vector<std::vector<bool>> r(n, std::vector<bool>(n, false));
-  for (const auto& [a, b] : g.edges()) r[a][b] = true;
+  for (const auto& [a, b] : g.edges()) r[a.value()][b.value()] = true;
   for (int k = 0; k < n; ++k)
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j)
@@ -28,14 +28,14 @@ TEST(PrecedenceGraphTest, ClosureAndReductionMatchBruteForceOnRandomDags) {
     std::vector<Edge> closure;
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j)
-        if (reach[i][j]) closure.push_back({i, j});
+        if (reach[i][j]) closure.push_back({Vertex(i), Vertex(j)});
     EXPECT_EQ(g.TransitiveClosure(), closure);
 
     // The reduction keeps exactly the closure edges with no intermediate vertex.
     std::vector<Edge> reduction;
     for (const auto& [i, j] : closure) {
       bool via = false;
-      for (int k = 0; k < n; ++k) via = via || (reach[i][k] && reach[k][j]);
+      for (int k = 0; k < n; ++k) via = via || (reach[i.value()][k] && reach[k][j.value()]);
       if (!via) reduction.push_back({i, j});
     }
     EXPECT_EQ(g.TransitiveReduction(), reduction);
@@ -45,7 +45,7 @@ TEST(PrecedenceGraphTest, ClosureAndReductionMatchBruteForceOnRandomDags) {
 }
 
 TEST(PrecedenceGraphTest, FindsAndNamesACycle) {
-  const PrecedenceGraph g(4, {{0, 1}, {1, 2}, {2, 3}, {3, 1}});
+  const PrecedenceGraph g(4, testing::Edges({{0, 1}, {1, 2}, {2, 3}, {3, 1}}));
   const auto cycle = g.FindCycle();
   ASSERT_TRUE(cycle);
   // Each consecutive pair is an edge and the walk closes.
@@ -58,12 +58,13 @@ TEST(PrecedenceGraphTest, FindsAndNamesACycle) {
 }
 
 TEST(PrecedenceGraphTest, ComponentsAndSubgraph) {
-  const PrecedenceGraph g(6, {{0, 3}, {3, 5}, {1, 4}});
-  const std::vector<std::vector<int>> expected = {{0, 3, 5}, {1, 4}, {2}};
+  const PrecedenceGraph g(6, testing::Edges({{0, 3}, {3, 5}, {1, 4}}));
+  const std::vector<std::vector<Vertex>> expected = {
+      testing::Vertices({0, 3, 5}), testing::Vertices({1, 4}), testing::Vertices({2})};
   EXPECT_EQ(g.Components(), expected);
-  const PrecedenceGraph sub = g.Subgraph({0, 3, 5});
-  const std::vector<Edge> edges = {{0, 1}, {1, 2}};
-  EXPECT_EQ(sub.edges(), edges);
+  // Vertices 0, 3, 5 become 0, 1, 2 of the subgraph.
+  const PrecedenceGraph sub = g.Subgraph(testing::Vertices({0, 3, 5}));
+  EXPECT_EQ(sub.edges(), testing::Edges({{0, 1}, {1, 2}}));
 }
 
 }  // namespace

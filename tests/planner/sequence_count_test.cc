@@ -33,7 +33,7 @@ TEST(SequenceCountTest, IndependentPartsGiveFactorial) {
 TEST(SequenceCountTest, GroupsCombineByMultinomial) {
   // Two chains of 3 and a chain of 2: 8! / (3! 3! 2!) = 560 interleavings, each group in
   // exactly one order.
-  const PrecedenceGraph g(8, {{0, 1}, {1, 2}, {3, 4}, {4, 5}, {6, 7}});
+  const PrecedenceGraph g(8, testing::Edges({{0, 1}, {1, 2}, {3, 4}, {4, 5}, {6, 7}}));
   EXPECT_EQ(CountSequences(g).lower, 560);
   const std::vector<int> sizes = {3, 3, 2};
   EXPECT_EQ(SequenceIndex(g).component_sizes(), sizes);
@@ -42,13 +42,13 @@ TEST(SequenceCountTest, GroupsCombineByMultinomial) {
 TEST(SequenceCountTest, CompletionsCountTheRest) {
   // Die-set shape: after P1 P2 (vertices 0, 1) the rest are P3, P6 then P4, P5 in some
   // order with P3 before P4: sequences of {2,5,3,4} with 2<3<4: 4 (P6 anywhere of 4 slots).
-  const PrecedenceGraph g(6, {{0, 1}, {0, 2}, {0, 5}, {1, 3}, {2, 3}, {3, 4}});
+  const PrecedenceGraph g(6, testing::Edges({{0, 1}, {0, 2}, {0, 5}, {1, 3}, {2, 3}, {3, 4}}));
   const SequenceIndex index(g);
   PartSet placed(6);
-  placed.insert(0);
-  placed.insert(1);
+  placed.insert(VertexOf(PartIndex(1)));
+  placed.insert(VertexOf(PartIndex(2)));
   EXPECT_EQ(index.Completions(placed), 4);
-  placed.insert(3);  // P4 without P3: not a feasible subassembly
+  placed.insert(VertexOf(PartIndex(4)));  // P4 without P3: not a feasible subassembly
   EXPECT_EQ(index.Completions(placed), 0);
 }
 
@@ -64,7 +64,8 @@ TEST(SequenceCountTest, BoundsBracketTheCountWhenTheBudgetIsExceeded) {
     EXPECT_GE(count.upper, exact);
     EXPECT_FALSE(count.note.empty());
   }
-  EXPECT_THROW(SequenceIndex(PrecedenceGraph(3, {{0, 1}, {1, 2}}), {.memory_budget_bytes = 1}),
+  EXPECT_THROW(SequenceIndex(PrecedenceGraph(3, testing::Edges({{0, 1}, {1, 2}})),
+                             {.memory_budget_bytes = 1}),
                Error);
 }
 

@@ -17,17 +17,18 @@ TEST(SubassemblyLatticeTest, NodesAreExactlyTheFeasibleSubassemblies) {
     const auto lattice = SubassemblyLattice::Build(g);
     ASSERT_TRUE(lattice);
     // Brute force: every subset closed under predecessors.
-    std::set<std::vector<int>> ideals;
+    std::set<std::vector<Vertex>> ideals;
     for (int mask = 0; mask < (1 << n); ++mask) {
       bool closed = true;
-      for (const auto& [a, b] : g.edges()) closed = closed && (!(mask >> b & 1) || (mask >> a & 1));
+      for (const auto& [a, b] : g.edges())
+        closed = closed && (!(mask >> b.value() & 1) || (mask >> a.value() & 1));
       if (!closed) continue;
-      std::vector<int> members;
+      std::vector<Vertex> members;
       for (int p = 0; p < n; ++p)
-        if (mask >> p & 1) members.push_back(p);
+        if (mask >> p & 1) members.push_back(Vertex(p));
       ideals.insert(members);
     }
-    std::set<std::vector<int>> nodes;
+    std::set<std::vector<Vertex>> nodes;
     size_t transitions = 0;
     for (SubassemblyLattice::NodeId v = 0; v < lattice->size(); ++v) {
       const PartSet parts = lattice->Parts(v);

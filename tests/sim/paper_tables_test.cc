@@ -130,7 +130,7 @@ TEST_P(ShippedSceneTest, DirectConstraintsHaveTheirDesignedReasons) {
   const planner::DeductionResult d = planner::Deduce(static_cast<int>(replay.tasks.size()), oracle);
   for (const auto& [cell, answer] : d.answers) {
     if (!answer.holds) continue;
-    const planner::Reason expected = sweeps.count(cell) ? planner::Reason::kPartSweep : planner::Reason::kMate;
+    const planner::Reason expected = sweeps.count({cell.first.value(), cell.second.value()}) ? planner::Reason::kPartSweep : planner::Reason::kMate;
     EXPECT_EQ(answer.reason, expected) << "m(" << cell.first << "," << cell.second << "): " << answer.detail;
   }
 }
@@ -178,7 +178,7 @@ TEST_P(ShippedSceneTest, EveryCellAgreesWithCheckAllAndDenseSampling) {
   }
   for (int j = 1; j <= n; ++j) {
     for (int i = 0; i < j; ++i) {
-      const planner::DirectAnswer& answer = d.answers.at({i, j});
+      const planner::DirectAnswer& answer = d.answers.at({planner::PartIndex(i), planner::PartIndex(j)});
       const int expected = table[i][j - 1];
       const std::string cell = "m(" + std::to_string(i) + "," + std::to_string(j) + ")";
       if (expected == 1) {

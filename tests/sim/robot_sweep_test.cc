@@ -34,12 +34,12 @@ TEST(RobotSweepTest, PartPlacedInTheWristsPathIsARobotSweepConstraint) {
   replay.tasks[moved - 1].X_WP_final = X_WL * Eigen::Translation3d(0, 0, -0.0275);
 
   SweepOracle parts_only(scene, replay);
-  EXPECT_FALSE(parts_only.Check(mover, moved).holds) << "the guidepost itself passes below the wrist";
+  EXPECT_FALSE(parts_only.Check(planner::PartIndex(mover), planner::PartIndex(moved)).holds) << "the guidepost itself passes below the wrist";
 
   SweepOracleOptions options;
   options.robot_sweeps = true;
   SweepOracle with_robot(scene, replay, options);
-  const planner::DirectAnswer answer = with_robot.Check(mover, moved);
+  const planner::DirectAnswer answer = with_robot.Check(planner::PartIndex(mover), planner::PartIndex(moved));
   ASSERT_TRUE(answer.holds);
   EXPECT_EQ(answer.reason, planner::Reason::kRobotSweep);
   ASSERT_TRUE(answer.hit);

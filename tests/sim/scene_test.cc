@@ -675,7 +675,8 @@ class GeometryOracle : public planner::GeometricOracle {
       for (const FrameMatch& m : MatchesOf(s.scene, j, kFrameTolerance_m)) mates_.insert({m.reference_part + 1, j + 1});
     }
   }
-  planner::DirectAnswer Check(planner::PartIndex i, planner::PartIndex j) override {
+  planner::DirectAnswer Check(planner::PartIndex part_i, planner::PartIndex part_j) override {
+    const int i = part_i.value(), j = part_j.value();
     planner::DirectAnswer answer;
     if (mates_.count({i, j})) {
       answer.holds = true;
@@ -721,8 +722,8 @@ TEST_P(ShippedSceneGeometryTest, GeometryGivesThePapersMatrixChecksAndSequences)
   EXPECT_EQ(CountSequences(s.n(), result.cells), e.sequences);
   if (e.name == "die-set") {
     // The paper: P3 cannot be inserted once P4 is in place.
-    ASSERT_TRUE(result.answers.count({3, 4}));
-    EXPECT_EQ(result.answers.at({3, 4}).reason, planner::Reason::kPartSweep);
+    ASSERT_TRUE(result.answers.count({planner::PartIndex(3), planner::PartIndex(4)}));
+    EXPECT_EQ(result.answers.at({planner::PartIndex(3), planner::PartIndex(4)}).reason, planner::Reason::kPartSweep);
   }
 }
 

@@ -12,6 +12,8 @@
 namespace asmv::sim {
 namespace {
 
+using planner::PartIndex;
+
 using namespace ::asmv::sim::testing;
 
 TEST(SweepOracleTest, OracleGivesMatesAndThePartSweep) {
@@ -19,15 +21,15 @@ TEST(SweepOracleTest, OracleGivesMatesAndThePartSweep) {
   const ReplayResult replay = Replay(scene, MakeTrace());
   SweepOracle oracle(scene, replay);
   // Rows and columns in taught order: 1 block, 2 pin, 3 lid.
-  const planner::DirectAnswer block_pin = oracle.Check(1, 2);
+  const planner::DirectAnswer block_pin = oracle.Check(PartIndex(1), PartIndex(2));
   EXPECT_TRUE(block_pin.holds);
   EXPECT_EQ(block_pin.reason, planner::Reason::kMate);
   EXPECT_EQ(block_pin.detail, "pin.bottom -> block.hole");
-  EXPECT_EQ(oracle.Check(1, 3).reason, planner::Reason::kMate);
-  EXPECT_EQ(oracle.Check(0, 1).reason, planner::Reason::kMate);
-  EXPECT_FALSE(oracle.Check(0, 2).holds);
-  EXPECT_FALSE(oracle.Check(0, 3).holds);
-  const planner::DirectAnswer pin_lid = oracle.Check(2, 3);
+  EXPECT_EQ(oracle.Check(PartIndex(1), PartIndex(3)).reason, planner::Reason::kMate);
+  EXPECT_EQ(oracle.Check(planner::kWorkstation, PartIndex(1)).reason, planner::Reason::kMate);
+  EXPECT_FALSE(oracle.Check(planner::kWorkstation, PartIndex(2)).holds);
+  EXPECT_FALSE(oracle.Check(planner::kWorkstation, PartIndex(3)).holds);
+  const planner::DirectAnswer pin_lid = oracle.Check(PartIndex(2), PartIndex(3));
   ASSERT_TRUE(pin_lid.holds);
   EXPECT_EQ(pin_lid.reason, planner::Reason::kPartSweep);
   ASSERT_TRUE(pin_lid.hit);
@@ -42,8 +44,8 @@ TEST(SweepOracleTest, OracleGivesMatesAndThePartSweep) {
   // The deduction: m(1,2) and m(2,3) checked, m(0,2) and m(1,3) inferred through them.
   const planner::DeductionResult d = planner::Deduce(3, oracle);
   EXPECT_EQ(d.geometric_checks, 2);
-  EXPECT_EQ(d.at(2, 3), planner::kDirect);
-  EXPECT_EQ(d.at(1, 3), planner::kImplied);
+  EXPECT_EQ(d.at(PartIndex(2), PartIndex(3)), planner::kDirect);
+  EXPECT_EQ(d.at(PartIndex(1), PartIndex(3)), planner::kImplied);
 }
 
 
@@ -56,7 +58,8 @@ TEST(SweepOracleTest, AnswersDoNotDependOnThreads) {
   SweepOracle a(scene, replay, one), b(scene, replay, four);
   for (int j = 1; j <= 3; ++j) {
     for (int i = 0; i < j; ++i) {
-      const planner::DirectAnswer x = a.Check(i, j), y = b.Check(i, j);
+      const planner::DirectAnswer x = a.Check(PartIndex(i), PartIndex(j)),
+                                y = b.Check(PartIndex(i), PartIndex(j));
       EXPECT_EQ(x.holds, y.holds);
       EXPECT_EQ(x.detail, y.detail);
       EXPECT_EQ(x.hit.has_value(), y.hit.has_value());
@@ -82,7 +85,7 @@ TEST(SweepOracleTest, SweepsAgreeWithDenseSampledOverlap) {
   int sweeps_found = 0;
   for (int j = 2; j <= 3; ++j) {
     for (int i = 1; i < j; ++i) {
-      const planner::DirectAnswer answer = oracle.Check(i, j);
+      const planner::DirectAnswer answer = oracle.Check(PartIndex(i), PartIndex(j));
       const TaskReplay& a = replay.tasks[i - 1];
       const TaskReplay& b = replay.tasks[j - 1];
       if (answer.holds && answer.reason == planner::Reason::kMate) continue;

@@ -139,7 +139,7 @@ void RunPlan(const PlanArguments& args) {
   phases.Done("deduction");
   const planner::PrecedenceGraph graph = deduction.Graph();
   const planner::SequenceCount count = planner::CountSequences(graph);
-  std::vector<std::vector<int>> sequences;
+  std::vector<std::vector<planner::Vertex>> sequences;
   const planner::AssemblyTree tree(graph);
   auto cursor = tree.Begin();
   while (!cursor.done() && (args.limit == 0 || static_cast<int>(sequences.size()) < args.limit)) {

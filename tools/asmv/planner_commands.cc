@@ -58,7 +58,7 @@ void RunSequences(const SequencesOptions& o) {
   const planner::SequenceCount count = planner::CountSequences(p.graph, lattice);
   const mpz_class offset = ParseRank(o.offset);
 
-  std::vector<std::vector<int>> sequences;
+  std::vector<std::vector<planner::Vertex>> sequences;
   if (!o.count_only) {
     const planner::AssemblyTree tree(p.graph);
     if (o.sample > 0 || offset > 0) {

@@ -12,9 +12,10 @@ using planner::DeductionResult;
 using planner::kDirect;
 using planner::kImplied;
 using planner::kNone;
+using planner::PartIndex;
 
-std::string PartName(const std::vector<std::string>& parts, int i) {
-  return i == 0 ? "workstation" : parts[i - 1];
+std::string PartName(const std::vector<std::string>& parts, PartIndex i) {
+  return i.is_workstation() ? "workstation" : parts[i.value() - 1];
 }
 
 std::string EvidenceText(const planner::DirectAnswer& answer) {
@@ -31,7 +32,7 @@ std::string EvidenceText(const planner::DirectAnswer& answer) {
 }
 
 // The answer behind a direct cell, or nothing for m(0,1) outside check-all mode.
-const planner::DirectAnswer* AnswerOf(const DeductionResult& d, int i, int j) {
+const planner::DirectAnswer* AnswerOf(const DeductionResult& d, PartIndex i, PartIndex j) {
   const auto found = d.answers.find({i, j});
   return found == d.answers.end() ? nullptr : &found->second;
 }
@@ -47,7 +48,7 @@ std::string MatrixTable(const DeductionResult& d, const std::vector<std::string>
   for (int i = 0; i < n; ++i) {
     out << 'P' << i << (i < 10 ? "   " : "  ");
     for (int j = 1; j <= n; ++j) {
-      const std::string v = std::to_string(d.at(i, j));
+      const std::string v = std::to_string(d.at(PartIndex(i), PartIndex(j)));
       out << std::string(5 - v.size(), ' ') << v;
     }
     out << '\n';
@@ -61,8 +62,8 @@ std::string MatrixTable(const DeductionResult& d, const std::vector<std::string>
 
 std::string ConstraintList(const DeductionResult& d, const std::vector<std::string>& parts) {
   std::ostringstream out;
-  for (int j = 1; j <= d.part_count; ++j) {
-    for (int i = 0; i < j; ++i) {
+  for (PartIndex j(1); j <= PartIndex(d.part_count); ++j) {
+    for (PartIndex i = planner::kWorkstation; i < j; ++i) {
       const int v = d.at(i, j);
       if (v == kNone) continue;
       out << "  " << PartName(parts, i) << " before " << PartName(parts, j);
@@ -85,9 +86,10 @@ std::string CountText(const planner::SequenceCount& count) {
          ")";
 }
 
-std::string SequenceText(std::span<const int> sequence, const std::vector<std::string>& parts) {
+std::string SequenceText(std::span<const planner::Vertex> sequence,
+                         const std::vector<std::string>& parts) {
   std::string text;
-  for (int v : sequence) text += (text.empty() ? "" : " ") + parts[v];
+  for (planner::Vertex v : sequence) text += (text.empty() ? "" : " ") + parts[v.value()];
   return text;
 }
 
@@ -100,8 +102,8 @@ Json DeductionJson(const DeductionResult& d, const std::vector<std::string>& par
   out["geometric_checks"] = d.geometric_checks;
   out["inferred"] = d.inferred;
   Json constraints = Json::array();
-  for (int j = 1; j <= d.part_count; ++j) {
-    for (int i = 0; i < j; ++i) {
+  for (PartIndex j(1); j <= PartIndex(d.part_count); ++j) {
+    for (PartIndex i = planner::kWorkstation; i < j; ++i) {
       const int v = d.at(i, j);
       if (v == kNone) continue;
       Json c;
@@ -146,9 +148,10 @@ void AddCountJson(const planner::SequenceCount& count, Json& out) {
   out["sequence_count_note"] = count.note;
 }
 
-Json SequenceJson(std::span<const int> sequence, const std::vector<std::string>& parts) {
+Json SequenceJson(std::span<const planner::Vertex> sequence,
+                  const std::vector<std::string>& parts) {
   Json names = Json::array();
-  for (int v : sequence) names.push_back(parts[v]);
+  for (planner::Vertex v : sequence) names.push_back(parts[v.value()]);
   return names;
 }
 

@@ -25,8 +25,9 @@ std::string ConstraintList(const planner::DeductionResult& deduction,
                            const std::vector<std::string>& parts);
 /// "10" or "between 1200 and 4500 (the lattice ... exceeds ...)".
 std::string CountText(const planner::SequenceCount& count);
-/// A sequence as part names separated by spaces.
-std::string SequenceText(std::span<const int> sequence, const std::vector<std::string>& parts);
+/// A sequence (graph vertices) as part names separated by spaces.
+std::string SequenceText(std::span<const planner::Vertex> sequence,
+                         const std::vector<std::string>& parts);
 
 /// `parts`, `matrix`, `geometric_checks`, `inferred`, `constraints`.
 Json DeductionJson(const planner::DeductionResult& deduction,
@@ -34,7 +35,7 @@ Json DeductionJson(const planner::DeductionResult& deduction,
 /// Adds `sequence_count` (decimal string, or null when only bounds are known) and, when
 /// not exact, `sequence_count_bounds` [lower, upper] and `sequence_count_note`.
 void AddCountJson(const planner::SequenceCount& count, Json& out);
-/// A sequence as a list of part names.
-Json SequenceJson(std::span<const int> sequence, const std::vector<std::string>& parts);
+/// A sequence (graph vertices) as a list of part names.
+Json SequenceJson(std::span<const planner::Vertex> sequence, const std::vector<std::string>& parts);
 
 }  // namespace asmv::cli
