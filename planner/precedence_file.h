@@ -4,6 +4,7 @@
 
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "planner/oracle.h"
@@ -45,14 +46,17 @@ PrecedenceSpec ParsePrecedence(std::string_view text, const std::string& name);
 /// Writes `spec` in the precedence file format.
 std::string FormatPrecedence(const PrecedenceSpec& spec);
 
-/// An oracle that answers from stated constraints.
+/// An oracle that answers from stated constraints. It keeps its own copy of the spec, so
+/// it may outlive the one it was made from (`StatedOracle oracle(LoadPrecedenceFile(path))`
+/// is safe).
 class StatedOracle : public GeometricOracle {
  public:
-  explicit StatedOracle(const PrecedenceSpec& spec) : spec_(spec) {}
+  explicit StatedOracle(PrecedenceSpec spec) : spec_(std::move(spec)) {}
   DirectAnswer Check(PartIndex i, PartIndex j) override;
+  const PrecedenceSpec& spec() const { return spec_; }
 
  private:
-  const PrecedenceSpec& spec_;
+  PrecedenceSpec spec_;
 };
 
 }  // namespace asmv::planner

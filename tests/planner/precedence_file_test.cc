@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <type_traits>
+
 #include "tools/base/error.h"
 
 namespace asmv::planner {
@@ -67,6 +69,27 @@ TEST(PrecedenceFileTest, TaughtOrderMustBeFeasibleForTheMatrix) {
   } catch (const Error& e) {
     EXPECT_THAT(e.what(), HasSubstr("order.yaml:3:5: 'b' before 'a' contradicts the taught order"));
   }
+}
+
+// A reference member would let `StatedOracle oracle(ParsePrecedence(...))` dangle; it would
+// also delete the copy assignment, so this fails to compile for an oracle that refers to a
+// spec it does not own.
+static_assert(std::is_copy_assignable_v<StatedOracle>,
+              "StatedOracle must keep its own PrecedenceSpec");
+
+TEST(PrecedenceFileTest, StatedOracleKeepsItsOwnSpec) {
+  constexpr std::string_view kText = "parts: [base, peg]\ndirect:\n  - [base, peg]\n";
+  // The spec ParsePrecedence returns is a temporary, gone after this statement.
+  StatedOracle from_temporary(ParsePrecedence(kText, "temporary.yaml"));
+  EXPECT_TRUE(from_temporary.Check(PartIndex(1), PartIndex(2)).holds);
+  EXPECT_FALSE(from_temporary.Check(kWorkstation, PartIndex(2)).holds);
+
+  // A spec that changes after the oracle was made does not change its answers.
+  PrecedenceSpec spec = ParsePrecedence(kText, "changed.yaml");
+  StatedOracle from_spec(spec);
+  spec.direct.clear();
+  EXPECT_TRUE(from_spec.Check(PartIndex(1), PartIndex(2)).holds);
+  EXPECT_EQ(from_spec.spec().direct.size(), 1u);
 }
 
 }  // namespace
