@@ -75,7 +75,7 @@ struct PlanResult {
   planner::SequenceCount count;
   /// The first sequences of the assembly tree (PlanOptions::sequence_limit), as graph
   /// vertices (vertex v is part P(v+1)).
-  std::vector<std::vector<int>> sequences;
+  std::vector<std::vector<planner::Vertex>> sequences;
   /// Every mate, task by task in taught order.
   std::vector<PlanMate> mates;
   /// What the replay met that did not stop it (ReplayFindings), for reports to word.

@@ -88,8 +88,8 @@ TEST(BridgeSceneTest, OnlyPostABeforeTheBeamAmongPartsAndTwelveSequences) {
   EXPECT_EQ(d.cells, expected);
   std::set<std::pair<int, int>> direct_between_parts;
   for (const auto& [cell, answer] : d.answers) {
-    if (cell.first == 0 || !answer.holds) continue;
-    direct_between_parts.insert(cell);
+    if (cell.first.is_workstation() || !answer.holds) continue;
+    direct_between_parts.insert({cell.first.value(), cell.second.value()});
     EXPECT_EQ(answer.reason, planner::Reason::kMate) << answer.detail;
   }
   EXPECT_EQ(direct_between_parts, (std::set<std::pair<int, int>>{{kPostA, kBeam}}));
@@ -106,22 +106,22 @@ TEST(BridgeSceneTest, RobotSweepsPutPostBBeforeTheTowerAndTheBeam) {
   SweepOracle oracle(b.scene, b.replay, options);
   // The palm (gripper_base: 45..95 mm above the TCP, 200 mm along the closing direction)
   // slides in at 135..185 mm above the table; the tower rises to 180 mm, 10 mm behind post_b.
-  const planner::DirectAnswer tower = oracle.Check(kPostB, kTower);
+  const planner::DirectAnswer tower = oracle.Check(planner::PartIndex(kPostB), planner::PartIndex(kTower));
   ASSERT_TRUE(tower.holds);
   EXPECT_EQ(tower.reason, planner::Reason::kRobotSweep);
   ASSERT_TRUE(tower.hit);
   EXPECT_EQ(tower.hit->moving_body, "gripper_base");
   EXPECT_GT(tower.hit->depth_m, b.scene.physics.touch_tolerance_m);
   // The fingers hold post_b from above, up to 35 mm above its top: through the beam.
-  const planner::DirectAnswer beam = oracle.Check(kPostB, kBeam);
+  const planner::DirectAnswer beam = oracle.Check(planner::PartIndex(kPostB), planner::PartIndex(kBeam));
   ASSERT_TRUE(beam.holds);
   EXPECT_EQ(beam.reason, planner::Reason::kRobotSweep);
   ASSERT_TRUE(beam.hit);
   EXPECT_EQ(beam.hit->moving_body.rfind("finger_", 0), 0u) << beam.hit->moving_body;
   // Nothing else: post_a's and the beam's tasks stay clear of the parts placed after them.
-  EXPECT_FALSE(oracle.Check(kPostA, kPostB).holds);
-  EXPECT_FALSE(oracle.Check(kPostA, kTower).holds);
-  EXPECT_FALSE(oracle.Check(kBeam, kTower).holds);
+  EXPECT_FALSE(oracle.Check(planner::PartIndex(kPostA), planner::PartIndex(kPostB)).holds);
+  EXPECT_FALSE(oracle.Check(planner::PartIndex(kPostA), planner::PartIndex(kTower)).holds);
+  EXPECT_FALSE(oracle.Check(planner::PartIndex(kBeam), planner::PartIndex(kTower)).holds);
   const planner::DeductionResult d = planner::Deduce(4, oracle);
   // post_a and post_b before the beam, post_b before the tower: b first (3 orders of a, m,
   // t with a before m) or a b first (2): 5.
@@ -226,7 +226,7 @@ TEST(BridgeSceneTest, HandWorkedVerdictsFollowFromSupportAndSweeps) {
   std::map<std::pair<int, int>, bool> passes_through;
   for (int i = 1; i <= 4; ++i) {
     for (int j = i + 1; j <= 4; ++j) {
-      const planner::DirectAnswer a = oracle.Check(i, j);
+      const planner::DirectAnswer a = oracle.Check(planner::PartIndex(i), planner::PartIndex(j));
       passes_through[{i, j}] = a.holds && a.reason != planner::Reason::kMate;
     }
   }
@@ -235,7 +235,7 @@ TEST(BridgeSceneTest, HandWorkedVerdictsFollowFromSupportAndSweeps) {
   std::vector<Verdict> derived;
   for (planner::AssemblyTree::Cursor c = tree.Begin(); !c.done(); c.Next()) {
     std::vector<int> sequence;  // taught indices
-    for (int v : c.sequence()) sequence.push_back(v + 1);
+    for (planner::Vertex v : c.sequence()) sequence.push_back(planner::PartOf(v).value());
     Verdict verdict{Names(b, sequence), "valid", -1};
     std::vector<int> present;  // scene indices
     for (int k = 0; k < static_cast<int>(sequence.size()) && verdict.step < 0; ++k) {

@@ -40,7 +40,9 @@ TEST(PlanPipelineTest, DieSetGivesTable1AndKeepsWhatLaterStagesNeed) {
   ASSERT_EQ(plan.parts.size(), 6u);
   // The paper's first sequence in the tree, equation (4): P1 P2 P3 P6 P4 P5.
   ASSERT_EQ(plan.sequences.size(), 10u);
-  EXPECT_EQ(plan.sequences[0], (std::vector<int>{0, 1, 2, 5, 3, 4}));
+  std::vector<int> first;
+  for (planner::Vertex v : plan.sequences[0]) first.push_back(v.value());
+  EXPECT_EQ(first, (std::vector<int>{0, 1, 2, 5, 3, 4}));
   EXPECT_EQ(plan.graph.part_count(), 6);
   // One mate per part on the die-set, each released within the scene's tolerance.
   ASSERT_EQ(plan.mates.size(), 6u);

@@ -61,7 +61,7 @@ class OneMate : public planner::GeometricOracle {
  public:
   planner::DirectAnswer Check(planner::PartIndex i, planner::PartIndex j) override {
     planner::DirectAnswer answer;
-    if (i == 1 && j == 2) {
+    if (i == planner::PartIndex(1) && j == planner::PartIndex(2)) {
       answer.holds = true;
       answer.reason = planner::Reason::kMate;
       answer.detail = "lid.bottom -> block.top";
@@ -77,7 +77,7 @@ sim::PlanResult HandMadePlan() {
   plan.deduction = planner::Deduce(2, oracle);
   plan.graph = plan.deduction.Graph();
   plan.count = planner::CountSequences(plan.graph);
-  plan.sequences = {{0, 1}};
+  plan.sequences = {{planner::Vertex(0), planner::Vertex(1)}};
   plan.mates = {LidOnBlock()};
   plan.warnings = {Collision(3.2, 0.02)};
   plan.sweeps = 1;
@@ -91,8 +91,8 @@ TEST(DirectConstraintsTest, TheOraclesDirectAnswersOverThePlansParts) {
   const planner::PrecedenceSpec spec = DirectConstraints(HandMadePlan());
   EXPECT_EQ(spec.parts, (std::vector<std::string>{"block", "lid"}));
   ASSERT_EQ(spec.direct.size(), 1u);
-  EXPECT_EQ(spec.direct[0].before, 1);
-  EXPECT_EQ(spec.direct[0].after, 2);
+  EXPECT_EQ(spec.direct[0].before, planner::PartIndex(1));
+  EXPECT_EQ(spec.direct[0].after, planner::PartIndex(2));
   EXPECT_EQ(spec.direct[0].reason, planner::Reason::kMate);
   EXPECT_EQ(spec.direct[0].detail, "lid.bottom -> block.top");
 }
