@@ -2,8 +2,10 @@
 asmv_add_library(sim
   SOURCES
     bullet/collision_world.cc
+    bullet/dynamics_world.cc
     replay.cc
     scene.cc
+    stability.cc
     sweep_oracle.cc
     trace.cc
     trace_synth.cc

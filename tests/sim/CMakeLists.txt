@@ -8,3 +8,5 @@ asmv_add_test(sweep_oracle_test SOURCES sweep_oracle_test.cc sampled_overlap.cc 
 asmv_add_test(paper_tables_test SOURCES paper_tables_test.cc sampled_overlap.cc LIBS asmv::sim asmv::planner)
 asmv_add_test(replay_hash_test SOURCES replay_hash_test.cc LIBS asmv::sim)
 asmv_add_test(robot_sweep_test SOURCES robot_sweep_test.cc LIBS asmv::sim)
+asmv_add_test(dynamics_world_test SOURCES dynamics_world_test.cc LIBS asmv::sim)
+asmv_add_test(stability_test SOURCES stability_test.cc LIBS asmv::sim)

@@ -1,0 +1,749 @@
+// The Bullet side of DynamicsWorld. Everything here is in millimetres (Bullet's unit),
+// kilograms and seconds, and converted at the public functions.
+
+#include "sim/bullet/dynamics_world.h"
+
+#include <BulletCollision/CollisionDispatch/btConvexConvexAlgorithm.h>
+#include <BulletCollision/NarrowPhaseCollision/btGjkEpaPenetrationDepthSolver.h>
+#include <BulletCollision/NarrowPhaseCollision/btPolyhedralContactClipping.h>
+#include <btBulletDynamicsCommon.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <initializer_list>
+#include <limits>
+#include <memory>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <variant>
+
+#include "parts/convex_hull.h"
+#include "tools/base/constants.h"
+#include "tools/base/error.h"
+#include "tools/base/number_format.h"
+
+namespace asmv::sim {
+namespace {
+
+// ---------------------------------------------------------------------------------------
+// Bullet's thresholds for this world, in Bullet's units (mm, s, rad). Bullet's defaults are
+// tuned for bodies about a metre in size with the metre as unit; here the unit is the
+// millimetre and parts are 5-500 mm with fits down to 0.06 mm of clearance, so every
+// setting that depends on the scale is chosen here, and only here.
+// ---------------------------------------------------------------------------------------
+
+// Collision margins, mm. Convex hulls get none: a margin grows a hull outward (Bullet's
+// 0.04 would close a 0.06 mm clearance fit twice over), and with polyhedral contacts (below)
+// a hull needs none for a steady manifold. Boxes and cylinders keep their margin inside
+// their size; 0.01 mm rounds their edges invisibly.
+constexpr double kHullMarginMm = 0.0;
+constexpr double kPrimitiveMarginMm = 0.01;
+// Contacts between polyhedra (hulls, boxes) by clipping their faces against each other,
+// which gives the whole contact patch at once, reduced to four points that span it
+// (PatchAlgorithm). GJK alone gives one point per step: a box set down flat is first held
+// at one corner and turns, and a peg on its end rocks without end.
+constexpr bool kPolyhedralContacts = true;
+// Contact breaking threshold, mm: contact points are made up to this distance apart
+// (speculative: they only stop an approach) and kept until they separate or slide this
+// far. Bullet's default (2% of a shape's size) would be 0.1-10 mm here and would put
+// every wall of a loose fit (0.06 mm clearance) into the solver; 0.02 mm keeps only
+// surfaces that touch.
+constexpr double kContactBreakingMm = 0.02;
+// Penetration the solver leaves alone, mm (linear slop): a resting body sinks this far
+// into its support and stays there instead of being pushed out and falling back every
+// step. 1 um is far below every tolerance that is checked.
+constexpr double kLinearSlopMm = 1e-3;
+// Split impulse: penetrations are removed by a separate position correction that adds no
+// velocity (no energy), from any depth (threshold 0 mm; Bullet's -0.04 would leave all
+// penetrations at this scale to velocity-level Baumgarte correction, which adds kinetic
+// energy). erp2: the fraction of a penetration removed per step (Bullet's is 0.2).
+constexpr bool kSplitImpulse = true;
+constexpr double kSplitImpulsePenetrationThresholdMm = 0.0;
+constexpr double kSplitImpulseErp = 0.8;
+// Solver: 100 iterations per step, two friction directions per contact fixed by the
+// contact normal (not by the sliding velocity, which turns with every jitter). A peg
+// standing on its 8 mm end still rocks at 0.2 mm/s after 2 s with 30 iterations and at
+// 0.1 mm/s with 50; 100 bring it under 0.02 mm/s, slow enough to sleep.
+constexpr int kSolverIterations = 100;
+constexpr int kSolverModeFlags =
+    SOLVER_USE_2_FRICTION_DIRECTIONS | SOLVER_DISABLE_VELOCITY_DEPENDENT_FRICTION_DIRECTION;
+// Sleeping: a dynamic body whose centre of mass moves slower than 0.1 mm/s and that turns
+// slower than 0.001 rad/s (0.06 deg/s) for kSleepTime_s falls asleep with the rest of its
+// island (everything in contact with it). At those speeds it would take 10 s to move the
+// smallest threshold that is checked (1 mm, 1 degree). Bullet's defaults (0.8 units/s,
+// 1 rad/s) are for metres; its deactivation time is a process-wide global (2 s) that is
+// left alone: the world hands Bullet a long-expired timer instead (see UpdateSleeping).
+constexpr double kSleepLinearMmPerS = 0.1;
+constexpr double kSleepAngularRadPerS = 1e-3;
+constexpr double kSleepTime_s = 0.1;
+// Continuous collision detection (CCD): a body that moves more than kCcdMotionFraction of
+// its smallest half size in one step is swept as a sphere of kCcdSphereFraction of that
+// half size about its centre of mass, so that it cannot pass through a thin wall between
+// two steps. Both in the body's own size, since Bullet's (units per step) are absolute.
+constexpr double kCcdMotionFraction = 0.5;
+constexpr double kCcdSphereFraction = 0.2;
+// Bullet's deterministic processing of overlapping pairs, so that repeated runs agree.
+constexpr bool kDeterministicOverlappingPairs = true;
+// ---------------------------------------------------------------------------------------
+
+btVector3 ToBtMm(const Eigen::Vector3d& p_m) {
+  return btVector3(p_m.x() * kMmPerM, p_m.y() * kMmPerM, p_m.z() * kMmPerM);
+}
+Eigen::Vector3d FromBt(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
+btTransform ToBtMm(const Eigen::Isometry3d& X) {
+  const Eigen::Matrix3d& R = X.linear();
+  const btMatrix3x3 basis(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1),
+                          R(2, 2));
+  return btTransform(basis, ToBtMm(Eigen::Vector3d(X.translation())));
+}
+Eigen::Isometry3d FromBtMm(const btTransform& t) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  const btMatrix3x3& b = t.getBasis();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) X.linear()(r, c) = b[r][c];
+  }
+  X.translation() = FromBt(t.getOrigin()) / kMmPerM;
+  return X;
+}
+
+std::string Named(const std::string& what, const std::string& name) {
+  return what + " '" + name + "'";
+}
+
+void CheckFriction(double friction, const std::string& what) {
+  if (!(friction >= 0) || !std::isfinite(friction)) {
+    throw Error(what + ": friction must be a non-negative number, got " + Shortest(friction));
+  }
+}
+
+// Bullet multiplies the two bodies' coefficients at a contact; giving it square roots
+// makes that product the geometric mean, so equal coefficients mean what they say.
+double BulletFriction(double friction) { return std::sqrt(friction); }
+
+// The shapes of one body as a compound in its Bullet frame B (mm), owning every child.
+struct Compound {
+  std::unique_ptr<btCompoundShape> shape = std::make_unique<btCompoundShape>();
+  std::vector<std::unique_ptr<btCollisionShape>> children;
+  double min_half_size_mm = std::numeric_limits<double>::infinity();
+
+  void Add(std::unique_ptr<btCollisionShape> child, const Eigen::Isometry3d& X_BS) {
+    shape->addChildShape(ToBtMm(X_BS), child.get());
+    children.push_back(std::move(child));
+  }
+};
+
+// The convex hull of `points_S` (metres, frame S), as given.
+std::unique_ptr<btCollisionShape> MakeHull(const std::vector<Eigen::Vector3d>& points_S,
+                                           const std::string& what) {
+  if (points_S.size() < 4) {
+    throw Error(what + ": a convex piece needs at least 4 points, got " +
+                std::to_string(points_S.size()));
+  }
+  for (const Eigen::Vector3d& p : points_S) {
+    if (!p.allFinite()) throw Error(what + ": non-finite coordinate");
+  }
+  // A flat piece has no volume: GJK on it gives meaningless depths, and clipping fails.
+  if (parts::ComputeConvexHull(points_S).vertices.empty()) {
+    throw Error(what + ": convex piece is flat (its points span no volume)");
+  }
+  auto shape = std::make_unique<btConvexHullShape>();
+  for (const Eigen::Vector3d& p : points_S) shape->addPoint(ToBtMm(p), false);
+  shape->recalcLocalAabb();
+  shape->setMargin(kHullMarginMm);
+  if (kPolyhedralContacts) shape->initializePolyhedralFeatures();
+  return shape;
+}
+
+// A box of half edge lengths `half_m`, its margin inside its size.
+std::unique_ptr<btBoxShape> MakeBox(const Eigen::Vector3d& half_m) {
+  auto box = std::make_unique<btBoxShape>(ToBtMm(half_m));
+  box->setMargin(std::min(kPrimitiveMarginMm, 0.5 * half_m.minCoeff() * kMmPerM));
+  if (kPolyhedralContacts) box->initializePolyhedralFeatures();
+  return box;
+}
+
+// Positive finite sizes only: true when every value is.
+bool AllPositive(std::initializer_list<double> sizes) {
+  return std::all_of(sizes.begin(), sizes.end(),
+                     [](double v) { return v > 0 && std::isfinite(v); });
+}
+
+// The compound of `shapes_P` with every shape moved by X_BP (body frame B from P).
+Compound MakeCompound(const std::vector<parts::CollisionShape>& shapes_P,
+                      const Eigen::Isometry3d& X_BP, const std::string& what) {
+  if (shapes_P.empty()) throw Error(what + ": no collision shapes");
+  Compound compound;
+  for (size_t k = 0; k < shapes_P.size(); ++k) {
+    const std::string piece = what + " shape " + std::to_string(k);
+    const auto require = [&piece](bool ok, const char* message) {
+      if (!ok) throw Error(piece + ": " + message);
+    };
+    std::visit(
+        [&](const auto& s) {
+          using T = std::decay_t<decltype(s)>;
+          if constexpr (std::is_same_v<T, parts::ConvexPiece>) {
+            std::vector<Eigen::Vector3d> points_B;
+            points_B.reserve(s.points_P.size());
+            for (const Eigen::Vector3d& p : s.points_P) points_B.push_back(X_BP * p);
+            compound.Add(MakeHull(points_B, piece), Eigen::Isometry3d::Identity());
+          } else if constexpr (std::is_same_v<T, parts::BoxShape>) {
+            const Eigen::Vector3d& h = s.half_extents_m;
+            require(AllPositive({h.x(), h.y(), h.z()}), "box size must be positive");
+            compound.Add(MakeBox(h), X_BP * s.X_PS);
+          } else if constexpr (std::is_same_v<T, parts::CylinderShape>) {
+            require(AllPositive({s.radius_m, s.length_m}),
+                    "cylinder radius and length must be positive");
+            const double r = s.radius_m * kMmPerM, half = 0.5 * s.length_m * kMmPerM;
+            auto cylinder = std::make_unique<btCylinderShapeZ>(btVector3(r, r, half));
+            cylinder->setMargin(std::min(kPrimitiveMarginMm, 0.5 * std::min(r, half)));
+            compound.Add(std::move(cylinder), X_BP * s.X_PS);
+          } else {
+            static_assert(std::is_same_v<T, parts::SphereShape>);
+            require(AllPositive({s.radius_m}), "sphere radius must be positive");
+            compound.Add(std::make_unique<btSphereShape>(s.radius_m * kMmPerM), X_BP * s.X_PS);
+          }
+        },
+        shapes_P[k]);
+  }
+  compound.shape->recalculateLocalAabb();
+  btVector3 lo, hi;
+  compound.shape->getAabb(btTransform::getIdentity(), lo, hi);
+  const btVector3 half = 0.5 * (hi - lo);
+  compound.min_half_size_mm = std::min({half.x(), half.y(), half.z()});
+  return compound;
+}
+
+// Sets what every body in this world shares: no restitution or damping, the sleeping
+// thresholds, CCD for its size.
+void ConfigureBody(btRigidBody& body, double friction, double min_half_size_mm) {
+  body.setFriction(BulletFriction(friction));
+  body.setRestitution(0);
+  body.setRollingFriction(0);
+  body.setSpinningFriction(0);
+  body.setDamping(0, 0);
+  body.setSleepingThresholds(kSleepLinearMmPerS, kSleepAngularRadPerS);
+  body.setCcdMotionThreshold(kCcdMotionFraction * min_half_size_mm);
+  body.setCcdSweptSphereRadius(kCcdSphereFraction * min_half_size_mm);
+}
+
+// Contacts of polyhedra, reduced to four points that span the patch.
+//
+// Face clipping (kPolyhedralContacts) gives every vertex of the contact patch at once, but
+// a manifold holds four points, and Bullet keeps whichever four its insertion heuristic
+// leaves: for a peg standing on its 288-gon end that can be three neighbours on one side
+// and one opposite, and a tall part on such a base rocks on it for ever. Here each call's
+// points are buffered and reduced to the deepest, the one farthest from it, the one making
+// the largest triangle with both, and the one farthest outside that triangle; old manifold
+// points that none of them replaces are dropped, since the new patch supersedes them.
+struct PatchPoint {
+  btVector3 normal_on_b;
+  btVector3 point_on_b;
+  double depth = 0;
+};
+
+class PatchResult : public btManifoldResult {
+ public:
+  PatchResult(const btCollisionObjectWrapper* b0, const btCollisionObjectWrapper* b1,
+              double closest_point_threshold)
+      : btManifoldResult(b0, b1) {
+    m_closestPointDistanceThreshold = closest_point_threshold;
+  }
+  void addContactPoint(const btVector3& normal_on_b, const btVector3& point_on_b,
+                       btScalar depth) override {
+    if (depth <= m_manifoldPtr->getContactBreakingThreshold()) {
+      points_.push_back({normal_on_b, point_on_b, depth});
+    }
+  }
+
+  // Bullet clips faces only when the two shapes penetrate; for shapes that touch or nearly
+  // do (every body set down at its assembled pose), GJK's single point is replaced by the
+  // clipped patch here, so that a body set down flat is held flat from the first step.
+  void ClipIfTouching(const btCollisionObjectWrapper* b0, const btCollisionObjectWrapper* b1) {
+    if (points_.size() != 1 || points_[0].depth < 0) return;
+    const btCollisionShape* s0 = b0->getCollisionShape();
+    const btCollisionShape* s1 = b1->getCollisionShape();
+    if (!s0->isPolyhedral() || !s1->isPolyhedral()) return;
+    const btConvexPolyhedron* p0 =
+        static_cast<const btPolyhedralConvexShape*>(s0)->getConvexPolyhedron();
+    const btConvexPolyhedron* p1 =
+        static_cast<const btPolyhedralConvexShape*>(s1)->getConvexPolyhedron();
+    if (p0 == nullptr || p1 == nullptr) return;
+    const PatchPoint gjk = points_[0];
+    const double threshold = m_manifoldPtr->getContactBreakingThreshold();
+    btVertexArray scratch0, scratch1;
+    points_.clear();
+    btPolyhedralContactClipping::clipHullAgainstHull(
+        gjk.normal_on_b, *p0, *p1, b0->getWorldTransform(), b1->getWorldTransform(),
+        gjk.depth - threshold, threshold, scratch0, scratch1, *this);
+    if (points_.empty()) points_.push_back(gjk);
+  }
+
+  // Adds the reduced patch to `out` (whose shape identifiers are the caller's).
+  void Flush(btManifoldResult& out) const {
+    btPersistentManifold& manifold = *m_manifoldPtr;
+    out.setPersistentManifold(&manifold);
+    if (points_.size() < 2) {  // one point from GJK: the manifold accumulates them
+      for (const PatchPoint& p : points_) out.addContactPoint(p.normal_on_b, p.point_on_b, p.depth);
+      return;
+    }
+    const std::vector<int> keep = Reduce();
+    const double reach2 =
+        manifold.getContactBreakingThreshold() * manifold.getContactBreakingThreshold();
+    for (int i = manifold.getNumContacts() - 1; i >= 0; --i) {
+      const btManifoldPoint& old = manifold.getContactPoint(i);
+      bool replaced = false;
+      for (int k : keep) {
+        replaced = replaced ||
+                   (old.getPositionWorldOnB() - points_[k].point_on_b).length2() < reach2 ||
+                   (old.getPositionWorldOnA() - points_[k].point_on_b).length2() < reach2;
+      }
+      if (!replaced) manifold.removeContactPoint(i);
+    }
+    // Clipped points lie on a face: its normal (towards A, like GJK's) is the contact
+    // normal. GJK's own is off by its tolerance, and a tilted normal pushes sideways.
+    btVector3 normal = points_[keep[0]].normal_on_b;
+    if (keep.size() >= 3) {
+      const btVector3 face = (at(keep[1]) - at(keep[0])).cross(at(keep[2]) - at(keep[0]));
+      if (face.length2() >
+          1e-6 * (at(keep[1]) - at(keep[0])).length2() * (at(keep[2]) - at(keep[0])).length2()) {
+        normal = face.normalized();
+        if (normal.dot(points_[keep[0]].normal_on_b) < 0) normal = -normal;
+      }
+    }
+    for (int k : keep) out.addContactPoint(normal, points_[k].point_on_b, points_[k].depth);
+  }
+
+ private:
+  const btVector3& at(int i) const { return points_[i].point_on_b; }
+
+  std::vector<int> Reduce() const {
+    const int n = static_cast<int>(points_.size());
+    const auto argmax = [n](const auto& score) {
+      int best = -1;
+      double best_score = 0;
+      for (int i = 0; i < n; ++i) {
+        const double s = score(i);
+        if (best < 0 || s > best_score) best = i, best_score = s;
+      }
+      return std::make_pair(best, best_score);
+    };
+    const int a = argmax([this](int i) { return -points_[i].depth; }).first;
+    const btVector3 normal = points_[a].normal_on_b;
+    const int b = argmax([&](int i) { return (at(i) - at(a)).length2(); }).first;
+    std::vector<int> keep = {a};
+    if ((at(b) - at(a)).length2() == 0) return keep;
+    keep.push_back(b);
+    // Signed twice-area of (p, q, r) seen along the normal.
+    const auto area = [&](const btVector3& p, const btVector3& q, const btVector3& r) {
+      return static_cast<double>((q - p).cross(r - p).dot(normal));
+    };
+    const auto [c, c_area] = argmax([&](int i) { return std::abs(area(at(a), at(b), at(i))); });
+    if (c_area == 0) return keep;
+    keep.push_back(c);
+    // Orient the triangle counter-clockwise, then take the point farthest outside an edge.
+    const double sign = area(at(a), at(b), at(c)) > 0 ? 1.0 : -1.0;
+    const auto [d, d_out] = argmax([&](int i) {
+      return -std::min({sign * area(at(a), at(b), at(i)), sign * area(at(b), at(c), at(i)),
+                        sign * area(at(c), at(a), at(i))});
+    });
+    if (d_out > 0) keep.push_back(d);
+    return keep;
+  }
+
+  std::vector<PatchPoint> points_;
+};
+
+class PatchAlgorithm : public btCollisionAlgorithm {
+ public:
+  PatchAlgorithm(const btCollisionAlgorithmConstructionInfo& ci, const btCollisionObjectWrapper* b0,
+                 const btCollisionObjectWrapper* b1, btConvexPenetrationDepthSolver* depth_solver)
+      : btCollisionAlgorithm(ci), inner_(ci.m_manifold, ci, b0, b1, depth_solver, 0, 3) {}
+
+  void processCollision(const btCollisionObjectWrapper* b0, const btCollisionObjectWrapper* b1,
+                        const btDispatcherInfo& info, btManifoldResult* out) override {
+    PatchResult patch(b0, b1, out->m_closestPointDistanceThreshold);
+    inner_.processCollision(b0, b1, info, &patch);
+    if (patch.getPersistentManifold() == nullptr) return;
+    patch.ClipIfTouching(b0, b1);
+    patch.Flush(*out);
+  }
+  btScalar calculateTimeOfImpact(btCollisionObject* b0, btCollisionObject* b1,
+                                 const btDispatcherInfo& info, btManifoldResult* out) override {
+    return inner_.calculateTimeOfImpact(b0, b1, info, out);
+  }
+  void getAllContactManifolds(btManifoldArray& manifolds) override {
+    inner_.getAllContactManifolds(manifolds);
+  }
+
+  struct CreateFunc : btCollisionAlgorithmCreateFunc {
+    explicit CreateFunc(btConvexPenetrationDepthSolver* solver) : depth_solver(solver) {}
+    btCollisionAlgorithm* CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& ci,
+                                                   const btCollisionObjectWrapper* b0,
+                                                   const btCollisionObjectWrapper* b1) override {
+      void* memory = ci.m_dispatcher1->allocateCollisionAlgorithm(sizeof(PatchAlgorithm));
+      return new (memory) PatchAlgorithm(ci, b0, b1, depth_solver);
+    }
+    btConvexPenetrationDepthSolver* depth_solver;
+  };
+
+ private:
+  btConvexConvexAlgorithm inner_;
+};
+
+// Gives every contact manifold the same breaking threshold (Bullet's is relative to the
+// shapes' sizes).
+class Dispatcher : public btCollisionDispatcher {
+ public:
+  using btCollisionDispatcher::btCollisionDispatcher;
+  btPersistentManifold* getNewManifold(const btCollisionObject* b0,
+                                       const btCollisionObject* b1) override {
+    btPersistentManifold* manifold = btCollisionDispatcher::getNewManifold(b0, b1);
+    manifold->setContactBreakingThreshold(kContactBreakingMm);
+    return manifold;
+  }
+};
+
+struct Body {
+  std::string name;
+  RigidBodyKind kind = RigidBodyKind::kStatic;
+  double mass_kg = 0;
+  // Bullet's frame B of the body in the body's own frame P (centre of mass and principal
+  // axes for dynamic bodies, identity otherwise).
+  Eigen::Isometry3d X_PB = Eigen::Isometry3d::Identity();
+  Compound compound;                               // dynamic and kinematic bodies
+  std::unique_ptr<btCollisionShape> static_shape;  // static bodies
+  std::unique_ptr<btTriangleMesh> mesh;            // static meshes
+  std::unique_ptr<btDefaultMotionState> motion;    // kinematic bodies
+  std::unique_ptr<btRigidBody> rigid;
+};
+
+struct GraspConstraint {
+  std::unique_ptr<btFixedConstraint> constraint;  // null once released
+};
+
+}  // namespace
+
+const char* DivergenceKindName(DivergenceKind kind) {
+  switch (kind) {
+    case DivergenceKind::kNonFinite:
+      return "non-finite state";
+    case DivergenceKind::kLeftWorkspace:
+      return "left the workspace";
+    case DivergenceKind::kEnergyGrowth:
+      return "energy growth";
+  }
+  return "?";
+}
+
+struct DynamicsWorld::Impl {
+  DynamicsSettings settings;
+  btGjkEpaPenetrationDepthSolver depth_solver;
+  PatchAlgorithm::CreateFunc patch_algorithm{&depth_solver};
+  btDefaultCollisionConfiguration configuration;
+  Dispatcher dispatcher{&configuration};
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &configuration};
+  std::vector<Body> bodies;
+  std::vector<GraspConstraint> grasps;
+  std::int64_t steps = 0;
+
+  explicit Impl(const DynamicsSettings& s) : settings(s) {
+    if (kPolyhedralContacts) {
+      for (const auto& [a, b] :
+           {std::pair{CONVEX_HULL_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE},
+            std::pair{CONVEX_HULL_SHAPE_PROXYTYPE, BOX_SHAPE_PROXYTYPE},
+            std::pair{BOX_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE}}) {
+        dispatcher.registerCollisionCreateFunc(a, b, &patch_algorithm);
+      }
+    }
+    world.setGravity(ToBtMm(settings.gravity_m_s2));
+    btContactSolverInfo& info = world.getSolverInfo();
+    info.m_numIterations = kSolverIterations;
+    info.m_solverMode |= kSolverModeFlags;
+    info.m_linearSlop = kLinearSlopMm;
+    info.m_splitImpulse = kSplitImpulse;
+    info.m_splitImpulsePenetrationThreshold = kSplitImpulsePenetrationThresholdMm;
+    info.m_erp2 = kSplitImpulseErp;
+    info.m_restitution = 0;
+    world.getDispatchInfo().m_deterministicOverlappingPairs = kDeterministicOverlappingPairs;
+  }
+
+  ~Impl() {
+    for (GraspConstraint& g : grasps) {
+      if (g.constraint) world.removeConstraint(g.constraint.get());
+    }
+    for (Body& b : bodies) world.removeRigidBody(b.rigid.get());
+  }
+
+  Body& body(RigidBodyId id) {
+    ASMV_CHECK(id >= 0 && id < static_cast<int>(bodies.size()));
+    return bodies[id];
+  }
+  const Body& body(RigidBodyId id) const {
+    ASMV_CHECK(id >= 0 && id < static_cast<int>(bodies.size()));
+    return bodies[id];
+  }
+
+  RigidBodyId Add(Body b) {
+    const RigidBodyId id = static_cast<RigidBodyId>(bodies.size());
+    b.rigid->setUserIndex(id);
+    if (b.kind == RigidBodyKind::kDynamic && !settings.allow_sleeping) {
+      b.rigid->setActivationState(DISABLE_DEACTIVATION);
+    }
+    world.addRigidBody(b.rigid.get());
+    bodies.push_back(std::move(b));
+    return id;
+  }
+
+  // A body that has rested for kSleepTime_s is given a deactivation timer past Bullet's
+  // global one, so Bullet lets its island fall asleep at the next step.
+  void UpdateSleeping() {
+    if (!settings.allow_sleeping) return;
+    for (Body& b : bodies) {
+      if (b.kind != RigidBodyKind::kDynamic) continue;
+      btRigidBody& r = *b.rigid;
+      if (r.getActivationState() == ACTIVE_TAG && r.getDeactivationTime() >= kSleepTime_s) {
+        r.setDeactivationTime(std::max<double>(r.getDeactivationTime(), 2 * gDeactivationTime));
+      }
+    }
+  }
+};
+
+DynamicsWorld::DynamicsWorld(const DynamicsSettings& settings) {
+  if (!(settings.time_step_s > 0) || !std::isfinite(settings.time_step_s)) {
+    throw Error("dynamics settings: time step must be positive, got " +
+                Shortest(settings.time_step_s) + " s");
+  }
+  if (!settings.gravity_m_s2.allFinite()) throw Error("dynamics settings: non-finite gravity");
+  impl_ = std::make_unique<Impl>(settings);
+}
+
+DynamicsWorld::~DynamicsWorld() = default;
+
+RigidBodyId DynamicsWorld::AddStaticBody(const StaticBodySpec& spec) {
+  const std::string what = Named("static body", spec.name);
+  CheckFriction(spec.friction, what);
+  Body b;
+  b.name = spec.name;
+  b.kind = RigidBodyKind::kStatic;
+  if (!spec.box_size_m.isZero()) {
+    const Eigen::Vector3d& size = spec.box_size_m;
+    if (!AllPositive({size.x(), size.y(), size.z()}))
+      throw Error(what + ": box size must be positive");
+    b.static_shape = MakeBox(0.5 * spec.box_size_m);
+  } else {
+    const parts::TriangleMesh& mesh = spec.mesh_T;
+    if (mesh.triangles.empty()) throw Error(what + ": mesh has no triangles");
+    for (const Eigen::Vector3d& v : mesh.vertices) {
+      if (!v.allFinite()) throw Error(what + ": non-finite coordinate");
+    }
+    b.mesh = std::make_unique<btTriangleMesh>();
+    const int n = static_cast<int>(mesh.vertices.size());
+    for (const Eigen::Vector3i& t : mesh.triangles) {
+      if (t.minCoeff() < 0 || t.maxCoeff() >= n) {
+        throw Error(what + ": triangle index out of range");
+      }
+      b.mesh->addTriangle(ToBtMm(mesh.vertices[t[0]]), ToBtMm(mesh.vertices[t[1]]),
+                          ToBtMm(mesh.vertices[t[2]]), false);
+    }
+    auto shape = std::make_unique<btBvhTriangleMeshShape>(b.mesh.get(), true);
+    shape->setMargin(0);  // the convex side brings its margin; the surface stays in place
+    b.static_shape = std::move(shape);
+  }
+  btRigidBody::btRigidBodyConstructionInfo info(0, nullptr, b.static_shape.get());
+  info.m_startWorldTransform = ToBtMm(spec.X_WT);
+  b.rigid = std::make_unique<btRigidBody>(info);
+  ConfigureBody(*b.rigid, spec.friction, 0);
+  return impl_->Add(std::move(b));
+}
+
+RigidBodyId DynamicsWorld::AddDynamicBody(const DynamicBodySpec& spec) {
+  const std::string what = Named("dynamic body", spec.name);
+  CheckFriction(spec.friction, what);
+  const parts::MassProperties& m = spec.mass;
+  if (!(m.mass_kg > 0) || !std::isfinite(m.mass_kg)) {
+    throw Error(what + ": mass must be positive, got " + Shortest(m.mass_kg) + " kg");
+  }
+  if (!m.I_Cm_P.allFinite() || !m.p_PCm.allFinite() ||
+      (m.I_Cm_P - m.I_Cm_P.transpose()).norm() > 1e-9 * m.I_Cm_P.norm()) {
+    throw Error(what + ": inertia must be a finite symmetric matrix");
+  }
+  // Principal axes: I_Cm_P = R_PB diag(I) R_PB^T, with R_PB a proper rotation.
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(m.I_Cm_P);
+  const Eigen::Vector3d principal = eigen.eigenvalues();
+  if (eigen.info() != Eigen::Success || !(principal.minCoeff() > 0)) {
+    throw Error(what + ": inertia must be positive definite (smallest principal moment " +
+                Significant(principal.minCoeff(), 6) + " kg m^2)");
+  }
+  Eigen::Matrix3d R_PB = eigen.eigenvectors();
+  if (R_PB.determinant() < 0) R_PB.col(2) = -R_PB.col(2);
+  Body b;
+  b.name = spec.name;
+  b.kind = RigidBodyKind::kDynamic;
+  b.mass_kg = m.mass_kg;
+  b.X_PB.linear() = R_PB;
+  b.X_PB.translation() = m.p_PCm;
+  b.compound = MakeCompound(spec.shapes_P, b.X_PB.inverse(), what);
+  const btVector3 inertia_kg_mm2(principal.x() * kMmPerM * kMmPerM,
+                                 principal.y() * kMmPerM * kMmPerM,
+                                 principal.z() * kMmPerM * kMmPerM);
+  btRigidBody::btRigidBodyConstructionInfo info(m.mass_kg, nullptr, b.compound.shape.get(),
+                                                inertia_kg_mm2);
+  info.m_startWorldTransform = ToBtMm(spec.X_WP * b.X_PB);
+  b.rigid = std::make_unique<btRigidBody>(info);
+  ConfigureBody(*b.rigid, spec.friction, b.compound.min_half_size_mm);
+  return impl_->Add(std::move(b));
+}
+
+RigidBodyId DynamicsWorld::AddKinematicBody(const std::string& name,
+                                            const std::vector<parts::CollisionShape>& shapes_L,
+                                            const Eigen::Isometry3d& X_WL, double friction) {
+  const std::string what = Named("kinematic body", name);
+  CheckFriction(friction, what);
+  Body b;
+  b.name = name;
+  b.kind = RigidBodyKind::kKinematic;
+  b.compound = MakeCompound(shapes_L, Eigen::Isometry3d::Identity(), what);
+  b.motion = std::make_unique<btDefaultMotionState>(ToBtMm(X_WL));
+  btRigidBody::btRigidBodyConstructionInfo info(0, b.motion.get(), b.compound.shape.get());
+  b.rigid = std::make_unique<btRigidBody>(info);
+  b.rigid->setCollisionFlags(b.rigid->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+  b.rigid->setActivationState(DISABLE_DEACTIVATION);
+  ConfigureBody(*b.rigid, friction, 0);
+  return impl_->Add(std::move(b));
+}
+
+void DynamicsWorld::SetKinematicPose(RigidBodyId id, const Eigen::Isometry3d& X_WL) {
+  Body& b = impl_->body(id);
+  ASMV_CHECK(b.kind == RigidBodyKind::kKinematic);
+  // Bullet reads the motion state at the start of the next step and moves the body there,
+  // with the velocity that covers the difference in one step.
+  b.motion->setWorldTransform(ToBtMm(X_WL));
+}
+
+GraspId DynamicsWorld::Grasp(RigidBodyId body, RigidBodyId holder) {
+  Body& part = impl_->body(body);
+  Body& hand = impl_->body(holder);
+  ASMV_CHECK(part.kind == RigidBodyKind::kDynamic && hand.kind == RigidBodyKind::kKinematic);
+  // Constraint frames: the body's own frame, and the same frame seen from the holder.
+  const btTransform frame_in_part = btTransform::getIdentity();
+  const btTransform frame_in_hand =
+      hand.rigid->getWorldTransform().inverse() * part.rigid->getWorldTransform();
+  auto constraint =
+      std::make_unique<btFixedConstraint>(*part.rigid, *hand.rigid, frame_in_part, frame_in_hand);
+  impl_->world.addConstraint(constraint.get(), /*disableCollisionsBetweenLinkedBodies=*/true);
+  part.rigid->activate(true);
+  impl_->grasps.push_back({std::move(constraint)});
+  return static_cast<GraspId>(impl_->grasps.size() - 1);
+}
+
+void DynamicsWorld::Release(GraspId grasp) {
+  ASMV_CHECK(grasp >= 0 && grasp < static_cast<int>(impl_->grasps.size()));
+  auto& constraint = impl_->grasps[grasp].constraint;
+  ASMV_CHECK(constraint != nullptr);
+  btRigidBody& part = constraint->getRigidBodyA();
+  impl_->world.removeConstraint(constraint.get());
+  constraint.reset();
+  part.activate(true);
+}
+
+void DynamicsWorld::Step() {
+  // maxSubSteps 0: exactly one step of exactly time_step_s (no accumulator, no
+  // interpolation of motion states).
+  impl_->world.stepSimulation(impl_->settings.time_step_s, 0);
+  ++impl_->steps;
+  impl_->UpdateSleeping();
+}
+
+std::int64_t DynamicsWorld::step_count() const { return impl_->steps; }
+double DynamicsWorld::time_s() const {
+  return static_cast<double>(impl_->steps) * impl_->settings.time_step_s;
+}
+const DynamicsSettings& DynamicsWorld::settings() const { return impl_->settings; }
+
+int DynamicsWorld::BodyCount() const { return static_cast<int>(impl_->bodies.size()); }
+const std::string& DynamicsWorld::Name(RigidBodyId id) const { return impl_->body(id).name; }
+RigidBodyKind DynamicsWorld::Kind(RigidBodyId id) const { return impl_->body(id).kind; }
+double DynamicsWorld::Mass(RigidBodyId id) const { return impl_->body(id).mass_kg; }
+
+Eigen::AlignedBox3d DynamicsWorld::Bounds(RigidBodyId id) const {
+  btVector3 lo, hi;
+  impl_->body(id).rigid->getAabb(lo, hi);
+  return Eigen::AlignedBox3d(FromBt(lo) / kMmPerM, FromBt(hi) / kMmPerM);
+}
+
+RigidBodyState DynamicsWorld::State(RigidBodyId id) const {
+  const Body& b = impl_->body(id);
+  const btRigidBody& r = *b.rigid;
+  RigidBodyState s;
+  const Eigen::Isometry3d X_WB_m = FromBtMm(r.getWorldTransform());
+  s.X_WP = X_WB_m * b.X_PB.inverse();
+  s.p_WCm = X_WB_m.translation();
+  s.v_WCm = FromBt(r.getLinearVelocity()) / kMmPerM;
+  s.w_WP = FromBt(r.getAngularVelocity());
+  s.sleeping = b.kind == RigidBodyKind::kDynamic && r.getActivationState() == ISLAND_SLEEPING;
+  return s;
+}
+
+bool DynamicsWorld::AllAsleep() const {
+  bool any = false;
+  for (const Body& b : impl_->bodies) {
+    if (b.kind != RigidBodyKind::kDynamic) continue;
+    if (b.rigid->getActivationState() != ISLAND_SLEEPING) return false;
+    any = true;
+  }
+  return any;
+}
+
+double DynamicsWorld::MechanicalEnergy() const {
+  const Eigen::Vector3d g = impl_->settings.gravity_m_s2;
+  double energy = 0;
+  for (int id = 0; id < BodyCount(); ++id) {
+    const Body& b = impl_->bodies[id];
+    if (b.kind != RigidBodyKind::kDynamic) continue;
+    const RigidBodyState s = State(id);
+    // Rotational energy 1/2 w^T I w, in the body frame where I is diagonal.
+    const btVector3 w_B =
+        b.rigid->getWorldTransform().getBasis().transpose() * b.rigid->getAngularVelocity();
+    const btVector3 inv = b.rigid->getInvInertiaDiagLocal();
+    double rotation = 0;
+    for (int k = 0; k < 3; ++k) {
+      if (inv[k] > 0) rotation += w_B[k] * w_B[k] / (inv[k] * kMmPerM * kMmPerM);
+    }
+    energy += 0.5 * b.mass_kg * s.v_WCm.squaredNorm() + 0.5 * rotation - b.mass_kg * g.dot(s.p_WCm);
+  }
+  return energy;
+}
+
+std::optional<Divergence> DynamicsWorld::CheckDivergence(const DivergenceLimits& limits) const {
+  for (int id = 0; id < BodyCount(); ++id) {
+    if (impl_->bodies[id].kind != RigidBodyKind::kDynamic) continue;
+    const RigidBodyState s = State(id);
+    const std::string what = Named("body", Name(id));
+    if (!s.X_WP.matrix().allFinite() || !s.v_WCm.allFinite() || !s.w_WP.allFinite()) {
+      return Divergence{DivergenceKind::kNonFinite, id, what + " has a non-finite pose or speed"};
+    }
+    if (!limits.workspace_W.isEmpty() && !limits.workspace_W.contains(s.p_WCm)) {
+      const Eigen::Vector3d& p = s.p_WCm;
+      return Divergence{DivergenceKind::kLeftWorkspace, id,
+                        what + " left the workspace box: centre of mass at (" +
+                            Significant(p.x(), 6) + ", " + Significant(p.y(), 6) + ", " +
+                            Significant(p.z(), 6) + ") m"};
+    }
+  }
+  if (limits.max_energy_J) {
+    const double energy = MechanicalEnergy();
+    if (!(energy <= *limits.max_energy_J)) {
+      return Divergence{DivergenceKind::kEnergyGrowth, -1,
+                        "mechanical energy grew to " + Significant(energy, 6) +
+                            " J, above the limit of " + Significant(*limits.max_energy_J, 6) +
+                            " J"};
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace asmv::sim

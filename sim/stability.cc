@@ -1,0 +1,159 @@
+#include "sim/stability.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "tools/base/constants.h"
+#include "tools/base/error.h"
+#include "tools/base/number_format.h"
+
+namespace asmv::sim {
+namespace {
+
+void CheckPositive(double value, const char* name) {
+  if (!(value > 0) || !std::isfinite(value)) {
+    throw Error(std::string("stability options: ") + name + " must be positive, got " +
+                Shortest(value));
+  }
+}
+
+double TiltDeg(const Eigen::Isometry3d& X_start, const Eigen::Isometry3d& X_now) {
+  const Eigen::Matrix3d R = X_start.linear().transpose() * X_now.linear();
+  // The angle from the trace (exact enough for the thresholds, and never NaN from a
+  // rounded trace slightly outside [-1, 3]).
+  const double c = std::clamp(0.5 * (R.trace() - 1.0), -1.0, 1.0);
+  return std::acos(c) * kDegPerRad;
+}
+
+Eigen::AlignedBox3d DefaultWorkspace(const DynamicsWorld& world, const StabilityOptions& options) {
+  Eigen::AlignedBox3d box;
+  for (RigidBodyId id = 0; id < world.BodyCount(); ++id) {
+    if (world.Kind(id) != RigidBodyKind::kKinematic) box.extend(world.Bounds(id));
+  }
+  box.min().array() -= options.workspace_margin_m;
+  box.max().array() += options.workspace_margin_m;
+  return box;
+}
+
+std::string Quoted(const std::string& name) { return "'" + name + "'"; }
+
+}  // namespace
+
+const char* StabilityVerdictName(StabilityVerdict verdict) {
+  switch (verdict) {
+    case StabilityVerdict::kStable:
+      return "stable";
+    case StabilityVerdict::kUnstable:
+      return "unstable";
+    case StabilityVerdict::kDiverged:
+      return "diverged";
+  }
+  return "?";
+}
+
+StabilityResult SettleWorld(DynamicsWorld& world, const StabilityOptions& options) {
+  CheckPositive(options.settle_time_s, "settle_time_s");
+  CheckPositive(options.max_drift_m, "max_drift_m");
+  CheckPositive(options.max_tilt_deg, "max_tilt_deg");
+  CheckPositive(options.rest_speed_m_s, "rest_speed_m_s");
+  CheckPositive(options.rest_angular_speed_rad_s, "rest_angular_speed_rad_s");
+  if (!(options.energy_tolerance_height_m >= 0) || !(options.workspace_margin_m >= 0)) {
+    throw Error(
+        "stability options: energy_tolerance_height_m and workspace_margin_m must not "
+        "be negative");
+  }
+
+  StabilityResult result;
+  result.time_step_s = world.settings().time_step_s;
+  std::vector<RigidBodyState> start;
+  double total_mass_kg = 0;
+  for (RigidBodyId id = 0; id < world.BodyCount(); ++id) {
+    if (world.Kind(id) != RigidBodyKind::kDynamic) continue;
+    BodyDrift drift;
+    drift.body = id;
+    drift.name = world.Name(id);
+    result.bodies.push_back(drift);
+    start.push_back(world.State(id));
+    total_mass_kg += world.Mass(id);
+  }
+
+  DivergenceLimits limits;
+  limits.workspace_W =
+      options.workspace_W ? *options.workspace_W : DefaultWorkspace(world, options);
+  const double g = world.settings().gravity_m_s2.norm();
+  const double v = options.rest_speed_m_s;
+  limits.max_energy_J = world.MechanicalEnergy() +
+                        total_mass_kg * (g * options.energy_tolerance_height_m + 0.5 * v * v);
+
+  const double t0 = world.time_s();
+  const auto steps =
+      std::max<std::int64_t>(1, std::llround(options.settle_time_s / world.settings().time_step_s));
+  for (std::int64_t k = 0; k < steps; ++k) {
+    world.Step();
+    ++result.steps;
+    if ((result.divergence = world.CheckDivergence(limits))) break;
+    for (size_t i = 0; i < result.bodies.size(); ++i) {
+      BodyDrift& b = result.bodies[i];
+      const RigidBodyState s = world.State(b.body);
+      b.drift_m = (s.p_WCm - start[i].p_WCm).norm();
+      b.tilt_deg = TiltDeg(start[i].X_WP, s.X_WP);
+      b.max_drift_m = std::max(b.max_drift_m, b.drift_m);
+      b.max_tilt_deg = std::max(b.max_tilt_deg, b.tilt_deg);
+      if (!b.moved && (b.drift_m > options.max_drift_m || b.tilt_deg > options.max_tilt_deg)) {
+        b.moved = true;
+        b.moved_at_s = world.time_s() - t0;
+        if (result.first_moved < 0 || b.moved_at_s < result.bodies[result.first_moved].moved_at_s) {
+          result.first_moved = static_cast<int>(i);
+        }
+      }
+    }
+    if (options.stop_when_asleep && world.AllAsleep()) break;
+  }
+  result.simulated_time_s = world.time_s() - t0;
+  result.all_asleep = world.AllAsleep();
+  for (size_t i = 0; i < result.bodies.size(); ++i) {
+    const RigidBodyState s = world.State(result.bodies[i].body);
+    const double speed = s.v_WCm.norm();
+    if (result.fastest < 0 || speed > result.max_end_speed_m_s) {
+      result.max_end_speed_m_s = speed;
+      result.fastest = static_cast<int>(i);
+    }
+    result.max_end_angular_speed_rad_s =
+        std::max(result.max_end_angular_speed_rad_s, s.w_WP.norm());
+  }
+
+  const std::string at = " after " + Fixed(result.simulated_time_s, 3) + " s";
+  if (result.divergence) {
+    result.verdict = StabilityVerdict::kDiverged;
+    result.cause = "the simulation diverged" + at + " (time step " + Shortest(result.time_step_s) +
+                   " s): " + result.divergence->description;
+  } else if (result.first_moved >= 0) {
+    const BodyDrift& b = result.bodies[result.first_moved];
+    result.verdict = StabilityVerdict::kUnstable;
+    result.cause = Quoted(b.name) + " moved first, at " + Fixed(b.moved_at_s, 3) +
+                   " s, and ended " + Fixed(b.drift_m * kMmPerM, 3) + " mm and " +
+                   Fixed(b.tilt_deg, 3) + " deg from its start";
+  } else if (!result.all_asleep &&
+             (result.max_end_speed_m_s > options.rest_speed_m_s ||
+              result.max_end_angular_speed_rad_s > options.rest_angular_speed_rad_s)) {
+    result.verdict = StabilityVerdict::kUnstable;
+    result.cause = "the motion had not died out" + at + ": speeds up to " +
+                   Significant(result.max_end_speed_m_s, 3) + " m/s and " +
+                   Significant(result.max_end_angular_speed_rad_s, 3) + " rad/s (fastest " +
+                   Quoted(result.bodies[result.fastest].name) + ")";
+  }
+  return result;
+}
+
+StabilityResult Settle(const std::vector<StaticBodySpec>& statics,
+                       const std::vector<DynamicBodySpec>& bodies,
+                       const StabilityOptions& options) {
+  DynamicsWorld world(options.dynamics);
+  for (const StaticBodySpec& s : statics) world.AddStaticBody(s);
+  for (const DynamicBodySpec& b : bodies) world.AddDynamicBody(b);
+  return SettleWorld(world, options);
+}
+
+}  // namespace asmv::sim

@@ -1,0 +1,284 @@
+// The dynamics world against closed-form mechanics: free fall, sliding on a slope, a
+// kinematic pusher, a grasp; pose conversions; determinism; bad input.
+
+#include "sim/bullet/dynamics_world.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "parts/shapes.h"
+#include "tests/sim/rigid_bodies.h"
+#include "tests/test_support.h"
+#include "tools/base/constants.h"
+
+namespace asmv::sim {
+namespace {
+
+using namespace ::asmv::sim::testing;
+
+const double kDt = DynamicsSettings{}.time_step_s;
+
+// Steps `world` for `seconds` (a whole number of steps).
+void StepFor(DynamicsWorld& world, double seconds) {
+  const long steps = std::lround(seconds / world.settings().time_step_s);
+  for (long k = 0; k < steps; ++k) world.Step();
+}
+
+Eigen::Isometry3d RotationY(double angle_rad) {
+  return Eigen::Isometry3d(Eigen::AngleAxisd(angle_rad, Eigen::Vector3d::UnitY()));
+}
+
+TEST(DynamicsWorldTest, FreeFallDropsHalfGTSquared) {
+  DynamicsWorld world;
+  world.AddStaticBody(Table());
+  const RigidBodyId box =
+      world.AddDynamicBody(BoxBody("box", {0.02, 0.02, 0.02}, Translation(0.1, 0.2, 0.5)));
+  const double t = 0.2;  // falls 0.196 m: still 0.29 m above the table
+  StepFor(world, t);
+  const RigidBodyState s = world.State(box);
+  // Bullet integrates semi-implicitly (v += g dt, then x += v dt), so after n steps the
+  // drop is g dt^2 n (n + 1) / 2 = g t^2 / 2 + g t dt / 2: that second term, plus
+  // rounding, is the tolerance against the closed form.
+  const double kIntegratorTolerance = 0.5 * kG * t * kDt + 1e-9;
+  EXPECT_NEAR(0.5 - s.X_WP.translation().z(), 0.5 * kG * t * t, kIntegratorTolerance);
+  EXPECT_NEAR(-s.v_WCm.z(), kG * t, 1e-9);  // v = g n dt exactly, up to rounding
+  EXPECT_NEAR(s.X_WP.translation().x(), 0.1, 1e-12);
+  EXPECT_NEAR(s.X_WP.translation().y(), 0.2, 1e-12);
+  EXPECT_TRUE(s.X_WP.linear().isApprox(Eigen::Matrix3d::Identity(), 1e-12));
+  EXPECT_FALSE(s.sleeping);
+}
+
+// A box on a plane inclined by theta with Coulomb friction mu stays when tan(theta) < mu;
+// otherwise it slides with acceleration g (sin theta - mu cos theta) down the slope.
+class SlopeTest : public ::testing::TestWithParam<double> {};
+
+TEST_P(SlopeTest, BoxSlidesExactlyWhenTanAngleExceedsFriction) {
+  const double mu = 0.5;
+  const double theta = std::atan(mu) + GetParam() * kRadPerDeg;
+  DynamicsWorld world;
+  StaticBodySpec slope = Table(mu);
+  slope.X_WT = RotationY(theta) * Translation(0, 0, -0.05);  // top face through the origin
+  world.AddStaticBody(slope);
+  // A 40 mm cube resting on the slope's top face at the origin.
+  const RigidBodyId box = world.AddDynamicBody(
+      BoxBody("box", {0.04, 0.04, 0.04}, RotationY(theta) * Translation(0, 0, 0.02), mu));
+  const double t = 0.5;
+  StepFor(world, t);
+  const Eigen::Vector3d down_slope_W = RotationY(theta) * Eigen::Vector3d(1, 0, 0);
+  const Eigen::Vector3d start = RotationY(theta) * Eigen::Vector3d(0, 0, 0.02);
+  const double travel = (world.State(box).p_WCm - start).dot(down_slope_W);
+  const double a = kG * (std::sin(theta) - mu * std::cos(theta));
+  if (a <= 0) {
+    // Held by static friction: it may settle into its contact by micrometres only.
+    constexpr double kRestingTolerance = 1e-5;
+    EXPECT_NEAR(travel, 0.0, kRestingTolerance);
+  } else {
+    // Slides: 1/2 a t^2 (6 cm for +5 degrees). The solver's friction and the first steps
+    // of contact change it by a few per cent.
+    const double kSlideTolerance = 0.05 * 0.5 * a * t * t;
+    EXPECT_NEAR(travel, 0.5 * a * t * t, kSlideTolerance);
+  }
+}
+
+// Friction angle atan(0.5) = 26.57 degrees; 5 degrees either side.
+INSTANTIATE_TEST_SUITE_P(EitherSideOfTheFrictionAngle, SlopeTest, ::testing::Values(-5.0, 5.0));
+
+TEST(DynamicsWorldTest, PartFrameAwayFromCentreOfMassRoundTrips) {
+  // A box whose mesh lies off the part origin and turned, so the body frame (centre of
+  // mass, principal axes) differs from P. Resting on the table, its X_WP must come back
+  // as placed, and it must stay put.
+  const Eigen::Isometry3d X_PS =
+      Translation(0.1, -0.05, 0.03) *
+      Eigen::Isometry3d(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()));
+  const parts::TriangleMesh mesh_P = parts::TransformMesh(X_PS, parts::MakeBox({0.06, 0.03, 0.02}));
+  DynamicBodySpec body;
+  body.name = "offset box";
+  body.shapes_P = {parts::ConvexPiece{mesh_P.vertices}};
+  body.mass = parts::ComputeMassProperties(mesh_P, kSteelDensity);
+  // Mesh bottom at z = 0.03 - 0.01 in P: the part origin 20 mm below the table top.
+  body.X_WP = Translation(0.2, 0.1, -0.02) *
+              Eigen::Isometry3d(Eigen::AngleAxisd(-1.0, Eigen::Vector3d::UnitZ()));
+  DynamicsWorld world;
+  world.AddStaticBody(Table());
+  const RigidBodyId id = world.AddDynamicBody(body);
+  EXPECT_TRUE(world.State(id).X_WP.isApprox(body.X_WP, 1e-12));
+  EXPECT_TRUE(world.State(id).p_WCm.isApprox(body.X_WP * body.mass.p_PCm, 1e-12));
+  StepFor(world, 0.5);
+  constexpr double kRestingTolerance = 1e-5;  // settling into the contact, metres
+  EXPECT_LT((world.State(id).X_WP.translation() - body.X_WP.translation()).norm(),
+            kRestingTolerance);
+  EXPECT_TRUE(world.State(id).X_WP.linear().isApprox(body.X_WP.linear(), 1e-4));
+}
+
+TEST(DynamicsWorldTest, KinematicBodyPushesABoxAndIsNotPushed) {
+  DynamicsWorld world;
+  world.AddStaticBody(Table());
+  const RigidBodyId box =
+      world.AddDynamicBody(BoxBody("box", {0.04, 0.04, 0.04}, Translation(0, 0, 0.02)));
+  // A 10 x 100 x 30 mm paddle 1 mm above the table, its front face 20 mm behind the box's
+  // back face, moving +x at 0.1 m/s for 1 s: it meets the box after 0.2 s and pushes it
+  // 80 mm. Friction keeps the box against it: at the end the box's back face touches the
+  // paddle's front face.
+  const double paddle_start_x = -0.02 - 0.02 - 0.005;
+  parts::BoxShape paddle_shape;
+  paddle_shape.half_extents_m = {0.005, 0.05, 0.015};
+  const RigidBodyId paddle =
+      world.AddKinematicBody("paddle", {paddle_shape}, Translation(paddle_start_x, 0, 0.016));
+  const double speed = 0.1;
+  const int steps = 1000;
+  for (int k = 1; k <= steps; ++k) {
+    world.SetKinematicPose(paddle, Translation(paddle_start_x + speed * k * kDt, 0, 0.016));
+    world.Step();
+  }
+  const double paddle_x = paddle_start_x + speed * steps * kDt;
+  EXPECT_NEAR(world.State(paddle).X_WP.translation().x(), paddle_x, 1e-12);  // not pushed
+  const RigidBodyState s = world.State(box);
+  // The box is pushed along the paddle's velocity; contact takes up to a step's travel
+  // (0.1 mm) plus the margins to close.
+  constexpr double kContactTolerance = 0.3e-3;
+  EXPECT_NEAR(s.p_WCm.x() - 0.02, paddle_x + 0.005, kContactTolerance);
+  EXPECT_NEAR(s.p_WCm.y(), 0.0, kContactTolerance);
+  EXPECT_NEAR(s.p_WCm.z(), 0.02, kContactTolerance);
+  EXPECT_NEAR(s.v_WCm.x(), speed, 0.01);
+}
+
+TEST(DynamicsWorldTest, GraspCarriesABoxAndReleaseLetsItFall) {
+  DynamicsWorld world;
+  world.AddStaticBody(Table());
+  const RigidBodyId box =
+      world.AddDynamicBody(BoxBody("box", {0.03, 0.03, 0.03}, Translation(0, 0, 0.015)));
+  // A gripper block just above the box (not touching it).
+  parts::BoxShape hand_shape;
+  hand_shape.half_extents_m = {0.01, 0.01, 0.01};
+  const Eigen::Isometry3d hand_start = Translation(0, 0, 0.045);
+  const RigidBodyId hand = world.AddKinematicBody("hand", {hand_shape}, hand_start);
+  StepFor(world, 0.05);
+  const GraspId grasp = world.Grasp(box, hand);
+  // Lift by 0.2 m in 0.5 s and along x by 0.1 m, then hold still for 0.2 s.
+  const int lift_steps = 500;
+  for (int k = 1; k <= lift_steps + 200; ++k) {
+    const double s = std::min(1.0, static_cast<double>(k) / lift_steps);
+    world.SetKinematicPose(hand, Translation(0.1 * s, 0, 0.045 + 0.2 * s));
+    world.Step();
+  }
+  // The box hangs 30 mm below the hand's centre: the constraint holds it to a fraction
+  // of a millimetre against gravity.
+  constexpr double kHoldTolerance = 1e-4;
+  const RigidBodyState held = world.State(box);
+  EXPECT_NEAR(held.p_WCm.x(), 0.1, kHoldTolerance);
+  EXPECT_NEAR(held.p_WCm.z(), 0.215, kHoldTolerance);
+  EXPECT_LT(held.v_WCm.norm(), 1e-3);
+  world.Release(grasp);
+  const double t = 0.1;  // falls 49 mm, still 150 mm above the table
+  StepFor(world, t);
+  const double kIntegratorTolerance = 0.5 * kG * t * kDt + kHoldTolerance;  // as in free fall
+  EXPECT_NEAR(held.p_WCm.z() - world.State(box).p_WCm.z(), 0.5 * kG * t * t, kIntegratorTolerance);
+  EXPECT_NEAR(world.State(box).p_WCm.x(), held.p_WCm.x(), kHoldTolerance);
+}
+
+TEST(DynamicsWorldTest, RestingBoxFallsAsleepAndSleepingCanBeOff) {
+  for (const bool allow : {true, false}) {
+    DynamicsSettings settings;
+    settings.allow_sleeping = allow;
+    DynamicsWorld world(settings);
+    world.AddStaticBody(Table());
+    const RigidBodyId box =
+        world.AddDynamicBody(BoxBody("box", {0.04, 0.04, 0.04}, Translation(0, 0, 0.02)));
+    StepFor(world, 1.0);
+    EXPECT_EQ(world.State(box).sleeping, allow);
+    EXPECT_EQ(world.AllAsleep(), allow);
+  }
+}
+
+// A falling box hits a stack of three while a paddle sweeps through: everything that can
+// differ between runs (contacts, islands, sleeping) is exercised.
+std::vector<Eigen::Isometry3d> BusyScenario() {
+  DynamicsWorld world;
+  world.AddStaticBody(Table());
+  for (const DynamicBodySpec& b : StackOfThree()) world.AddDynamicBody(b);
+  world.AddDynamicBody(BoxBody("dropped", {0.02, 0.02, 0.02}, Translation(0.01, 0.005, 0.2)));
+  parts::BoxShape paddle_shape;
+  paddle_shape.half_extents_m = {0.005, 0.05, 0.01};
+  const RigidBodyId paddle =
+      world.AddKinematicBody("paddle", {paddle_shape}, Translation(-0.1, 0, 0.011));
+  for (int k = 1; k <= 600; ++k) {
+    world.SetKinematicPose(paddle, Translation(-0.1 + 0.1 * k * kDt, 0, 0.011));
+    world.Step();
+  }
+  std::vector<Eigen::Isometry3d> poses;
+  for (RigidBodyId id = 0; id < world.BodyCount(); ++id) poses.push_back(world.State(id).X_WP);
+  return poses;
+}
+
+TEST(DynamicsWorldTest, SameScenarioGivesBitIdenticalPoses) {
+  const auto first = BusyScenario();
+  const auto second = BusyScenario();
+  ASSERT_EQ(first.size(), second.size());
+  for (size_t k = 0; k < first.size(); ++k) {
+    EXPECT_EQ(first[k].matrix(), second[k].matrix()) << "body " << k;
+  }
+}
+
+TEST(DynamicsWorldTest, MechanicalEnergyIsKineticPlusPotential) {
+  DynamicsWorld world;
+  const DynamicBodySpec spec = BoxBody("box", {0.02, 0.02, 0.02}, Translation(0, 0, 1.0));
+  const RigidBodyId box = world.AddDynamicBody(spec);
+  const double m = spec.mass.mass_kg;
+  EXPECT_NEAR(world.MechanicalEnergy(), m * kG * 1.0, 1e-12);
+  StepFor(world, 0.1);
+  const RigidBodyState s = world.State(box);
+  // 1/2 m v^2 + m g z from the state read back (the box does not turn in free fall).
+  EXPECT_NEAR(world.MechanicalEnergy(), 0.5 * m * s.v_WCm.squaredNorm() + m * kG * s.p_WCm.z(),
+              1e-12);
+}
+
+TEST(DynamicsWorldTest, DivergenceChecksWorkspaceAndEnergy) {
+  DynamicsWorld world;
+  world.AddDynamicBody(BoxBody("box", {0.02, 0.02, 0.02}, Translation(0, 0, 0.1)));
+  DivergenceLimits limits;
+  limits.workspace_W = Eigen::AlignedBox3d(Eigen::Vector3d(-1, -1, 0), Eigen::Vector3d(1, 1, 1));
+  EXPECT_FALSE(world.CheckDivergence(limits));
+  StepFor(world, 0.2);  // falls 0.2 m: below z = 0
+  auto divergence = world.CheckDivergence(limits);
+  ASSERT_TRUE(divergence);
+  EXPECT_EQ(divergence->kind, DivergenceKind::kLeftWorkspace);
+  EXPECT_EQ(divergence->body, 0);
+  EXPECT_THAT(divergence->description, ::testing::HasSubstr("'box' left the workspace"));
+  limits.workspace_W.setEmpty();
+  limits.max_energy_J = world.MechanicalEnergy() - 1e-6;
+  divergence = world.CheckDivergence(limits);
+  ASSERT_TRUE(divergence);
+  EXPECT_EQ(divergence->kind, DivergenceKind::kEnergyGrowth);
+}
+
+TEST(DynamicsWorldTest, BadInputIsRejectedWithTheBodysName) {
+  DynamicsWorld world;
+  DynamicBodySpec box = BoxBody("crate", {0.02, 0.02, 0.02}, Translation(0, 0, 0.1));
+  DynamicBodySpec massless = box;
+  massless.mass.mass_kg = 0;
+  asmv::testing::ExpectError([&] { world.AddDynamicBody(massless); },
+                             {"'crate'", "mass must be positive"});
+  DynamicBodySpec flat = box;
+  flat.mass.I_Cm_P(2, 2) = 0;
+  flat.mass.I_Cm_P(0, 0) = -1;
+  asmv::testing::ExpectError([&] { world.AddDynamicBody(flat); }, {"'crate'", "positive definite"});
+  DynamicBodySpec shapeless = box;
+  shapeless.shapes_P.clear();
+  asmv::testing::ExpectError([&] { world.AddDynamicBody(shapeless); },
+                             {"'crate'", "no collision shapes"});
+  DynamicBodySpec sticky = box;
+  sticky.friction = -0.1;
+  asmv::testing::ExpectError([&] { world.AddDynamicBody(sticky); }, {"'crate'", "friction"});
+  StaticBodySpec empty;
+  empty.name = "floor";
+  asmv::testing::ExpectError([&] { world.AddStaticBody(empty); }, {"'floor'", "no triangles"});
+  DynamicsSettings zero;
+  zero.time_step_s = 0;
+  asmv::testing::ExpectError([&] { DynamicsWorld bad(zero); }, {"time step must be positive"});
+  EXPECT_EQ(world.BodyCount(), 0);
+}
+
+}  // namespace
+}  // namespace asmv::sim

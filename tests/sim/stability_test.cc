@@ -1,0 +1,188 @@
+// Settling under gravity, with verdicts that statics predicts: friction on a slope, a
+// beam's centre of mass over its support, a stack, a body in the air, the Factory peg in
+// its hole; a diverging simulation; determinism; bad options.
+
+#include "sim/stability.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tests/sim/rigid_bodies.h"
+#include "tests/test_support.h"
+#include "tools/base/constants.h"
+
+namespace asmv::sim {
+namespace {
+
+using namespace ::asmv::sim::testing;
+using ::testing::HasSubstr;
+
+const double kDt = DynamicsSettings{}.time_step_s;
+
+Eigen::Isometry3d RotationY(double angle_rad) {
+  return Eigen::Isometry3d(Eigen::AngleAxisd(angle_rad, Eigen::Vector3d::UnitY()));
+}
+
+// A box on a plane inclined by theta with friction mu is held when tan(theta) < mu.
+class SlopeStabilityTest : public ::testing::TestWithParam<double> {};
+
+TEST_P(SlopeStabilityTest, StableExactlyBelowTheFrictionAngle) {
+  const double mu = 0.4;
+  const double theta = std::atan(mu) + GetParam() * kRadPerDeg;
+  StaticBodySpec slope = Table(mu);
+  slope.X_WT = RotationY(theta) * Translation(0, 0, -0.05);
+  const StabilityResult r =
+      Settle({slope},
+             {BoxBody("box", {0.05, 0.03, 0.02}, RotationY(theta) * Translation(0, 0, 0.01), mu)});
+  ASSERT_EQ(r.bodies.size(), 1u);
+  if (std::tan(theta) < mu) {
+    EXPECT_EQ(r.verdict, StabilityVerdict::kStable) << r.cause;
+    EXPECT_EQ(r.first_moved, -1);
+    EXPECT_LT(r.bodies[0].max_drift_m, StabilityOptions{}.max_drift_m);
+  } else {
+    EXPECT_EQ(r.verdict, StabilityVerdict::kUnstable);
+    EXPECT_EQ(r.first_moved, 0);
+    EXPECT_TRUE(r.bodies[0].moved);
+    EXPECT_THAT(r.cause, HasSubstr("'box' moved first"));
+  }
+}
+
+// Friction angle atan(0.4) = 21.8 degrees; 4 degrees either side.
+INSTANTIATE_TEST_SUITE_P(EitherSideOfTheFrictionAngle, SlopeStabilityTest,
+                         ::testing::Values(-4.0, 4.0));
+
+// A 200 x 20 x 10 mm beam lying on a 40 mm wide support post, overhanging to +x: it rests
+// when its centre of mass lies over the support's top face, and tips over the edge when
+// the centre of mass lies past it (here 10 mm inside or outside the edge at x = 0).
+class BeamTest : public ::testing::TestWithParam<double> {};
+
+TEST_P(BeamTest, TipsExactlyWhenTheCentreOfMassIsPastTheSupportEdge) {
+  const double com_x = GetParam();
+  StaticBodySpec post;
+  post.name = "post";
+  post.box_size_m = {0.04, 0.04, 0.1};
+  post.X_WT = Translation(-0.02, 0, 0.05);  // top face z = 0.1, edge at x = 0
+  const StabilityResult r =
+      Settle({Table(), post}, {BoxBody("beam", {0.2, 0.02, 0.01}, Translation(com_x, 0, 0.105))});
+  if (com_x < 0) {
+    EXPECT_EQ(r.verdict, StabilityVerdict::kStable) << r.cause;
+  } else {
+    EXPECT_EQ(r.verdict, StabilityVerdict::kUnstable);
+    EXPECT_GT(r.bodies[0].tilt_deg, 10.0);  // it falls off: far beyond the threshold
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(InsideAndPastTheEdge, BeamTest, ::testing::Values(-0.01, 0.01));
+
+TEST(StabilityTest, StackOfThreeBoxesStands) {
+  const StabilityResult r = Settle({Table()}, StackOfThree());
+  EXPECT_EQ(r.verdict, StabilityVerdict::kStable) << r.cause;
+  ASSERT_EQ(r.bodies.size(), 3u);
+  for (const BodyDrift& b : r.bodies) {
+    EXPECT_FALSE(b.moved) << b.name;
+    EXPECT_LT(b.drift_m, 0.1 * StabilityOptions{}.max_drift_m) << b.name;
+  }
+  EXPECT_TRUE(r.all_asleep);
+  EXPECT_LT(r.simulated_time_s, StabilityOptions{}.settle_time_s);  // stopped early
+  EXPECT_EQ(r.steps, std::llround(r.simulated_time_s / kDt));
+  EXPECT_EQ(r.max_end_speed_m_s, 0.0);  // asleep
+}
+
+TEST(StabilityTest, BoxInTheAirFallsAndIsUnstable) {
+  const double height = 0.1;  // its bottom 100 mm above the table
+  const StabilityResult r = Settle(
+      {Table()}, {BoxBody("floating", {0.02, 0.02, 0.02}, Translation(0, 0, height + 0.01))});
+  EXPECT_EQ(r.verdict, StabilityVerdict::kUnstable);
+  EXPECT_EQ(r.first_moved, 0);
+  // It moved when its fall passed the 1 mm threshold: g dt^2 n (n + 1) / 2 > 1 mm after
+  // n = 14 steps (semi-implicit Euler; the closed form sqrt(2 d / g) gives 14.3 ms).
+  EXPECT_NEAR(r.bodies[0].moved_at_s, 14 * kDt, 1e-12);
+  // It lands (after sqrt(2 h / g) = 0.14 s) and ends on the table, 100 mm lower.
+  constexpr double kLandingTolerance = 1e-3;  // it may bounce or settle by a little
+  EXPECT_NEAR(r.bodies[0].drift_m, height, kLandingTolerance);
+}
+
+TEST(StabilityTest, MotionThatHasNotDiedOutIsUnstable) {
+  // Settled for 10 ms only, a box released 50 mm above the table has fallen
+  // g t^2 / 2 = 0.49 mm (under the 1 mm threshold) but moves at g t = 0.098 m/s.
+  StabilityOptions options;
+  options.settle_time_s = 0.01;
+  const StabilityResult r =
+      Settle({Table()}, {BoxBody("falling", {0.02, 0.02, 0.02}, Translation(0, 0, 0.06))}, options);
+  EXPECT_EQ(r.verdict, StabilityVerdict::kUnstable);
+  EXPECT_EQ(r.first_moved, -1);
+  EXPECT_THAT(r.cause, HasSubstr("had not died out"));
+  EXPECT_NEAR(r.max_end_speed_m_s, kG * 0.01, 1e-9);  // v = g n dt, exactly up to rounding
+  EXPECT_EQ(r.steps, 10);
+}
+
+TEST(StabilityTest, FactoryRoundPegRestsInItsHole) {
+  ASMV_REQUIRE_SHARED_DATA();
+  const auto bodies =
+      FactoryRoundPegInHole(asmv::testing::SharedDataDir(), asmv::testing::MakeTempDir());
+  const StabilityResult r = Settle({Table()}, bodies);
+  EXPECT_EQ(r.verdict, StabilityVerdict::kStable) << r.cause;
+  ASSERT_EQ(r.bodies.size(), 2u);
+  for (const BodyDrift& b : r.bodies) {
+    RecordProperty(b.name + "_drift_um", std::to_string(b.max_drift_m * 1e6));
+    EXPECT_FALSE(b.moved) << b.name;
+  }
+}
+
+TEST(StabilityTest, AbsurdTimeStepDiverges) {
+  // The stack of three at a 0.5 s step: in one step gravity alone would move a box by
+  // 2.45 m, 60 times its size; the boxes pass through each other and the table and end
+  // below the workstation, which no physics can do.
+  StabilityOptions options;
+  options.dynamics.time_step_s = 0.5;
+  const StabilityResult r = Settle({Table()}, StackOfThree(), options);
+  EXPECT_EQ(r.verdict, StabilityVerdict::kDiverged) << r.cause;
+  ASSERT_TRUE(r.divergence);
+  EXPECT_EQ(r.divergence->kind, DivergenceKind::kLeftWorkspace);
+  EXPECT_THAT(r.cause, HasSubstr("time step 0.5 s"));
+  EXPECT_EQ(r.time_step_s, 0.5);
+}
+
+TEST(StabilityTest, HugeInitialOverlapDiverges) {
+  // The middle box of the stack sunk 30 mm into the bottom one: pushing them apart lifts
+  // it 30 mm, energy that no settle can gain (the allowance is 1 mm for every body).
+  std::vector<DynamicBodySpec> bodies = StackOfThree();
+  bodies[1].X_WP = Translation(0, 0, 0.03);
+  const StabilityResult r = Settle({Table()}, bodies);
+  EXPECT_EQ(r.verdict, StabilityVerdict::kDiverged) << r.cause;
+  ASSERT_TRUE(r.divergence);
+  EXPECT_EQ(r.divergence->kind, DivergenceKind::kEnergyGrowth);
+  EXPECT_THAT(r.cause, HasSubstr("energy"));
+}
+
+TEST(StabilityTest, SettleIsDeterministic) {
+  std::vector<DynamicBodySpec> bodies = StackOfThree();
+  bodies[2].X_WP = Translation(0.025, 0, 0.1);  // centre of mass past the edge: it tips off
+  const StabilityResult a = Settle({Table()}, bodies);
+  const StabilityResult b = Settle({Table()}, bodies);
+  EXPECT_EQ(a.verdict, StabilityVerdict::kUnstable);
+  ASSERT_EQ(a.bodies.size(), b.bodies.size());
+  for (size_t k = 0; k < a.bodies.size(); ++k) {
+    EXPECT_EQ(a.bodies[k].drift_m, b.bodies[k].drift_m);
+    EXPECT_EQ(a.bodies[k].tilt_deg, b.bodies[k].tilt_deg);
+    EXPECT_EQ(a.bodies[k].moved_at_s, b.bodies[k].moved_at_s);
+  }
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.cause, b.cause);
+}
+
+TEST(StabilityTest, BadOptionsAreRejected) {
+  StabilityOptions options;
+  options.settle_time_s = 0;
+  asmv::testing::ExpectError([&] { Settle({Table()}, StackOfThree(), options); },
+                             {"settle_time_s must be positive"});
+  options = {};
+  options.max_tilt_deg = -1;
+  asmv::testing::ExpectError([&] { Settle({Table()}, StackOfThree(), options); },
+                             {"max_tilt_deg must be positive"});
+}
+
+}  // namespace
+}  // namespace asmv::sim
