@@ -3,9 +3,11 @@ asmv_add_library(sim
   SOURCES
     alignment.cc
     bullet/collision_world.cc
+    bullet/dynamics_world.cc
     plan_pipeline.cc
     replay.cc
     scene.cc
+    stability.cc
     sweep_oracle.cc
     trace.cc
     trace_synth.cc

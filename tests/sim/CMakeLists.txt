@@ -13,3 +13,5 @@ asmv_add_test(bridge_scene_test SOURCES bridge_scene_test.cc LIBS asmv::sim asmv
 asmv_add_test(alignment_test SOURCES alignment_test.cc LIBS asmv::sim)
 asmv_add_test(replay_robot_test SOURCES replay_robot_test.cc LIBS asmv::sim asmv::robots)
 asmv_add_test(plan_pipeline_test SOURCES plan_pipeline_test.cc LIBS asmv::sim)
+asmv_add_test(dynamics_world_test SOURCES dynamics_world_test.cc LIBS asmv::sim)
+asmv_add_test(stability_test SOURCES stability_test.cc LIBS asmv::sim)
