@@ -2,6 +2,7 @@ asmv_add_library(planner
   SOURCES
     assembly_tree.cc
     deduction.cc
+    first_failure.cc
     precedence_file.cc
     precedence_graph.cc
     sequence_count.cc

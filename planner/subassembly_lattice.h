@@ -52,6 +52,10 @@ class SubassemblyLattice {
     return {transitions_.data() + transitions_begin_[node],
             transitions_.data() + transitions_begin_[node + 1]};
   }
+  /// Index of the first transition out of `node` among all transitions (0 ..
+  /// transition_count() - 1): transition k of Transitions(node) has index
+  /// TransitionOffset(node) + k, so per-transition data can live in one flat array.
+  size_t TransitionOffset(NodeId node) const { return transitions_begin_[node]; }
   /// The node of subassembly `parts`, or nothing when it is not feasible.
   std::optional<NodeId> Find(const PartSet& parts) const;
 
