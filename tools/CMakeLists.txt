@@ -20,3 +20,10 @@ add_executable(scenegen scenegen/main.cc)
 target_compile_options(scenegen PRIVATE ${ASMV_COMPILE_OPTIONS})
 target_link_libraries(scenegen PRIVATE asmv::scenegen CLI11::CLI11)
 set_target_properties(scenegen PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# Reports and result files shared by the commands, validation and batch runs.
+asmv_add_library(report
+  SOURCES report/sequence_file.cc
+  PUBLIC_LIBS asmv::base
+  PRIVATE_LIBS nlohmann_json::nlohmann_json
+)

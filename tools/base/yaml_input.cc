@@ -76,6 +76,15 @@ void YamlFile::RejectUnknownKeys(const YAML::Node& map,
 }
 
 std::string NearestWord(std::string_view word, std::initializer_list<std::string_view> candidates) {
+  return NearestWord(word, std::span<const std::string_view>(candidates.begin(), candidates.size()));
+}
+
+std::string NearestWord(std::string_view word, std::span<const std::string> candidates) {
+  std::vector<std::string_view> views(candidates.begin(), candidates.end());
+  return NearestWord(word, std::span<const std::string_view>(views));
+}
+
+std::string NearestWord(std::string_view word, std::span<const std::string_view> candidates) {
   std::string best;
   size_t best_distance = std::max<size_t>(1, word.size() / 2) + 1;
   for (std::string_view candidate : candidates) {

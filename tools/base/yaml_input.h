@@ -5,6 +5,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <initializer_list>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -45,6 +46,8 @@ class YamlFile {
 /// The entry of `candidates` with the smallest edit distance to `word` (empty if none is
 /// within half the word's length), for "did you mean" hints.
 std::string NearestWord(std::string_view word, std::initializer_list<std::string_view> candidates);
+std::string NearestWord(std::string_view word, std::span<const std::string_view> candidates);
+std::string NearestWord(std::string_view word, std::span<const std::string> candidates);
 
 template <typename T>
 T YamlFile::As(const YAML::Node& node, const char* what) const {
