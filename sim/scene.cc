@@ -161,7 +161,8 @@ class SceneReader {
 
   PhysicsSettings ReadPhysics(const YAML::Node& node) const {
     file_.RejectUnknownKeys(node, {"time_step", "gravity", "touch_tolerance", "alignment_distance",
-                                   "alignment_angle_deg"});
+                                   "alignment_angle_deg", "settle_time", "stable_drift",
+                                   "stable_tilt_deg"});
     PhysicsSettings physics;
     if (node["time_step"]) physics.time_step_s = Positive(node["time_step"], "a time step in seconds");
     if (node["gravity"]) physics.gravity_m_s2 = Triple(node["gravity"], "gravity in m/s^2");
@@ -174,6 +175,19 @@ class SceneReader {
     if (node["alignment_angle_deg"]) {
       physics.alignment_angle_rad =
           Positive(node["alignment_angle_deg"], "an alignment angle in degrees") * kPi / 180.0;
+    }
+    if (node["settle_time"]) {
+      physics.settle_time_s = Positive(node["settle_time"], "a settling time in seconds");
+    }
+    if (node["stable_drift"]) {
+      physics.stable_drift_m = Positive(node["stable_drift"], "a drift threshold") * length_scale_;
+    }
+    if (node["stable_tilt_deg"]) {
+      physics.stable_tilt_rad =
+          Positive(node["stable_tilt_deg"], "a tilt threshold in degrees") * kRadPerDeg;
+    }
+    if (physics.settle_time_s < physics.time_step_s) {
+      file_.Fail(node, "settle_time must be at least one time_step");
     }
     return physics;
   }

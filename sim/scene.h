@@ -88,7 +88,10 @@ struct SceneRobot {
 
 /// Physics and matching settings (documented defaults).
 struct PhysicsSettings {
-  double time_step_s = 1.0 / 240.0;
+  /// Fixed step of the dynamics world. 1 kHz keeps a resting peg in its hole within microns
+  /// per second at millimetre scale, where 240 Hz drifts tens of microns
+  /// (docs/physics.md has the measurements).
+  double time_step_s = 1.0 / 1000.0;
   Eigen::Vector3d gravity_m_s2 = Eigen::Vector3d(0, 0, -9.81);
   /// Contacts no deeper than this count as touching, not as a collision.
   double touch_tolerance_m = 0.5e-3;
@@ -96,6 +99,13 @@ struct PhysicsSettings {
   /// distance and their z axes within alignment_angle_rad.
   double alignment_distance_m = 0.01;
   double alignment_angle_rad = 10.0 * kPi / 180.0;
+  /// Stability: a subassembly is settled under gravity for this long (stopping early once
+  /// every body is at rest) ...
+  double settle_time_s = 1.0;
+  /// ... and is stable when every part stays within this distance of its assembled pose ...
+  double stable_drift_m = 1e-3;
+  /// ... and within this rotation of it.
+  double stable_tilt_rad = 1.0 * kPi / 180.0;
 };
 
 /// Steel, used when a part gives neither density nor mass. kg/m^3.
