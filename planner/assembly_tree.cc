@@ -113,6 +113,33 @@ AssemblyTree::Cursor AssemblyTree::At(const SequenceIndex& index, const mpz_clas
   return cursor;
 }
 
+std::optional<mpz_class> AssemblyTree::Rank(const SequenceIndex& index,
+                                            std::span<const int> sequence) const {
+  ASMV_CHECK(index.part_count() == part_count_ && part_count_ > 0);
+  ASMV_CHECK(static_cast<int>(sequence.size()) == part_count_);
+  // Down the tree as At() goes, adding up the subtrees of the children passed over.
+  Cursor cursor(*this);
+  mpz_class rank = 0;
+  PartSet placed(part_count_);
+  for (int d = 0; d < part_count_; ++d) {
+    const int* row = &cursor.children_[static_cast<size_t>(d) * part_count_];
+    int chosen = -1;
+    for (int k = 0; k < cursor.child_count_[d] && chosen < 0; ++k) {
+      if (row[k] == sequence[d]) {
+        chosen = k;
+      } else {
+        placed.insert(row[k]);
+        rank += index.Completions(placed);
+        placed.erase(row[k]);
+      }
+    }
+    if (chosen < 0) return std::nullopt;
+    placed.insert(sequence[d]);
+    cursor.Place(d, chosen);
+  }
+  return rank;
+}
+
 std::vector<int> AssemblyTree::Sequence(const SequenceIndex& index, const mpz_class& rank) const {
   Cursor cursor = At(index, rank);
   ASMV_CHECK(!cursor.done());

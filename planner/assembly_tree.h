@@ -4,6 +4,7 @@
 #include <gmpxx.h>
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -57,6 +58,9 @@ class AssemblyTree {
   Cursor At(const SequenceIndex& index, const mpz_class& rank) const;
   /// The sequence of rank `rank` in tree order.
   std::vector<int> Sequence(const SequenceIndex& index, const mpz_class& rank) const;
+  /// The rank of `sequence` (every part once) in tree order, the inverse of Sequence(); or
+  /// nothing when it breaks a precedence constraint (it is not in the tree).
+  std::optional<mpz_class> Rank(const SequenceIndex& index, std::span<const int> sequence) const;
   /// `count` sequences drawn uniformly at random (with replacement) from a generator
   /// seeded with `seed`; the same seed gives the same sequences.
   std::vector<std::vector<int>> Sample(const SequenceIndex& index, int count, uint64_t seed) const;

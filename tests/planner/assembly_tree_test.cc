@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <functional>
+#include <algorithm>
 #include <set>
 
 #include "planner/precedence_file.h"
@@ -108,6 +109,28 @@ TEST(AssemblyTreeTest, RandomGraphsMatchBruteForceAndFig2Order) {
     }
     EXPECT_TRUE(cursor.done());
     EXPECT_TRUE(tree.At(index, index.total()).done());
+  }
+}
+
+// Rank() inverts the enumeration: the k-th sequence walked has rank k, and a permutation
+// outside the tree (brute force: one that breaks an edge) has none.
+TEST(AssemblyTreeTest, RankInvertsTreeOrder) {
+  std::mt19937 rng(77);
+  for (int trial = 0; trial < 60; ++trial) {
+    const int n = 1 + trial % 7;
+    const PrecedenceGraph g = testing::RandomDag(n, 0.3, rng);
+    const AssemblyTree tree(g);
+    const SequenceIndex index(g);
+    const auto walked = Enumerate(tree);
+    const std::set<std::vector<int>> feasible(walked.begin(), walked.end());
+    for (size_t k = 0; k < walked.size(); ++k) {
+      EXPECT_EQ(tree.Rank(index, walked[k]), mpz_class(static_cast<unsigned long>(k)));
+    }
+    std::vector<int> permutation(n);
+    for (int k = 0; k < n; ++k) permutation[k] = k;
+    do {
+      if (!feasible.count(permutation)) EXPECT_FALSE(tree.Rank(index, permutation).has_value());
+    } while (std::next_permutation(permutation.begin(), permutation.end()));
   }
 }
 
