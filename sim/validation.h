@@ -146,6 +146,11 @@ class SequenceValidator {
   /// Makes `result` the settle of `parts` (results kept from an earlier run).
   void Adopt(const planner::PartSet& parts, std::shared_ptr<const StabilityResult> result);
 
+  /// Every placement judged so far, by (the subassembly's parts' bits, the part).
+  const std::map<std::pair<std::vector<uint64_t>, int>, PlacementCheck>& checks() const {
+    return checks_;
+  }
+
   const ValidationStats& stats() const { return stats_; }
 
  private:
