@@ -1,0 +1,172 @@
+// Validation of sequences on the hand-built scene (tests/sim/hand_scene.h): block on the
+// table, pin down the block's hole, lid on the block over the pin. Its precedence (block
+// before pin and lid by mate, pin before lid by part sweep) admits one sequence; candidates
+// in other orders are refuted or, where physics allows them, accepted, for reasons worked
+// out by hand below.
+
+#include "sim/validation.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "planner/first_failure.h"
+#include "planner/subassembly_lattice.h"
+#include "sim/replay.h"
+#include "tests/sim/hand_scene.h"
+
+namespace asmv::sim {
+namespace {
+
+using ::testing::HasSubstr;
+
+// Task indices of the hand scene, in taught order.
+constexpr int kBlock = 0, kPin = 1, kLid = 2;
+
+struct HandValidation {
+  std::shared_ptr<const Scene> scene;
+  std::shared_ptr<const ReplayResult> replay;
+  planner::PrecedenceGraph graph{3, {{kBlock, kPin}, {kBlock, kLid}, {kPin, kLid}}};
+};
+
+HandValidation Replayed(Scene scene = testing::MakeScene()) {
+  ReplayOptions options;
+  options.use_robot = false;
+  HandValidation v;
+  auto replay = std::make_shared<ReplayResult>(Replay(scene, testing::MakeTrace(), options));
+  v.scene = std::make_shared<const Scene>(std::move(scene));
+  v.replay = std::move(replay);
+  return v;
+}
+
+TEST(ValidationTest, TaughtSequenceIsValid) {
+  const HandValidation v = Replayed();
+  SequenceValidator validator(v.scene, v.replay, v.graph);
+  const SequenceVerdict verdict = validator.Judge(std::vector<int>{kBlock, kPin, kLid});
+  EXPECT_EQ(verdict.verdict, Verdict::kValid) << (verdict.check ? verdict.check->cause : "");
+  EXPECT_TRUE(verdict.violates.empty());
+}
+
+// The lid before the pin: the pin's taught path comes down through the lid (the sweep
+// behind PC(pin, lid)), so the pin is blocked at step 2 by the lid.
+TEST(ValidationTest, PathThroughAPlacedPartIsBlocked) {
+  const HandValidation v = Replayed();
+  SequenceValidator validator(v.scene, v.replay, v.graph);
+  const SequenceVerdict verdict = validator.Judge(std::vector<int>{kBlock, kLid, kPin});
+  ASSERT_EQ(verdict.verdict, Verdict::kBlocked);
+  EXPECT_EQ(verdict.step, 2);
+  EXPECT_EQ(verdict.part, kPin);
+  ASSERT_TRUE(verdict.check && verdict.check->contact);
+  EXPECT_EQ(verdict.check->contact->moving, "pin");
+  EXPECT_EQ(verdict.check->contact->obstacle, "lid");
+  EXPECT_FALSE(verdict.check->contact->robot);
+  EXPECT_GT(verdict.check->contact->depth_m, v.scene->physics.touch_tolerance_m);
+  EXPECT_THAT(verdict.check->cause, HasSubstr("runs into lid"));
+  EXPECT_EQ(verdict.violates, (std::vector<planner::Edge>{{kPin, kLid}}));
+}
+
+// The lid first: its assembled pose is 40 mm above the table with nothing under it, so it
+// falls: unstable at step 0, the lid the part that moved, by about the 40 mm it drops.
+TEST(ValidationTest, PartInTheAirIsUnstable) {
+  const HandValidation v = Replayed();
+  SequenceValidator validator(v.scene, v.replay, v.graph);
+  const SequenceVerdict verdict = validator.Judge(std::vector<int>{kLid, kBlock, kPin});
+  ASSERT_EQ(verdict.verdict, Verdict::kUnstable);
+  EXPECT_EQ(verdict.step, 0);
+  EXPECT_EQ(verdict.part, kLid);
+  ASSERT_TRUE(verdict.check && verdict.check->stability);
+  const StabilityResult& settle = *verdict.check->stability;
+  ASSERT_EQ(settle.first_moved, 0);
+  EXPECT_EQ(settle.bodies[0].name, "lid");
+  constexpr double kDropTolerance = 5e-3;  // it may land tilted or bounce
+  EXPECT_NEAR(settle.bodies[0].drift_m, 0.04, kDropTolerance);
+}
+
+// The pin before the block breaks a mate constraint, yet physics allows it: the 20 mm pin
+// stands on the table where the hole will be, and the block comes down around it (its
+// 22 mm hole leaves 1 mm each side). Validation checks candidates physically and names the
+// constraint they break.
+TEST(ValidationTest, CandidateBreakingAMateCanStillBeValid) {
+  const HandValidation v = Replayed();
+  SequenceValidator validator(v.scene, v.replay, v.graph);
+  const SequenceVerdict verdict = validator.Judge(std::vector<int>{kPin, kBlock, kLid});
+  EXPECT_EQ(verdict.verdict, Verdict::kValid) << (verdict.check ? verdict.check->cause : "");
+  EXPECT_EQ(verdict.violates, (std::vector<planner::Edge>{{kBlock, kPin}}));
+}
+
+// A settle at a 0.5 s step with the lid sunk 20 mm into the block and the pin: penetration
+// recovery at that step throws the bodies apart, which is a failed simulation, never a
+// stable subassembly.
+TEST(ValidationTest, AbsurdTimeStepDiverges) {
+  Scene scene = testing::MakeScene();
+  scene.physics.time_step_s = 0.5;
+  scene.physics.settle_time_s = 5.0;
+  HandValidation v = Replayed(scene);
+  auto replay = std::make_shared<ReplayResult>(*v.replay);
+  replay->tasks[kLid].X_WP_final.translation().z() -= 0.02;
+  v.replay = replay;
+  SequenceValidator validator(v.scene, v.replay, v.graph);
+  const SequenceVerdict verdict = validator.Judge(std::vector<int>{kBlock, kPin, kLid});
+  ASSERT_EQ(verdict.verdict, Verdict::kDiverged) << (verdict.check ? verdict.check->cause : "");
+  EXPECT_EQ(verdict.step, 2);
+  EXPECT_THAT(verdict.check->cause, HasSubstr("time step 0.5 s"));
+}
+
+// Every subassembly is settled once whatever the number of sequences through it, and the
+// lattice's counts by first failure agree with judging each sequence (here: the one
+// feasible sequence, valid).
+TEST(ValidationTest, LatticeCountsAgreeWithSequences) {
+  const HandValidation v = Replayed();
+  SequenceValidator validator(v.scene, v.replay, v.graph);
+  const auto lattice = planner::SubassemblyLattice::Build(v.graph);
+  ASSERT_TRUE(lattice);
+  const auto counts = planner::CountByFirstFailure(*lattice, validator.Outcomes(*lattice), kFailureVerdicts);
+  EXPECT_EQ(counts.succeeded, 1);
+  // Empty, {block}, {block, pin}, {block, pin, lid}: three non-empty subassemblies.
+  EXPECT_EQ(validator.settled().size(), 3u);
+  validator.Judge(std::vector<int>{kBlock, kPin, kLid});
+  EXPECT_EQ(validator.stats().subassemblies_settled, 3u);
+}
+
+// The step-by-step replay (one world, parts added one by one, sweeps against where the
+// placed parts stand) reaches the same verdict at the same step as the validator on every
+// order of the three parts.
+TEST(ValidationTest, StepByStepReplayAgreesOnEveryOrder) {
+  const HandValidation v = Replayed();
+  SequenceValidator validator(v.scene, v.replay, v.graph);
+  std::vector<int> order = {0, 1, 2};
+  do {
+    const SequenceVerdict lattice = validator.Judge(order);
+    const SequenceVerdict replayed = ReplaySequence(*v.scene, *v.replay, order);
+    EXPECT_EQ(replayed.verdict, lattice.verdict) << order[0] << order[1] << order[2];
+    EXPECT_EQ(replayed.step, lattice.step) << order[0] << order[1] << order[2];
+  } while (std::next_permutation(order.begin(), order.end()));
+}
+
+TEST(ValidationTest, SameResultsForAnyJobCount) {
+  const HandValidation v = Replayed();
+  ValidationOptions two;
+  two.jobs = 2;
+  SequenceValidator one_job(v.scene, v.replay, v.graph);
+  SequenceValidator two_jobs(v.scene, v.replay, v.graph, two);
+  std::vector<std::vector<int>> all;
+  std::vector<int> order = {0, 1, 2};
+  do all.push_back(order);
+  while (std::next_permutation(order.begin(), order.end()));
+  one_job.Prepare(all);
+  two_jobs.Prepare(all);
+  ASSERT_EQ(one_job.settled().size(), two_jobs.settled().size());
+  for (const auto& [parts, result] : one_job.settled()) {
+    const auto& other = *two_jobs.settled().at(parts);
+    ASSERT_EQ(result->bodies.size(), other.bodies.size());
+    for (size_t b = 0; b < result->bodies.size(); ++b) {
+      EXPECT_EQ(result->bodies[b].drift_m, other.bodies[b].drift_m);  // bit for bit
+      EXPECT_EQ(result->bodies[b].tilt_deg, other.bodies[b].tilt_deg);
+    }
+    EXPECT_EQ(result->steps, other.steps);
+  }
+}
+
+}  // namespace
+}  // namespace asmv::sim
