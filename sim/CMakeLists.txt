@@ -2,6 +2,7 @@
 asmv_add_library(sim
   SOURCES
     alignment.cc
+    pair_sweeps.cc
     bullet/collision_world.cc
     bullet/dynamics_world.cc
     plan_pipeline.cc
@@ -11,6 +12,7 @@ asmv_add_library(sim
     sweep_oracle.cc
     trace.cc
     trace_synth.cc
+    validation.cc
   PUBLIC_LIBS asmv::robots asmv::parts asmv::planner asmv::base Eigen3::Eigen
   PRIVATE_LIBS PkgConfig::BULLET
 )

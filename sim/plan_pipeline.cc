@@ -68,7 +68,7 @@ PlanResult RunPlanPipeline(const PlanRequest& request) {
   PlanResult result;
   PhaseClock clock(result.timings);
   result.scene =
-      request.scene ? request.scene : std::make_shared<const Scene>(LoadScene(request.scene_path));
+      request.scene ? request.scene : std::make_shared<const Scene>(LoadScene(SceneFilePath(request.scene_path)));
   const Scene& scene = *result.scene;
   if (scene.trace_path.empty()) {
     throw Error(scene.path + ": the scene names no trace (key 'trace')");

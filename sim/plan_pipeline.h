@@ -37,7 +37,7 @@ struct PlanOptions {
 
 /// What to plan: a scene file, or a scene already loaded.
 struct PlanRequest {
-  /// The scene file (scene.yaml), read when `scene` is null.
+  /// The scene file, or a folder holding scene.yaml; read when `scene` is null.
   std::string scene_path;
   /// A loaded scene, used as it is instead of reading scene_path.
   std::shared_ptr<const Scene> scene;

@@ -9,6 +9,7 @@ add_executable(asmv
   asmv/scene_commands.cc
   asmv/trace_commands.cc
   asmv/plan_command.cc
+  asmv/validate_command.cc
 )
 target_compile_options(asmv PRIVATE ${ASMV_COMPILE_OPTIONS})
 target_link_libraries(asmv PRIVATE
@@ -25,3 +26,4 @@ add_executable(scenegen scenegen/main.cc)
 target_compile_options(scenegen PRIVATE ${ASMV_COMPILE_OPTIONS})
 target_link_libraries(scenegen PRIVATE asmv::scenegen CLI11::CLI11)
 set_target_properties(scenegen PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+

@@ -15,3 +15,4 @@ asmv_add_test(replay_robot_test SOURCES replay_robot_test.cc LIBS asmv::sim asmv
 asmv_add_test(plan_pipeline_test SOURCES plan_pipeline_test.cc LIBS asmv::sim)
 asmv_add_test(dynamics_world_test SOURCES dynamics_world_test.cc LIBS asmv::sim)
 asmv_add_test(stability_test SOURCES stability_test.cc LIBS asmv::sim)
+asmv_add_test(validation_test SOURCES validation_test.cc LIBS asmv::sim asmv::planner)

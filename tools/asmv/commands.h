@@ -12,5 +12,6 @@ void AddRobotCommands(CLI::App& app);    // robot info|fk|ik        (robot_comma
 void AddSceneCommands(CLI::App& app);    // scene init|check        (scene_commands.cc)
 void AddTraceCommands(CLI::App& app);    // trace synth             (trace_commands.cc)
 void AddPlanCommand(CLI::App& app);      // plan                    (plan_command.cc)
+void AddValidateCommand(CLI::App& app);  // validate                (validate_command.cc)
 
 }  // namespace asmv::cli

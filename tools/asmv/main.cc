@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   asmv::cli::AddSceneCommands(app);
   asmv::cli::AddTraceCommands(app);
   asmv::cli::AddPlanCommand(app);
+  asmv::cli::AddValidateCommand(app);
 
   try {
     app.parse(argc, argv);

@@ -27,14 +27,9 @@ struct PlanArguments {
   int threads = 0;
 };
 
-std::string ScenePath(const std::string& argument) {
-  if (std::filesystem::is_directory(argument)) return (std::filesystem::path(argument) / "scene.yaml").string();
-  return argument;
-}
-
 void RunPlan(const PlanArguments& args) {
   sim::PlanRequest request;
-  request.scene_path = ScenePath(args.scene);
+  request.scene_path = args.scene;
   request.options.check_all = args.check_all;
   request.options.robot_sweeps = args.robot_sweeps;
   request.options.threads = args.threads;
