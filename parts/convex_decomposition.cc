@@ -15,6 +15,8 @@
 #include "parts/convex_hull.h"
 #include "parts/decomposition_cache.h"
 #include "parts/mesh_clip.h"
+#include "parts/mesh_internal.h"
+#include "parts/mesh_repair.h"
 #include "parts/surface_distance.h"
 #include "tools/base/error.h"
 #include "tools/base/log.h"
@@ -25,16 +27,13 @@ namespace {
 
 using Eigen::Vector3d;
 using Eigen::Vector3i;
+using internal::DirectedEdgeKey;
 using internal::Plane;
 
-std::uint64_t EdgeKey(int a, int b) {
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
-         static_cast<std::uint32_t>(b);
-}
-
 std::string Millimetres(const Vector3d& p) {
-  return "(" + Significant(1e3 * p.x(), 6) + ", " + Significant(1e3 * p.y(), 6) + ", " +
-         Significant(1e3 * p.z(), 6) + ") mm";
+  std::string text = "(";
+  for (int k = 0; k < 3; ++k) text += (k > 0 ? ", " : "") + Significant(1e3 * p[k], 6);
+  return text + ") mm";
 }
 
 double Diagonal(const std::vector<Vector3d>& points) {
@@ -53,80 +52,6 @@ struct PreparedMesh {
   int t_junctions = 0;
   int degenerate = 0;
 };
-
-// Directed edges whose reverse is missing (net count over the mesh), in triangle order.
-std::vector<std::pair<int, int>> OpenEdges(const TriangleMesh& mesh) {
-  std::unordered_map<std::uint64_t, int> net;
-  for (const Vector3i& t : mesh.triangles) {
-    for (int k = 0; k < 3; ++k) {
-      ++net[EdgeKey(t[k], t[(k + 1) % 3])];
-      --net[EdgeKey(t[(k + 1) % 3], t[k])];
-    }
-  }
-  std::vector<std::pair<int, int>> open;
-  for (const Vector3i& t : mesh.triangles) {
-    for (int k = 0; k < 3; ++k) {
-      if (net[EdgeKey(t[k], t[(k + 1) % 3])] > 0) open.emplace_back(t[k], t[(k + 1) % 3]);
-    }
-  }
-  return open;
-}
-
-// Splits every open edge at the vertices of other open edges lying on it (a T-junction:
-// the neighbouring triangles have a vertex in the middle of this edge). Returns the
-// number of triangles split.
-int RepairTJunctions(TriangleMesh& mesh, double tolerance) {
-  int repaired = 0;
-  for (int pass = 0; pass < 4; ++pass) {
-    const std::vector<std::pair<int, int>> open = OpenEdges(mesh);
-    if (open.empty()) break;
-    std::vector<int> ends;
-    for (const auto& [a, b] : open) ends.push_back(a), ends.push_back(b);
-    std::sort(ends.begin(), ends.end());
-    ends.erase(std::unique(ends.begin(), ends.end()), ends.end());
-    std::unordered_map<std::uint64_t, char> is_open;
-    for (const auto& [a, b] : open) is_open[EdgeKey(a, b)] = 1;
-    std::vector<Vector3i> triangles;
-    int split_now = 0;
-    for (const Vector3i& t : mesh.triangles) {
-      std::vector<int> polygon;
-      bool split = false;
-      for (int k = 0; k < 3; ++k) {
-        const int a = t[k], b = t[(k + 1) % 3];
-        polygon.push_back(a);
-        if (!is_open.count(EdgeKey(a, b))) continue;
-        const Vector3d pa = mesh.vertices[a], ab = mesh.vertices[b] - pa;
-        const double len2 = ab.squaredNorm();
-        std::vector<std::pair<double, int>> on_edge;
-        for (int v : ends) {
-          if (v == a || v == b) continue;
-          const double s = (mesh.vertices[v] - pa).dot(ab) / len2;
-          if (s <= 0.0 || s >= 1.0) continue;
-          if ((pa + s * ab - mesh.vertices[v]).norm() <= tolerance) on_edge.emplace_back(s, v);
-        }
-        std::sort(on_edge.begin(), on_edge.end());
-        for (const auto& [s, v] : on_edge) polygon.push_back(v);
-        split = split || !on_edge.empty();
-      }
-      if (!split) {
-        triangles.push_back(t);
-        continue;
-      }
-      // Fan from the centroid: the polygon is the triangle with extra points on its edges.
-      const int centre = static_cast<int>(mesh.vertices.size());
-      mesh.vertices.push_back((mesh.vertices[t[0]] + mesh.vertices[t[1]] + mesh.vertices[t[2]]) /
-                              3.0);
-      for (std::size_t i = 0; i < polygon.size(); ++i) {
-        triangles.emplace_back(centre, polygon[i], polygon[(i + 1) % polygon.size()]);
-      }
-      ++split_now;
-    }
-    mesh.triangles = std::move(triangles);
-    repaired += split_now;
-    if (split_now == 0) break;
-  }
-  return repaired;
-}
 
 PreparedMesh PrepareMesh(const TriangleMesh& input, const std::string& name) {
   if (input.triangles.empty()) {
@@ -182,9 +107,10 @@ PreparedMesh PrepareMesh(const TriangleMesh& input, const std::string& name) {
     }
     prepared.mesh.triangles.push_back(u);
   }
-  if (!OpenEdges(prepared.mesh).empty()) {
-    prepared.t_junctions = RepairTJunctions(prepared.mesh, 1e-7 * Diagonal(prepared.mesh.vertices));
-  }
+  const double t_junction_tolerance = 1e-7 * Diagonal(prepared.mesh.vertices);
+  TJunctionRepair repair = SplitTJunctions(std::move(prepared.mesh), t_junction_tolerance);
+  prepared.mesh = std::move(repair.mesh);
+  prepared.t_junctions = static_cast<int>(repair.split_triangles);
   const std::vector<std::pair<int, int>> open = OpenEdges(prepared.mesh);
   if (!open.empty()) {
     const auto& [a, b] = open.front();
@@ -310,7 +236,8 @@ std::vector<ReflexEdge> FindReflexEdges(const TriangleMesh& mesh, const HullPlan
     const double len = n.norm();
     normal[i] = len > 0.0 ? Vector3d(n / len) : Vector3d::Zero();
     for (int k = 0; k < 3; ++k) {
-      auto [it, inserted] = face_of.emplace(EdgeKey(t[k], t[(k + 1) % 3]), static_cast<int>(i));
+      auto [it, inserted] =
+          face_of.emplace(DirectedEdgeKey(t[k], t[(k + 1) % 3]), static_cast<int>(i));
       if (!inserted) it->second = -1;  // non-manifold edge: not a candidate
     }
   }
@@ -320,8 +247,9 @@ std::vector<ReflexEdge> FindReflexEdges(const TriangleMesh& mesh, const HullPlan
     for (int k = 0; k < 3; ++k) {
       const int a = t[k], b = t[(k + 1) % 3];
       if (a > b) continue;  // each undirected edge once
-      auto other = face_of.find(EdgeKey(b, a));
-      if (other == face_of.end() || other->second < 0 || face_of[EdgeKey(a, b)] < 0) continue;
+      auto other = face_of.find(DirectedEdgeKey(b, a));
+      if (other == face_of.end() || other->second < 0 || face_of[DirectedEdgeKey(a, b)] < 0)
+        continue;
       const int j = other->second;
       // Faces at a negligible angle (cap triangles, rounding) do not make a reflex edge.
       if (normal[i].isZero() || normal[j].isZero() || (normal[i] - normal[j]).norm() < 1e-6) {
@@ -341,42 +269,22 @@ std::vector<ReflexEdge> FindReflexEdges(const TriangleMesh& mesh, const HullPlan
 // The connected parts of a mesh (triangles sharing a vertex belong together), each with
 // only its own vertices, in order of their first triangle.
 std::vector<TriangleMesh> SplitComponents(TriangleMesh mesh) {
-  std::vector<int> parent(mesh.vertices.size());
-  std::iota(parent.begin(), parent.end(), 0);
-  auto find = [&](int v) {
-    while (parent[v] != v) v = parent[v] = parent[parent[v]];
-    return v;
-  };
+  internal::DisjointSets sets(mesh.vertices.size());
   for (const Vector3i& t : mesh.triangles) {
-    for (int k = 1; k < 3; ++k) {
-      const int a = find(t[0]), b = find(t[k]);
-      if (a != b) parent[std::max(a, b)] = std::min(a, b);
-    }
+    for (int k = 1; k < 3; ++k) sets.Join(t[0], t[k]);
   }
-  std::unordered_map<int, int> component_of_root;
+  std::unordered_map<std::size_t, int> component_of_root;
   std::vector<std::vector<Vector3i>> triangles;
   for (const Vector3i& t : mesh.triangles) {
-    auto [it, inserted] = component_of_root.emplace(find(t[0]), static_cast<int>(triangles.size()));
+    auto [it, inserted] =
+        component_of_root.emplace(sets.Find(t[0]), static_cast<int>(triangles.size()));
     if (inserted) triangles.emplace_back();
     triangles[it->second].push_back(t);
   }
   if (triangles.size() == 1) return {std::move(mesh)};
   std::vector<TriangleMesh> parts;
-  std::vector<int> remap(mesh.vertices.size(), -1);
-  for (std::vector<Vector3i>& tris : triangles) {
-    TriangleMesh part;
-    for (Vector3i& t : tris) {
-      for (int k = 0; k < 3; ++k) {
-        if (remap[t[k]] < 0) {
-          remap[t[k]] = static_cast<int>(part.vertices.size());
-          part.vertices.push_back(mesh.vertices[t[k]]);
-        }
-        t[k] = remap[t[k]];
-      }
-    }
-    part.triangles = std::move(tris);
-    parts.push_back(std::move(part));
-  }
+  for (std::vector<Vector3i>& tris : triangles)
+    parts.push_back(CompactMesh(mesh.vertices, std::move(tris)));
   return parts;
 }
 

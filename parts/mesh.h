@@ -16,4 +16,10 @@ struct TriangleMesh {
   std::vector<Eigen::Vector3i> triangles;
 };
 
+/// The mesh of `triangles` (indices into `vertices`) with only the vertices they use,
+/// renumbered in the order the triangles first use them (triangle by triangle, corner by
+/// corner). Every index must lie in [0, vertices.size()).
+TriangleMesh CompactMesh(const std::vector<Eigen::Vector3d>& vertices,
+                         std::vector<Eigen::Vector3i> triangles);
+
 }  // namespace asmv::parts

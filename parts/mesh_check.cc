@@ -6,9 +6,9 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <numeric>
 #include <sstream>
 
+#include "parts/mesh_internal.h"
 #include "parts/mesh_repair.h"
 #include "tools/base/number_format.h"
 
@@ -16,23 +16,6 @@ namespace asmv::parts {
 namespace {
 
 std::string Metres(double value) { return Significant(value, 6) + " m"; }
-
-// Union-find over vertex indices, for counting shells.
-class DisjointSets {
- public:
-  explicit DisjointSets(size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
-  size_t Find(size_t i) {
-    while (parent_[i] != i) i = parent_[i] = parent_[parent_[i]];
-    return i;
-  }
-  void Join(size_t a, size_t b) {
-    a = Find(a), b = Find(b);
-    if (a != b) parent_[std::max(a, b)] = std::min(a, b);
-  }
-
- private:
-  std::vector<size_t> parent_;
-};
 
 }  // namespace
 
@@ -66,7 +49,7 @@ MeshReport CheckMesh(const TriangleMesh& mesh, const MeshCheckOptions& options) 
   edges.reserve(3 * mesh.triangles.size());
   std::vector<std::array<int, 3>> sorted_triangles;
   sorted_triangles.reserve(mesh.triangles.size());
-  DisjointSets shells(mesh.vertices.size());
+  internal::DisjointSets shells(mesh.vertices.size());
   std::vector<bool> used(mesh.vertices.size(), false);
   double six_volume = 0.0;
   const int n = static_cast<int>(mesh.vertices.size());

@@ -9,6 +9,7 @@
 #include <unordered_map>
 #include <utility>
 
+#include "parts/mesh_internal.h"
 #include "parts/polygon_triangulation.h"
 
 namespace asmv::parts::internal {
@@ -17,11 +18,6 @@ namespace {
 using Eigen::Vector2d;
 using Eigen::Vector3d;
 using Eigen::Vector3i;
-
-std::uint64_t EdgeKey(int a, int b) {
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
-         static_cast<std::uint32_t>(b);
-}
 
 // Cyclic loops from directed edges; at a vertex with several unused outgoing edges
 // (loops touching at a point) the loop turns the sharpest way that keeps its interior
@@ -114,13 +110,12 @@ std::vector<Vector3i> TriangulatePlanar(const std::vector<Vector3d>& pool,
 // normal is `cap_normal`, then keeps only the vertices the side uses.
 TriangleMesh AssembleSide(const std::vector<Vector3d>& pool, const std::vector<char>& on_plane,
                           std::vector<Vector3i> triangles, const Vector3d& cap_normal) {
-  TriangleMesh side;
-  if (triangles.empty()) return side;
+  if (triangles.empty()) return {};
   std::unordered_map<std::uint64_t, int> count;
   for (const Vector3i& t : triangles) {
     for (int k = 0; k < 3; ++k) {
       const int a = t[k], b = t[(k + 1) % 3];
-      if (on_plane[a] && on_plane[b]) ++count[EdgeKey(a, b)];
+      if (on_plane[a] && on_plane[b]) ++count[DirectedEdgeKey(a, b)];
     }
   }
   std::unordered_map<std::uint64_t, int> emitted;
@@ -129,9 +124,10 @@ TriangleMesh AssembleSide(const std::vector<Vector3d>& pool, const std::vector<c
     for (int k = 0; k < 3; ++k) {
       const int a = t[k], b = t[(k + 1) % 3];
       if (!(on_plane[a] && on_plane[b])) continue;
-      auto reverse = count.find(EdgeKey(b, a));
-      const int excess = count[EdgeKey(a, b)] - (reverse == count.end() ? 0 : reverse->second);
-      int& done = emitted[EdgeKey(a, b)];
+      auto reverse = count.find(DirectedEdgeKey(b, a));
+      const int excess =
+          count[DirectedEdgeKey(a, b)] - (reverse == count.end() ? 0 : reverse->second);
+      int& done = emitted[DirectedEdgeKey(a, b)];
       if (done < excess) {
         ++done;
         cap_edges.emplace_back(b, a);
@@ -141,16 +137,7 @@ TriangleMesh AssembleSide(const std::vector<Vector3d>& pool, const std::vector<c
   if (!cap_edges.empty()) {
     for (const Vector3i& t : TriangulatePlanar(pool, cap_edges, cap_normal)) triangles.push_back(t);
   }
-  std::unordered_map<int, int> remap;
-  for (Vector3i& t : triangles) {
-    for (int k = 0; k < 3; ++k) {
-      auto [it, inserted] = remap.emplace(t[k], static_cast<int>(side.vertices.size()));
-      if (inserted) side.vertices.push_back(pool[t[k]]);
-      t[k] = it->second;
-    }
-  }
-  side.triangles = std::move(triangles);
-  return side;
+  return CompactMesh(pool, std::move(triangles));
 }
 
 }  // namespace
@@ -169,7 +156,7 @@ ClipResult ClipMesh(const TriangleMesh& mesh, const Plane& plane, double on_plan
   std::unordered_map<std::uint64_t, int> cuts;
   auto cut_point = [&](int a, int b) {
     if (a > b) std::swap(a, b);  // the same point whichever triangle asks first
-    auto [it, inserted] = cuts.emplace(EdgeKey(a, b), static_cast<int>(pool.size()));
+    auto [it, inserted] = cuts.emplace(DirectedEdgeKey(a, b), static_cast<int>(pool.size()));
     if (inserted) {
       const double t = s[a] / (s[a] - s[b]);
       pool.push_back(mesh.vertices[a] + t * (mesh.vertices[b] - mesh.vertices[a]));
@@ -224,10 +211,10 @@ int MergeCoplanarFaces(TriangleMesh& mesh, double tolerance_m) {
   std::unordered_map<std::uint64_t, int> triangle_of_edge;
   for (int i = 0; i < nt; ++i) {
     const Vector3i& t = mesh.triangles[i];
-    for (int k = 0; k < 3; ++k) triangle_of_edge[EdgeKey(t[k], t[(k + 1) % 3])] = i;
+    for (int k = 0; k < 3; ++k) triangle_of_edge[DirectedEdgeKey(t[k], t[(k + 1) % 3])] = i;
   }
   auto across = [&](int a, int b) {  // the triangle on the other side of edge a -> b
-    auto it = triangle_of_edge.find(EdgeKey(b, a));
+    auto it = triangle_of_edge.find(DirectedEdgeKey(b, a));
     return it == triangle_of_edge.end() ? -1 : it->second;
   };
   // Regions: triangles joined across edges while all their corners lie within the
@@ -346,20 +333,7 @@ int MergeCoplanarFaces(TriangleMesh& mesh, double tolerance_m) {
       kept.push_back(t);
   }
   if (merged == 0) return 0;
-  // Only the vertices still used.
-  std::vector<int> remap(nv, -1);
-  TriangleMesh result;
-  for (Vector3i& t : kept) {
-    for (int k = 0; k < 3; ++k) {
-      if (remap[t[k]] < 0) {
-        remap[t[k]] = static_cast<int>(result.vertices.size());
-        result.vertices.push_back(mesh.vertices[t[k]]);
-      }
-      t[k] = remap[t[k]];
-    }
-  }
-  result.triangles = std::move(kept);
-  mesh = std::move(result);
+  mesh = CompactMesh(mesh.vertices, std::move(kept));  // only the vertices still used
   return merged;
 }
 

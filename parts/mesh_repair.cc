@@ -4,7 +4,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <string>
 #include <unordered_map>
+#include <utility>
+
+#include "parts/mesh_internal.h"
+#include "tools/base/error.h"
 
 namespace asmv::parts {
 namespace {
@@ -146,38 +151,88 @@ std::vector<TJunction> FindTJunctions(const TriangleMesh& mesh, double tolerance
   return junctions;
 }
 
-TJunctionRepair SplitTJunctions(const TriangleMesh& mesh, double tolerance_m) {
+std::vector<std::pair<int, int>> OpenEdges(const TriangleMesh& mesh) {
+  using internal::DirectedEdgeKey;
+  std::unordered_map<std::uint64_t, int> net;
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      ++net[DirectedEdgeKey(t[k], t[(k + 1) % 3])];
+      --net[DirectedEdgeKey(t[(k + 1) % 3], t[k])];
+    }
+  }
+  std::vector<std::pair<int, int>> open;
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      if (net[DirectedEdgeKey(t[k], t[(k + 1) % 3])] > 0) open.emplace_back(t[k], t[(k + 1) % 3]);
+    }
+  }
+  return open;
+}
+
+TJunctionRepair SplitTJunctions(TriangleMesh mesh, double tolerance_m) {
+  using Eigen::Vector3d;
+  using Eigen::Vector3i;
+  using internal::DirectedEdgeKey;
+  const int n = static_cast<int>(mesh.vertices.size());
+  for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
+    for (int k = 0; k < 3; ++k) {
+      if (mesh.triangles[i][k] < 0 || mesh.triangles[i][k] >= n) {
+        throw Error("triangle " + std::to_string(i) + " refers to vertex " +
+                    std::to_string(mesh.triangles[i][k]) + ", but there are " + std::to_string(n) +
+                    " vertices");
+      }
+    }
+  }
   TJunctionRepair repair;
-  repair.mesh = mesh;
-  // Each pass splits at most one edge per triangle; the fans it makes keep the
-  // triangle's other two edges, so a later pass finds those.
-  constexpr int kMaxPasses = 3 * 4;
-  for (int pass = 0; pass < kMaxPasses; ++pass) {
-    const std::vector<TJunction> junctions = FindTJunctions(repair.mesh, tolerance_m);
-    if (junctions.empty()) break;
-    std::vector<Eigen::Vector3i> triangles;
-    triangles.reserve(repair.mesh.triangles.size() + 2 * junctions.size());
-    size_t next = 0;
-    for (int t = 0; t < static_cast<int>(repair.mesh.triangles.size()); ++t) {
-      const Eigen::Vector3i& tri = repair.mesh.triangles[t];
-      if (next == junctions.size() || junctions[next].triangle != t) {
-        triangles.push_back(tri);
+  for (int pass = 0; pass < 4; ++pass) {
+    const std::vector<std::pair<int, int>> open = OpenEdges(mesh);
+    if (open.empty()) break;
+    std::vector<int> ends;
+    for (const auto& [a, b] : open) ends.push_back(a), ends.push_back(b);
+    std::sort(ends.begin(), ends.end());
+    ends.erase(std::unique(ends.begin(), ends.end()), ends.end());
+    std::unordered_map<std::uint64_t, char> is_open;
+    for (const auto& [a, b] : open) is_open[DirectedEdgeKey(a, b)] = 1;
+    std::vector<Vector3i> triangles;
+    std::size_t split_now = 0;
+    for (const Vector3i& t : mesh.triangles) {
+      std::vector<int> polygon;
+      bool split = false;
+      for (int k = 0; k < 3; ++k) {
+        const int a = t[k], b = t[(k + 1) % 3];
+        polygon.push_back(a);
+        if (!is_open.count(DirectedEdgeKey(a, b))) continue;
+        const Vector3d pa = mesh.vertices[a], ab = mesh.vertices[b] - pa;
+        const double len2 = ab.squaredNorm();
+        std::vector<std::pair<double, int>> on_edge;
+        for (int v : ends) {
+          if (v == a || v == b) continue;
+          const double s = (mesh.vertices[v] - pa).dot(ab) / len2;
+          if (s <= 0.0 || s >= 1.0) continue;
+          if ((pa + s * ab - mesh.vertices[v]).norm() <= tolerance_m) on_edge.emplace_back(s, v);
+        }
+        std::sort(on_edge.begin(), on_edge.end());
+        for (const auto& [s, v] : on_edge) polygon.push_back(v);
+        split = split || !on_edge.empty();
+      }
+      if (!split) {
+        triangles.push_back(t);
         continue;
       }
-      const TJunction& j = junctions[next];
-      const int a = tri[j.corner], b = tri[(j.corner + 1) % 3], c = tri[(j.corner + 2) % 3];
-      int from = a;
-      for (int v : j.on_edge) {
-        triangles.emplace_back(from, v, c);
-        from = v;
+      // Fan from the centroid: the polygon is the triangle with extra points on its edges.
+      const int centre = static_cast<int>(mesh.vertices.size());
+      mesh.vertices.push_back((mesh.vertices[t[0]] + mesh.vertices[t[1]] + mesh.vertices[t[2]]) /
+                              3.0);
+      for (std::size_t i = 0; i < polygon.size(); ++i) {
+        triangles.emplace_back(centre, polygon[i], polygon[(i + 1) % polygon.size()]);
       }
-      triangles.emplace_back(from, b, c);
-      ++repair.split_edges;
-      repair.added_triangles += j.on_edge.size();
-      while (next < junctions.size() && junctions[next].triangle == t) ++next;  // next pass
+      ++split_now;
     }
-    repair.mesh.triangles = std::move(triangles);
+    mesh.triangles = std::move(triangles);
+    repair.split_triangles += split_now;
+    if (split_now == 0) break;
   }
+  repair.mesh = std::move(mesh);
   return repair;
 }
 

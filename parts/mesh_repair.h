@@ -1,10 +1,11 @@
 #pragma once
 // Repair of the one defect of CAD exports that leaves no visible gap but makes a surface
 // open: T-junctions, where a vertex of one face lies on an edge of its neighbour (a
-// subdivided wall meeting an unsubdivided face). Splitting the long edge at those vertices
-// closes the surface without moving any vertex.
+// subdivided wall meeting an unsubdivided face). Splitting the long edge's triangle at those
+// vertices closes the surface without moving any vertex.
 
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 #include "parts/mesh.h"
@@ -19,22 +20,31 @@ struct TJunction {
 };
 
 /// Boundary edges of `mesh` that have other boundary vertices within `tolerance_m` of them
-/// (strictly between the endpoints). Sorted by triangle, then corner.
+/// (strictly between the endpoints). Sorted by triangle, then corner. This is what CheckMesh
+/// counts and reports; SplitTJunctions below closes them.
 std::vector<TJunction> FindTJunctions(const TriangleMesh& mesh, double tolerance_m = 1e-6);
+
+/// Every use of a directed edge a -> b (vertex indices) of `mesh` that its triangles use
+/// more often than the reverse edge b -> a, in triangle order, corner by corner. Empty when
+/// every edge is matched by its reverse: the surface is closed and consistently oriented.
+std::vector<std::pair<int, int>> OpenEdges(const TriangleMesh& mesh);
 
 /// The result of SplitTJunctions.
 struct TJunctionRepair {
-  TriangleMesh mesh;            ///< same vertices; T-junction triangles split into fans
-  std::size_t split_edges = 0;  ///< edges split (over all passes)
-  std::size_t added_triangles = 0;
+  /// The input's vertices, in order, followed by the centroid of each split triangle; the
+  /// split triangles replaced by their fans.
+  TriangleMesh mesh;
+  std::size_t split_triangles = 0;  ///< over all passes
 };
 
-/// Splits every T-junction edge of `mesh` at the vertices lying on it: the owning
-/// triangle (a, b, c) with vertices v1..vk on a->b becomes (a, v1, c), (v1, v2, c), ...,
-/// (vk, b, c), which keeps its orientation. Repeats until no edge is left to split (a
-/// triangle may have T-junctions on several edges). Vertices are never moved or added;
-/// a closed mesh comes back unchanged. `tolerance_m`: how far off the edge a vertex may
-/// be and still lie on it (the default, 1 um, covers coordinates printed to 6 decimals).
-TJunctionRepair SplitTJunctions(const TriangleMesh& mesh, double tolerance_m = 1e-6);
+/// Closes T-junctions: every triangle with an open edge (OpenEdges) on which endpoints of
+/// other open edges lie, within `tolerance_m` and strictly between the edge's ends, becomes
+/// a fan around its centroid through its corners and, along each of its open edges, those
+/// vertices in order; the fan keeps the triangle's plane and orientation. All the edges of
+/// a triangle are split in one pass; passes repeat while open edges are left and a pass
+/// splits something, four at most. A mesh without open edges comes back unchanged. The
+/// convex decomposition closes its input with this (tolerance 1e-7 of the bounding-box
+/// diagonal). Throws asmv::Error when a triangle indexes a vertex that does not exist.
+TJunctionRepair SplitTJunctions(TriangleMesh mesh, double tolerance_m = 1e-6);
 
 }  // namespace asmv::parts

@@ -10,6 +10,8 @@
 #include <unordered_map>
 #include <utility>
 
+#include "parts/mesh_internal.h"
+
 namespace asmv::parts::internal {
 
 using Eigen::Vector3d;
@@ -165,17 +167,13 @@ struct FlatRegions {
   FlatRegions(const TriangleMesh& mesh, double tolerance) {
     const int n = static_cast<int>(mesh.triangles.size());
     std::unordered_map<std::uint64_t, int> face_of;
-    auto key = [](int a, int b) {
-      return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
-             static_cast<std::uint32_t>(b);
-    };
     std::vector<Vector3d> tri_normal(n);
     for (int i = 0; i < n; ++i) {
       const Eigen::Vector3i& t = mesh.triangles[i];
       const Vector3d v = (mesh.vertices[t[1]] - mesh.vertices[t[0]])
                              .cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]);
       tri_normal[i] = v.norm() > 0.0 ? Vector3d(v.normalized()) : Vector3d::Zero();
-      for (int k = 0; k < 3; ++k) face_of.emplace(key(t[k], t[(k + 1) % 3]), i);
+      for (int k = 0; k < 3; ++k) face_of.emplace(DirectedEdgeKey(t[k], t[(k + 1) % 3]), i);
     }
     region_of.assign(n, -1);
     for (int seed = 0; seed < n; ++seed) {
@@ -195,7 +193,7 @@ struct FlatRegions {
         members.push_back(i);
         const Eigen::Vector3i& t = mesh.triangles[i];
         for (int k = 0; k < 3; ++k) {
-          auto it = face_of.find(key(t[(k + 1) % 3], t[k]));
+          auto it = face_of.find(DirectedEdgeKey(t[(k + 1) % 3], t[k]));
           if (it == face_of.end() || region_of[it->second] >= 0) continue;
           const int j = it->second;
           const Eigen::Vector3i& u = mesh.triangles[j];
@@ -211,7 +209,7 @@ struct FlatRegions {
       for (int i : members) {
         const Eigen::Vector3i& t = mesh.triangles[i];
         for (int k = 0; k < 3; ++k) {
-          auto it = face_of.find(key(t[(k + 1) % 3], t[k]));
+          auto it = face_of.find(DirectedEdgeKey(t[(k + 1) % 3], t[k]));
           if (it == face_of.end() || region_of[it->second] != r) {
             outline[r].emplace_back(mesh.vertices[t[k]], mesh.vertices[t[(k + 1) % 3]]);
           }
