@@ -4,6 +4,7 @@ asmv_add_library(sim
     bullet/collision_world.cc
     replay.cc
     scene.cc
+    scene_writer.cc
     sweep_oracle.cc
     trace.cc
     trace_synth.cc

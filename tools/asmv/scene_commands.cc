@@ -6,17 +6,17 @@
 #include <filesystem>
 #include <iostream>
 #include <set>
-#include <sstream>
 
 #include "parts/convex_decomposition.h"
 #include "parts/mass_properties.h"
 #include "parts/mesh_check.h"
 #include "parts/mesh_import.h"
-#include "tools/base/error.h"
 #include "sim/scene.h"
+#include "sim/scene_writer.h"
 #include "tools/asmv/commands.h"
-#include "tools/base/number_format.h"
 #include "tools/base/atomic_file.h"
+#include "tools/base/error.h"
+#include "tools/base/number_format.h"
 
 namespace asmv::cli {
 namespace {
@@ -79,22 +79,16 @@ std::vector<fs::path> MeshFiles(const std::vector<std::string>& inputs) {
   return files;
 }
 
-// A length in the scene's unit, to a micrometre, without trailing zeros.
-std::string Length(double metres, double metres_per_unit) {
-  // Micrometre resolution whatever the unit.
-  return Trimmed(metres / metres_per_unit,
-                                static_cast<int>(std::lround(6 + std::log10(metres_per_unit))));
-}
-
-// A pose without rotation, position in the scene's unit.
-std::string Position(const Vector3d& p_m, double metres_per_unit) {
-  return "{position: [" + Length(p_m.x(), metres_per_unit) + ", " + Length(p_m.y(), metres_per_unit) + ", " +
-         Length(p_m.z(), metres_per_unit) + "], rpy_deg: [0, 0, 0]}";
+// A pose without rotation.
+Eigen::Isometry3d Translation(const Vector3d& p) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = p;
+  return X;
 }
 
 struct AuthoredPart {
   std::string id;
-  std::string mesh_relative;  // to the scene file's folder
+  std::string mesh_path;  // absolute
   parts::MeshReport report;
   parts::MassProperties mass;
   Vector3d start_m = Vector3d::Zero();  // X_WP translation at the start
@@ -130,7 +124,7 @@ void RunInit(const InitOptions& options) {
       throw Error(message);
     }
     part.mass = parts::ComputeMassProperties(mesh.mesh, options.density_kg_m3);
-    part.mesh_relative = fs::absolute(file).lexically_relative(output_dir).string();
+    part.mesh_path = fs::absolute(file).string();
     assembly_lo = assembly_lo.cwiseMin(part.report.min_corner_m);
     assembly_hi = assembly_hi.cwiseMax(part.report.max_corner_m);
     authored.push_back(std::move(part));
@@ -171,25 +165,26 @@ void RunInit(const InitOptions& options) {
   const size_t first_part = options.assembled ? 1 : 0;
   for (size_t i = 0; i < authored.size(); ++i) authored[i].start_m = placement(first_part + i);
 
-  std::ostringstream out;
-  out << "# Scene authored by `asmv scene init` from " << authored.size() << " mesh files.\n"
-      << "# Part frames are the mesh files' frames. Add mate frames, a robot and a trace as needed.\n"
-      << "version: 1\n"
-      << "units: " << sim::LengthUnitName(*unit) << "\n"
-      << "workstation:\n"
-      << "  table:\n"
-      << "    size: [" << Length(table_size.x(), metres_per_unit) << ", " << Length(table_size.y(), metres_per_unit)
-      << ", " << Length(table_size.z(), metres_per_unit) << "]\n"
-      << "    pose: " << Position(Vector3d(0, 0, -table_size.z() / 2), metres_per_unit) << "\n"
-      << "parts:\n";
+  sim::Scene scene;
+  scene.directory = output_dir.string();
+  scene.units = *unit;
+  scene.workstation.table_size_m = table_size;
+  scene.workstation.X_WT = Translation(Vector3d(0, 0, -table_size.z() / 2));
+  sim::SceneWriteOptions write;
+  write.header_comments = {
+      "Scene authored by `asmv scene init` from " + std::to_string(authored.size()) +
+          " mesh files.",
+      "Part frames are the mesh files' frames. Add mate frames, a robot and a trace as needed."};
   for (const AuthoredPart& part : authored) {
-    out << "  # " << part.report.triangle_count << " triangles, volume " << Significant(part.mass.volume_m3, 6)
-        << " m^3, mass " << Significant(part.mass.mass_kg, 6) << " kg\n"
-        << "  - id: " << part.id << "\n"
-        << "    mesh: " << part.mesh_relative << "\n"
-        << "    density: " << Significant(options.density_kg_m3, 6) << "\n"
-        << "    start_pose: " << Position(part.start_m, metres_per_unit) << "\n";
-    if (options.assembled) out << "    assembled_pose: " << Position(placement(0), metres_per_unit) << "\n";
+    sim::ScenePart& scene_part = scene.parts.emplace_back();
+    scene_part.id = part.id;
+    scene_part.mesh_path = part.mesh_path;
+    scene_part.density_kg_m3 = options.density_kg_m3;
+    scene_part.X_WP_start = Translation(part.start_m);
+    if (options.assembled) scene_part.X_WP_assembled = Translation(placement(0));
+    write.part_comments.push_back(std::to_string(part.report.triangle_count) +
+                                  " triangles, volume " + Significant(part.mass.volume_m3, 6) +
+                                  " m^3, mass " + Significant(part.mass.mass_kg, 6) + " kg");
   }
   if (options.assembled) {
     // Meshes that share an origin and a size were probably not exported in assembly
@@ -207,7 +202,7 @@ void RunInit(const InitOptions& options) {
       }
     }
   }
-  WriteFileAtomically(options.output, out.str());
+  WriteFileAtomically(options.output, sim::FormatSceneYaml(scene, write));
   std::cout << "wrote " << options.output << ": " << authored.size() << " parts, table "
             << Significant(table_size.x(), 6) << " x " << Significant(table_size.y(), 6) << " m\n";
 }

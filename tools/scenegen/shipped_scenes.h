@@ -9,11 +9,11 @@
 // robot's TCP. Every pose here is in metres.
 
 #include <Eigen/Geometry>
-
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "parts/collision_shape.h"
 #include "parts/frames.h"
 #include "parts/mesh.h"
 
@@ -31,9 +31,9 @@ struct ScenePartDesign {
   std::string paper_name;   ///< "P1".."Pn": the part's place in the taught order
   std::string description;  ///< one line for the scene file's comment
   parts::TriangleMesh mesh_P;  ///< closed, outward oriented, part frame P, metres
-  /// The scene file's `collision:` value: "decompose", or a block of explicit primitives
-  /// (YAML lines indented for the part, millimetres) for parts that are exactly primitives.
-  std::string collision_yaml = "decompose";
+  /// Explicit collision primitives (poses X_PS) for parts that are exactly primitives;
+  /// empty: the part's mesh is decomposed.
+  std::vector<parts::CollisionShape> collision_primitives;
   double density_kg_m3 = 7850;
   double friction = 0.5;
   Eigen::Isometry3d X_WP_start = Eigen::Isometry3d::Identity();
