@@ -8,6 +8,7 @@ asmv_add_library(sim
     plan_pipeline.cc
     replay.cc
     scene.cc
+    scene_writer.cc
     stability.cc
     sweep_oracle.cc
     trace.cc

@@ -27,7 +27,6 @@ ScenePartDesign AluminiumBox(const std::string& id, const std::string& descripti
                              const Vector3d& size_mm, const Isometry3d& X_WP_start,
                              const Isometry3d& X_WP_assembled, std::vector<MateFrame> frames,
                              const Isometry3d& X_PG) {
-  const std::string half_height = Trimmed(size_mm.z() / 2, 3);
   return ScenePartDesign{
       .id = id,
       .paper_name = {},
@@ -35,9 +34,8 @@ ScenePartDesign AluminiumBox(const std::string& id, const std::string& descripti
       .mesh_P =
           parts::TransformMesh(At(0, 0, size_mm.z() / 2),
                                parts::MakeBox(MmPoint(size_mm.x(), size_mm.y(), size_mm.z()))),
-      .collision_yaml = "\n      primitives:\n        - box: {size: [" + Trimmed(size_mm.x(), 3) +
-                        ", " + Trimmed(size_mm.y(), 3) + ", " + Trimmed(size_mm.z(), 3) +
-                        "], pose: {position: [0, 0, " + half_height + "]}}",
+      .collision_primitives = {parts::BoxShape{MmPoint(size_mm.x() / 2, size_mm.y() / 2, size_mm.z() / 2),
+                                               At(0, 0, size_mm.z() / 2)}},
       .density_kg_m3 = kAluminium_kg_m3,
       .X_WP_start = X_WP_start,
       .X_WP_assembled = X_WP_assembled,
