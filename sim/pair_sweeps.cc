@@ -21,7 +21,7 @@ struct TaskSweeps {
 
 planner::SweepHit ToHit(const ObstacleHit& hit, const TaskReplay& task, const std::string& moving) {
   planner::SweepHit out;
-  out.sample = task.first_sample + std::min(hit.sample, static_cast<int>(task.X_WP.size()) - 2);
+  out.sample = TraceSample(task, hit.sample);
   out.time_s = hit.time_s;
   out.point_W = {hit.point_W.x(), hit.point_W.y(), hit.point_W.z()};
   out.depth_m = hit.depth_m;
@@ -54,18 +54,7 @@ void SweepTask(CollisionWorld& world, const Scene& scene, const ReplayResult& re
   for (const ObstacleHit& hit : swept.hits) result.part[hit.obstacle] = ToHit(hit, task, task.part);
   if (link_body.empty() || task.q.empty()) return;
   const ReplayRobot& robot = *replay.robot;
-  std::vector<SweepRequest> paths(robot.links.size());
-  for (size_t l = 0; l < robot.links.size(); ++l) {
-    paths[l].body = link_body[l];
-    paths[l].ignore = ignore;
-  }
-  for (size_t s = 0; s + 1 < task.q.size(); ++s) {
-    const std::vector<Eigen::Isometry3d> X_RL = robot.chain->LinkPoses(task.q[s]);
-    for (size_t l = 0; l < robot.links.size(); ++l) {
-      paths[l].X_WB.push_back(robot.X_WR * X_RL[robot.links[l].link]);
-      paths[l].time_s.push_back(task.time_s[s]);
-    }
-  }
+  const std::vector<SweepRequest> paths = RobotLinkSweeps(robot, task, link_body, ignore);
   for (size_t l = 0; l < robot.links.size(); ++l) {
     const SweepResult link_swept = world.Sweep(paths[l], sweep_options);
     result.casts += link_swept.casts;

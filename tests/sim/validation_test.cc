@@ -14,7 +14,9 @@
 #include "parts/mass_properties.h"
 #include "planner/first_failure.h"
 #include "planner/subassembly_lattice.h"
+#include "sim/plan_pipeline.h"
 #include "sim/replay.h"
+#include "tests/test_support.h"
 #include "tests/sim/hand_scene.h"
 
 namespace asmv::sim {
@@ -175,6 +177,28 @@ TEST(ValidationTest, SameResultsForAnyJobCount) {
     }
     EXPECT_EQ(result->steps, other.steps);
   }
+}
+
+// The shipped bridge: for each of its 12 feasible sequences the step-by-step replay reaches
+// the lattice's verdict at the same step (scenes/bridge/README.md has them worked by hand;
+// tests/tools/validate_command_test.cc checks those).
+TEST(ValidationTest, BridgeStepByStepReplayAgreesWithTheLattice) {
+  PlanRequest request;
+  request.scene_path = asmv::testing::SourceDir() + "/scenes/bridge";
+  request.options.sequence_limit = 0;
+  const auto plan = std::make_shared<const PlanResult>(RunPlanPipeline(request));
+  const std::shared_ptr<const ReplayResult> replay(plan, &plan->replay);
+  ASSERT_EQ(plan->sequences.size(), 12u);
+  SequenceValidator validator(plan->scene, replay, plan->graph);
+  int failing = 0;
+  for (const std::vector<planner::Vertex>& sequence : plan->sequences) {
+    const SequenceVerdict lattice = validator.Judge(sequence);
+    const SequenceVerdict replayed = ReplaySequence(*plan->scene, plan->replay, sequence);
+    EXPECT_EQ(replayed.verdict, lattice.verdict);
+    EXPECT_EQ(replayed.step, lattice.step);
+    failing += lattice.verdict != Verdict::kValid;
+  }
+  EXPECT_EQ(failing, 7);  // 4 unstable + 3 blocked
 }
 
 }  // namespace

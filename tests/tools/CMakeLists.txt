@@ -7,3 +7,4 @@ asmv_add_test(shipped_scenes_test SOURCES shipped_scenes_test.cc LIBS asmv::scen
 asmv_add_test(plan_command_test SOURCES plan_command_test.cc LIBS nlohmann_json::nlohmann_json)
 asmv_add_test(plan_report_test SOURCES plan_report_test.cc LIBS asmv::report)
 asmv_add_test(sequence_file_test SOURCES sequence_file_test.cc LIBS asmv::report)
+asmv_add_test(validate_command_test SOURCES validate_command_test.cc LIBS nlohmann_json::nlohmann_json)
