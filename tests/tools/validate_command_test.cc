@@ -121,6 +121,11 @@ TEST(ValidateCommandTest, SameFilesForAnyJobsAndAfterResume) {
   const nlohmann::json full = nlohmann::json::parse(Read(dir + "/one/summary.json"));
   EXPECT_EQ(run["resumed_subassemblies"], 5);
   EXPECT_EQ(run["settled_this_run"].get<int>() + 5, full["subassemblies_settled"].get<int>());
+  // Resuming a finished run settles nothing again.
+  ASSERT_EQ(RunAsmv({"validate", Bridge(), "--out", dir + "/one", "--resume"}).exit_code, 0);
+  const nlohmann::json again = nlohmann::json::parse(Read(dir + "/one/run.json"));
+  EXPECT_EQ(again["settled_this_run"], 0);
+  EXPECT_EQ(again["resumed_subassemblies"], full["subassemblies_settled"]);
 }
 
 // A candidate from elsewhere that breaks the mate constraint is checked physically: the beam

@@ -146,9 +146,12 @@ class Journal {
       try {
         json = Json::parse(text.substr(begin, end - begin));
       } catch (const nlohmann::json::parse_error&) {
-        throw Error(path_ + ":" + std::to_string(line) + ": not a settle record (remove the file to start over)");
+        throw Error(path_ + ":" + std::to_string(line) + ": not a result record (remove the file to start over)");
       }
-      rows.push_back(report::SubassemblyFromJson(json, part_ids, path_ + ":" + std::to_string(line)));
+      // lattice.jsonl of a finished run also lists placements; only settles are read back.
+      if (!json.contains("placement")) {
+        rows.push_back(report::SubassemblyFromJson(json, part_ids, path_ + ":" + std::to_string(line)));
+      }
       begin = end + 1;
     }
     return rows;
@@ -264,9 +267,13 @@ void RunValidate(const ValidateArguments& args) {
   sim::SequenceValidator validator(plan.scene, replay, plan.graph, options);
   size_t resumed = 0;
   if (journal && args.resume) {
-    for (auto& [parts, result] : journal->Read(part_ids)) {
-      validator.Adopt(parts, std::make_shared<const sim::StabilityResult>(std::move(result)));
-      ++resumed;
+    // The settles of a finished earlier run (lattice.jsonl), then those of an interrupted one.
+    for (const std::string& path : {(fs::path(args.out) / "lattice.jsonl").string(), journal->path()}) {
+      for (auto& [parts, result] : Journal(path).Read(part_ids)) {
+        if (validator.Settled(parts)) continue;
+        validator.Adopt(parts, std::make_shared<const sim::StabilityResult>(std::move(result)));
+        ++resumed;
+      }
     }
   }
   phases.Done("sweeps");
