@@ -25,7 +25,8 @@ bool SamePhysics(const PhysicsSettings& a, const PhysicsSettings& b) {
   return a.time_step_s == b.time_step_s && a.gravity_m_s2 == b.gravity_m_s2 &&
          a.touch_tolerance_m == b.touch_tolerance_m &&
          a.alignment_distance_m == b.alignment_distance_m &&
-         a.alignment_angle_rad == b.alignment_angle_rad;
+         a.alignment_angle_rad == b.alignment_angle_rad && a.settle_time_s == b.settle_time_s &&
+         a.stable_drift_m == b.stable_drift_m && a.stable_tilt_rad == b.stable_tilt_rad;
 }
 
 class SceneYamlWriter {
@@ -121,6 +122,18 @@ class SceneYamlWriter {
          << "  alignment_distance: " << Length(physics.alignment_distance_m) << "\n"
          << "  alignment_angle_deg: "
          << Trimmed(physics.alignment_angle_rad * kDegPerRad, kAngleDecimals) << "\n";
+    // The stability settings only when set: scenes written before they existed stay the same.
+    const PhysicsSettings defaults;
+    if (physics.settle_time_s != defaults.settle_time_s) {
+      out_ << "  settle_time: " << Number(physics.settle_time_s) << "\n";
+    }
+    if (physics.stable_drift_m != defaults.stable_drift_m) {
+      out_ << "  stable_drift: " << Length(physics.stable_drift_m) << "\n";
+    }
+    if (physics.stable_tilt_rad != defaults.stable_tilt_rad) {
+      out_ << "  stable_tilt_deg: " << Trimmed(physics.stable_tilt_rad * kDegPerRad, kAngleDecimals)
+           << "\n";
+    }
   }
 
   void WriteCollision(const ScenePart& part) {

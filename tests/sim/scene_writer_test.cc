@@ -172,6 +172,9 @@ TEST(SceneWriterTest, LoadSceneReadsBackWhatWasWritten) {
   scene.physics.time_step_s = 1.0 / 500.0;
   scene.physics.gravity_m_s2 = Vector3d(0, -1.5, -9.7);
   scene.physics.alignment_angle_rad = 5 * kRadPerDeg;
+  scene.physics.settle_time_s = 2.5;
+  scene.physics.stable_drift_m = 0.5e-3;
+  scene.physics.stable_tilt_rad = 2 * kRadPerDeg;
   SceneRobot& robot = scene.robot.emplace();
   robot.urdf_path = testing::SourceDir() + "/robots/ur5e/ur5e_gripper.urdf";
   robot.X_WR = At(0, -0.1, 0);
@@ -197,6 +200,9 @@ TEST(SceneWriterTest, LoadSceneReadsBackWhatWasWritten) {
   EXPECT_EQ(loaded.physics.time_step_s, scene.physics.time_step_s);  // shortest round trip
   EXPECT_EQ(loaded.physics.gravity_m_s2, scene.physics.gravity_m_s2);
   EXPECT_NEAR(loaded.physics.alignment_angle_rad, scene.physics.alignment_angle_rad, 1e-12);
+  EXPECT_EQ(loaded.physics.settle_time_s, scene.physics.settle_time_s);
+  EXPECT_NEAR(loaded.physics.stable_drift_m, scene.physics.stable_drift_m, 1e-12);
+  EXPECT_NEAR(loaded.physics.stable_tilt_rad, scene.physics.stable_tilt_rad, 1e-12);
   ASSERT_TRUE(loaded.robot.has_value());
   EXPECT_EQ(fs::path(loaded.robot->urdf_path), fs::path(robot.urdf_path).lexically_normal());
   EXPECT_TRUE(loaded.robot->X_WR.isApprox(robot.X_WR, kRotationTolerance));
