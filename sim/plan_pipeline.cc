@@ -12,21 +12,6 @@
 namespace asmv::sim {
 namespace {
 
-// Wall time per phase, in the order run.
-class PhaseClock {
- public:
-  explicit PhaseClock(std::vector<PlanPhase>& phases) : phases_(phases) {}
-  void Done(const std::string& name) {
-    const auto now = std::chrono::steady_clock::now();
-    phases_.push_back({name, std::chrono::duration<double>(now - last_).count()});
-    last_ = now;
-  }
-
- private:
-  std::vector<PlanPhase>& phases_;
-  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
-};
-
 }  // namespace
 
 void RequireUsableReplay(const ReplayResult& replay, const Scene& scene,

@@ -5,6 +5,7 @@
 //
 // Frames and units as in sim/replay.h; times in seconds.
 
+#include <chrono>
 #include <memory>
 #include <string>
 #include <vector>
@@ -49,6 +50,22 @@ struct PlanPhase {
   std::string
       name;  ///< "scene", "trace", "collision shapes", "replay", "sweeps", "deduction", "sequences"
   double wall_s = 0;
+};
+
+/// Records the wall time of consecutive phases into `phases`, in the order run: each Done()
+/// closes the phase that began at the previous one (or at construction).
+class PhaseClock {
+ public:
+  explicit PhaseClock(std::vector<PlanPhase>& phases) : phases_(phases) {}
+  void Done(const std::string& name) {
+    const auto now = std::chrono::steady_clock::now();
+    phases_.push_back({name, std::chrono::duration<double>(now - last_).count()});
+    last_ = now;
+  }
+
+ private:
+  std::vector<PlanPhase>& phases_;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
 };
 
 /// A mate made at the release of a task.

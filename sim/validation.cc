@@ -7,15 +7,10 @@
 #include <mutex>
 #include <thread>
 
-#include "sim/pair_sweeps.h"
 #include "tools/base/error.h"
 #include "tools/base/number_format.h"
 
 namespace asmv::sim {
-
-struct SequenceValidator::PairHits {
-  PairSweeps sweeps;
-};
 
 namespace {
 
@@ -95,12 +90,10 @@ SequenceValidator::SequenceValidator(std::shared_ptr<const Scene> scene,
   sweep_options.robot = options_.robot;
   sweep_options.later_parts_only = false;
   sweep_options.threads = std::max(1, options_.jobs);
-  hits_ = std::make_unique<PairHits>(PairHits{SweepPairs(*scene_, *replay_, sweep_options)});
-  stats_.casts = hits_->sweeps.casts;
-  stats_.sweeps = hits_->sweeps.sweeps;
+  hits_ = SweepPairs(*scene_, *replay_, sweep_options);
+  stats_.casts = hits_.casts;
+  stats_.sweeps = hits_.sweeps;
 }
-
-SequenceValidator::~SequenceValidator() = default;
 
 std::shared_ptr<const StabilityResult> SequenceValidator::SettleOne(const PartSet& parts) const {
   std::vector<StaticBodySpec> statics;
@@ -171,8 +164,6 @@ void SequenceValidator::SettleAll(const std::vector<PartSet>& sets) {
   for (size_t k = 0; k < todo.size(); ++k) {
     settled_[todo[k].words()] = results[k];
     ++stats_.subassemblies_settled;
-    stats_.physics_steps += results[k]->steps;
-    stats_.simulated_s += results[k]->simulated_time_s;
   }
 }
 
@@ -210,7 +201,6 @@ const PlacementCheck& SequenceValidator::Check(const PartSet& before, planner::V
   const int part = vertex.value();
   auto key = std::make_pair(before.words(), part);
   if (const auto it = checks_.find(key); it != checks_.end()) return it->second;
-  ++stats_.placements_judged;
   PlacementCheck check;
   const TaskReplay& task = replay_->tasks[part];
   // Reach first: it does not depend on the order, and without it there is no motion to check.
@@ -226,7 +216,7 @@ const PlacementCheck& SequenceValidator::Check(const PartSet& before, planner::V
   // Then the part's own path, then the robot's motion, against every part in place; the
   // earliest contact names the blocker.
   for (const bool robot : {false, true}) {
-    const auto& hits = robot ? hits_->sweeps.robot : hits_->sweeps.part;
+    const auto& hits = robot ? hits_.robot : hits_.part;
     const planner::SweepHit* first = nullptr;
     int obstacle = -1;
     for (planner::Vertex v : before.Members()) {

@@ -24,6 +24,7 @@
 #include "planner/precedence_graph.h"
 #include "planner/subassembly_lattice.h"
 #include "robots/kinematics.h"
+#include "sim/pair_sweeps.h"
 #include "sim/replay.h"
 #include "sim/scene.h"
 #include "sim/stability.h"
@@ -99,14 +100,11 @@ struct SequenceVerdict {
   std::vector<planner::Edge> violates;
 };
 
-/// Counters for reports and benchmarks.
+/// Counters of the work this validator did (settles adopted from earlier runs excluded).
 struct ValidationStats {
   size_t subassemblies_settled = 0;
-  size_t placements_judged = 0;
-  std::int64_t physics_steps = 0;
-  double simulated_s = 0;
-  long casts = 0;
-  int sweeps = 0;
+  long casts = 0;  ///< convex casts of the pair sweeps
+  int sweeps = 0;  ///< paths swept
 };
 
 /// Judges placements and sequences of a replayed scene. Sweeps every task against every
@@ -118,7 +116,6 @@ class SequenceValidator {
   SequenceValidator(std::shared_ptr<const Scene> scene,
                     std::shared_ptr<const ReplayResult> replay, planner::PrecedenceGraph graph,
                     ValidationOptions options = {});
-  ~SequenceValidator();
 
   int part_count() const { return static_cast<int>(replay_->tasks.size()); }
   const planner::PrecedenceGraph& graph() const { return graph_; }
@@ -153,7 +150,6 @@ class SequenceValidator {
   const ValidationStats& stats() const { return stats_; }
 
  private:
-  struct PairHits;
   void SettleAll(const std::vector<planner::PartSet>& sets);
   std::shared_ptr<const StabilityResult> SettleOne(const planner::PartSet& parts) const;
 
@@ -162,7 +158,7 @@ class SequenceValidator {
   planner::PrecedenceGraph graph_;
   ValidationOptions options_;
   StabilityOptions stability_;
-  std::unique_ptr<PairHits> hits_;
+  PairSweeps hits_;
   std::map<std::vector<uint64_t>, std::shared_ptr<const StabilityResult>> settled_;
   std::map<std::pair<std::vector<uint64_t>, int>, PlacementCheck> checks_;
   ValidationStats stats_;

@@ -26,6 +26,7 @@
 #include "tools/base/atomic_file.h"
 #include "tools/base/error.h"
 #include "tools/base/number_format.h"
+#include "tools/report/plan_report.h"
 #include "tools/report/sequence_file.h"
 #include "tools/report/validation_json.h"
 
@@ -54,31 +55,11 @@ struct ValidateArguments {
   int show = 20;
 };
 
-// Wall time per phase, in the order run.
-class Phases {
- public:
-  void Done(const std::string& name) {
-    const auto now = std::chrono::steady_clock::now();
-    phases_.push_back({name, std::chrono::duration<double>(now - last_).count()});
-    last_ = now;
-  }
-  Json ToJson() const {
-    Json json = Json::object();
-    for (const auto& [name, seconds] : phases_) json[name] = seconds;
-    return json;
-  }
-
- private:
-  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
-  std::vector<std::pair<std::string, double>> phases_;
-};
-
 // One sequence to validate: its rank in tree order (absent for a candidate outside the
-// tree), its parts, and the line it came from (candidates).
+// tree) and its parts.
 struct Selected {
   std::optional<mpz_class> rank;
   std::vector<planner::Vertex> parts;
-  int line = 0;
 };
 
 std::pair<mpz_class, mpz_class> ParseRange(const std::string& text, const mpz_class& total) {
@@ -191,7 +172,8 @@ void RunValidate(const ValidateArguments& args) {
                     !args.range.empty() + (args.sample > 0);
   if (modes > 1) throw Error("choose one of --all, --sequence, --sequences, --range, --sample");
   if (args.resume && args.out.empty()) throw Error("--resume needs --out DIR (where the interrupted run wrote)");
-  Phases phases;
+  std::vector<sim::PlanPhase> timings;
+  sim::PhaseClock phases(timings);
   sim::PlanRequest request;
   request.scene_path = args.scene;
   request.options.threads = args.jobs;
@@ -217,20 +199,20 @@ void RunValidate(const ValidateArguments& args) {
     for (const report::CandidateSequence& c : candidates) {
       std::vector<planner::Vertex> parts;
       for (int k : c.parts) parts.push_back(planner::Vertex(k));
-      selected.push_back({tree.Rank(index, parts), parts, c.line});
+      selected.push_back({tree.Rank(index, parts), parts});
     }
   } else if (!args.range.empty()) {
     selection = "range";
     const auto [from, to] = ParseRange(args.range, index.total());
     auto cursor = tree.At(index, from);
     for (mpz_class rank = from; rank < to && !cursor.done(); ++rank) {
-      selected.push_back({rank, {cursor.sequence().begin(), cursor.sequence().end()}, 0});
+      selected.push_back({rank, {cursor.sequence().begin(), cursor.sequence().end()}});
       cursor.Next();
     }
   } else if (args.sample > 0) {
     selection = "sample";
     for (std::vector<planner::Vertex>& parts : tree.Sample(index, args.sample, static_cast<uint64_t>(args.seed))) {
-      selected.push_back({tree.Rank(index, parts), std::move(parts), 0});
+      selected.push_back({tree.Rank(index, parts), std::move(parts)});
     }
   } else {
     selection = "all";
@@ -240,7 +222,7 @@ void RunValidate(const ValidateArguments& args) {
     }
     auto cursor = tree.Begin();
     for (mpz_class rank = 0; !cursor.done(); ++rank) {
-      selected.push_back({rank, {cursor.sequence().begin(), cursor.sequence().end()}, 0});
+      selected.push_back({rank, {cursor.sequence().begin(), cursor.sequence().end()}});
       if (!cursor.Next()) break;
     }
   }
@@ -331,8 +313,9 @@ void RunValidate(const ValidateArguments& args) {
     summary["lattice_subassemblies"] = lattice->size();
     summary["lattice_transitions"] = lattice->transition_count();
   }
-  summary["taught"] = report::SequenceRowJson(index.total() > 0 ? std::optional<std::string>(tree.Rank(index, taught)->get_str()) : std::nullopt,
-                                              taught, taught_verdict, part_ids, std::nullopt);
+  // The taught order is always in the tree: the deduction only puts parts after earlier ones.
+  summary["taught"] = report::SequenceRowJson(tree.Rank(index, taught)->get_str(), taught, taught_verdict,
+                                              part_ids, std::nullopt);
   std::int64_t steps = 0;
   double simulated = 0;
   for (const auto& [words, result] : validator.settled()) steps += result->steps, simulated += result->simulated_time_s;
@@ -346,24 +329,26 @@ void RunValidate(const ValidateArguments& args) {
 
   if (!args.out.empty()) {
     std::vector<Json> lattice_rows;
-    for (const auto& [words, result] : validator.settled()) {
+    const auto set_of = [n](const std::vector<uint64_t>& words) {
       planner::PartSet parts(n);
-      for (int k = 0; k < n; ++k) if ((words[k >> 6] >> (k & 63)) & 1u) parts.insert(planner::Vertex(k));
-      Json row = report::SubassemblyJson(parts, *result, part_ids);
-      lattice_rows.push_back(std::move(row));
+      for (int k = 0; k < n; ++k) {
+        if ((words[k >> 6] >> (k & 63)) & 1u) parts.insert(planner::Vertex(k));
+      }
+      return parts;
+    };
+    for (const auto& [words, result] : validator.settled()) {
+      lattice_rows.push_back(report::SubassemblyJson(set_of(words), *result, part_ids));
     }
     for (const auto& [key, check] : validator.checks()) {
-      planner::PartSet before(n);
-      for (int k = 0; k < n; ++k) if ((key.first[k >> 6] >> (k & 63)) & 1u) before.insert(planner::Vertex(k));
       Json ids = Json::array();
-      for (planner::Vertex v : before.Members()) ids.push_back(part_ids[v.value()]);
+      for (planner::Vertex v : set_of(key.first).Members()) ids.push_back(part_ids[v.value()]);
       Json row;
       row["placement"] = {{"onto", ids}, {"part", part_ids[key.second]}, {"verdict", sim::VerdictName(check.verdict)},
                           {"cause", check.verdict == sim::Verdict::kValid ? Json() : Json(check.cause)}};
       lattice_rows.push_back(std::move(row));
     }
     Json run;
-    run["timings_s"] = phases.ToJson();
+    run["timings_s"] = report::TimingsJson(timings);
     run["jobs"] = args.jobs;
     run["resumed_subassemblies"] = resumed;
     run["settled_this_run"] = validator.stats().subassemblies_settled;

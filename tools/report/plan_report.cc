@@ -69,6 +69,12 @@ planner::PrecedenceSpec DirectConstraints(const sim::PlanResult& plan) {
   return spec;
 }
 
+Json TimingsJson(const std::vector<sim::PlanPhase>& phases) {
+  Json t = Json::object();
+  for (const sim::PlanPhase& phase : phases) t[phase.name] = phase.wall_s;
+  return t;
+}
+
 Json PlanJson(const sim::PlanResult& plan, bool timings) {
   Json out = DeductionJson(plan.deduction, plan.parts);
   out["mates"] = MatesJson(plan.mates);
@@ -79,11 +85,7 @@ Json PlanJson(const sim::PlanResult& plan, bool timings) {
   out["sequences"] = std::move(list);
   out["sweeps"] = plan.sweeps;
   out["casts"] = plan.casts;
-  if (timings) {
-    Json t = Json::object();
-    for (const sim::PlanPhase& phase : plan.timings) t[phase.name] = phase.wall_s;
-    out["timings_s"] = std::move(t);
-  }
+  if (timings) out["timings_s"] = TimingsJson(plan.timings);
   return out;
 }
 

@@ -33,6 +33,8 @@ planner::PrecedenceSpec DirectConstraints(const sim::PlanResult& plan);
 /// `asmv plan --json`: the planner's keys (DeductionJson, AddCountJson, sequences) and mates,
 /// warnings, sweeps, casts; with `timings`, also timings_s (seconds per phase).
 Json PlanJson(const sim::PlanResult& plan, bool timings);
+/// Seconds per phase, keyed by phase name in the order run.
+Json TimingsJson(const std::vector<sim::PlanPhase>& phases);
 /// `asmv plan`: the matrix, the constraints with their evidence, the mates, the warnings, the
 /// count and the listed sequences; with `timings`, the wall time of each phase and the
 /// number of sweeps and casts.
