@@ -99,17 +99,20 @@ std::shared_ptr<const StabilityResult> SequenceValidator::SettleOne(const PartSe
   std::vector<StaticBodySpec> statics;
   std::vector<DynamicBodySpec> bodies;
   SubassemblyBodies(*scene_, *replay_, parts, statics, bodies);
-  return std::make_shared<const StabilityResult>(Settle(statics, bodies, stability_));
+  return std::make_shared<const StabilityResult>(sim::Settle(statics, bodies, stability_));
 }
 
-void SequenceValidator::SettleAll(const std::vector<PartSet>& sets) {
-  std::vector<PartSet> todo;
-  for (const PartSet& set : sets) {
-    if (!set.empty() && !settled_.count(set.words())) todo.push_back(set);
-  }
-  std::sort(todo.begin(), todo.end(),
+// Non-empty sets not settled yet, sorted by their bits, each once.
+std::vector<PartSet> SequenceValidator::Unsettled(std::vector<PartSet> sets) const {
+  std::erase_if(sets, [this](const PartSet& set) { return set.empty() || settled_.count(set.words()); });
+  std::sort(sets.begin(), sets.end(),
             [](const PartSet& a, const PartSet& b) { return a.words() < b.words(); });
-  todo.erase(std::unique(todo.begin(), todo.end()), todo.end());
+  sets.erase(std::unique(sets.begin(), sets.end()), sets.end());
+  return sets;
+}
+
+void SequenceValidator::Settle(const std::vector<PartSet>& sets) {
+  const std::vector<PartSet> todo = Unsettled(sets);
   if (todo.empty()) return;
   // Workers take the next set from a shared counter; each result goes to its own slot, so
   // the outcome does not depend on which worker settled what. The calling thread hands
@@ -167,7 +170,8 @@ void SequenceValidator::SettleAll(const std::vector<PartSet>& sets) {
   }
 }
 
-void SequenceValidator::Prepare(std::span<const std::vector<planner::Vertex>> sequences) {
+std::vector<PartSet> SequenceValidator::Unsettled(
+    std::span<const std::vector<planner::Vertex>> sequences) const {
   std::vector<PartSet> sets;
   for (const std::vector<planner::Vertex>& sequence : sequences) {
     PartSet set(part_count());
@@ -176,16 +180,24 @@ void SequenceValidator::Prepare(std::span<const std::vector<planner::Vertex>> se
       sets.push_back(set);
     }
   }
-  SettleAll(sets);
+  return Unsettled(std::move(sets));
 }
 
-void SequenceValidator::Prepare(const planner::SubassemblyLattice& lattice) {
+std::vector<PartSet> SequenceValidator::Unsettled(const planner::SubassemblyLattice& lattice) const {
   std::vector<PartSet> sets;
   sets.reserve(lattice.size());
   for (planner::SubassemblyLattice::NodeId node = 0; node < lattice.size(); ++node) {
     sets.push_back(lattice.Parts(node));
   }
-  SettleAll(sets);
+  return Unsettled(std::move(sets));
+}
+
+void SequenceValidator::Prepare(std::span<const std::vector<planner::Vertex>> sequences) {
+  Settle(Unsettled(sequences));
+}
+
+void SequenceValidator::Prepare(const planner::SubassemblyLattice& lattice) {
+  Settle(Unsettled(lattice));
 }
 
 std::shared_ptr<const StabilityResult> SequenceValidator::Settled(const PartSet& parts) const {
@@ -248,7 +260,7 @@ const PlacementCheck& SequenceValidator::Check(const PartSet& before, planner::V
   after.insert(vertex);
   std::shared_ptr<const StabilityResult> settled = Settled(after);
   if (!settled) {
-    SettleAll({after});
+    Settle({after});
     settled = Settled(after);
   }
   if (settled->verdict != StabilityVerdict::kStable) {

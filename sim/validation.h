@@ -77,10 +77,11 @@ struct ValidationOptions {
   /// do not depend on it.
   int jobs = 1;
   /// Called after each settle finishes, with the number done and the number to do, from
-  /// the thread that called Prepare() (never from a worker).
+  /// the thread that called Settle() or Prepare() (never from a worker).
   std::function<void(size_t done, size_t total)> progress;
   /// Called with each subassembly as soon as it is settled (completion order, which
-  /// depends on timing), from the thread that called Prepare(): for journals that let an
+  /// depends on timing), from the thread that called Settle() or Prepare(): for journals
+  /// that let an
   /// interrupted run resume.
   std::function<void(const planner::PartSet& parts, const StabilityResult& result)> on_settled;
 };
@@ -120,10 +121,16 @@ class SequenceValidator {
   int part_count() const { return static_cast<int>(replay_->tasks.size()); }
   const planner::PrecedenceGraph& graph() const { return graph_; }
 
-  /// Settles, in parallel, every subassembly that the given sequences pass through and that
-  /// is not settled yet. Sequences may break precedence constraints.
+  /// The subassemblies the given sequences pass through that are not settled yet, sorted
+  /// by their bits, each once. Sequences may break precedence constraints.
+  std::vector<planner::PartSet> Unsettled(
+      std::span<const std::vector<planner::Vertex>> sequences) const;
+  /// The subassemblies of `lattice` not settled yet, sorted by their bits.
+  std::vector<planner::PartSet> Unsettled(const planner::SubassemblyLattice& lattice) const;
+  /// Settles `sets` in parallel (`jobs` threads), skipping those settled already.
+  void Settle(const std::vector<planner::PartSet>& sets);
+  /// Settle(Unsettled(sequences)) and Settle(Unsettled(lattice)).
   void Prepare(std::span<const std::vector<planner::Vertex>> sequences);
-  /// Settles every subassembly of `lattice` not settled yet.
   void Prepare(const planner::SubassemblyLattice& lattice);
 
   /// The judgement of placing `part` onto `before` (settled on demand when not prepared).
@@ -150,7 +157,7 @@ class SequenceValidator {
   const ValidationStats& stats() const { return stats_; }
 
  private:
-  void SettleAll(const std::vector<planner::PartSet>& sets);
+  std::vector<planner::PartSet> Unsettled(std::vector<planner::PartSet> sets) const;
   std::shared_ptr<const StabilityResult> SettleOne(const planner::PartSet& parts) const;
 
   std::shared_ptr<const Scene> scene_;

@@ -1,5 +1,6 @@
 #include "tests/test_support.h"
 
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -97,6 +98,26 @@ CommandResult RunAsmv(const std::vector<std::string>& args, const CommandEnviron
   result.out = ReadAll(dir + "/out");
   result.err = ReadAll(dir + "/err");
   return result;
+}
+
+int StartAsmv(const std::vector<std::string>& args) {
+  const std::string cache = CommandCacheDir();
+  std::vector<std::string> argv_text = {ASMV_BINARY};
+  argv_text.insert(argv_text.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : argv_text) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    setenv("ASMV_CACHE_DIR", cache.c_str(), 1);
+    const int null = open("/dev/null", O_RDWR);
+    dup2(null, STDIN_FILENO);
+    dup2(null, STDOUT_FILENO);
+    dup2(null, STDERR_FILENO);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  return pid;
 }
 
 }  // namespace asmv::testing

@@ -1,4 +1,5 @@
 add_subdirectory(report)
+add_subdirectory(validation_run)
 
 # The asmv command line. Each command family lives in its own file; main.cc only wires them.
 add_executable(asmv
@@ -13,7 +14,7 @@ add_executable(asmv
 )
 target_compile_options(asmv PRIVATE ${ASMV_COMPILE_OPTIONS})
 target_link_libraries(asmv PRIVATE
-  asmv::report asmv::sim asmv::robots asmv::parts asmv::planner asmv::base
+  asmv::validation_run asmv::report asmv::sim asmv::robots asmv::parts asmv::planner asmv::base
   CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(asmv PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 

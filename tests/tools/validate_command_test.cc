@@ -5,11 +5,17 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <signal.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "tests/test_support.h"
@@ -126,6 +132,46 @@ TEST(ValidateCommandTest, SameFilesForAnyJobsAndAfterResume) {
   const nlohmann::json again = nlohmann::json::parse(Read(dir + "/one/run.json"));
   EXPECT_EQ(again["settled_this_run"], 0);
   EXPECT_EQ(again["resumed_subassemblies"], full["subassemblies_settled"]);
+}
+
+// A real interruption: the die-set's run is killed (SIGKILL, no chance to clean up) once a few
+// of its 12 settles are journalled; --resume then finishes it with the same files as a run
+// never interrupted, recomputing none of the settles the journal holds.
+TEST(ValidateCommandTest, KilledRunResumesToTheSameFiles) {
+  const std::string dir = testing::MakeTempDir();
+  const std::string die_set = testing::SourceDir() + "/scenes/die-set";
+  ASSERT_EQ(RunAsmv({"validate", die_set, "--out", dir + "/whole"}).exit_code, 0);
+  const std::string journal = dir + "/cut/settled.journal.jsonl";
+  const int pid = testing::StartAsmv({"validate", die_set, "--out", dir + "/cut"});
+  ASSERT_GT(pid, 0);
+  // Poll until three settles are on disk (a line is written whole, with its newline).
+  const auto lines = [&journal] {
+    const std::string text = Read(journal);
+    return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+  };
+  int status = 0;
+  bool exited = false;
+  while (lines() < 3 && !exited) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    exited = waitpid(pid, &status, WNOHANG) == pid;
+  }
+  ASSERT_FALSE(exited) << "the run ended before it could be interrupted";
+  kill(pid, SIGKILL);
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  EXPECT_FALSE(fs::exists(dir + "/cut/summary.json"));  // nothing looks finished
+  const int journalled = lines();
+  const auto resumed = RunAsmv({"validate", die_set, "--out", dir + "/cut", "--resume"});
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  for (const char* file : {"sequences.jsonl", "summary.json", "lattice.jsonl"}) {
+    EXPECT_EQ(Read(dir + "/whole/" + file), Read(dir + "/cut/" + file)) << file;
+  }
+  EXPECT_FALSE(fs::exists(journal));
+  const nlohmann::json run = nlohmann::json::parse(Read(dir + "/cut/run.json"));
+  const nlohmann::json whole = nlohmann::json::parse(Read(dir + "/whole/summary.json"));
+  EXPECT_GE(run["resumed_subassemblies"].get<int>(), journalled);
+  EXPECT_EQ(run["settled_this_run"].get<int>() + run["resumed_subassemblies"].get<int>(),
+            whole["subassemblies_settled"].get<int>());
 }
 
 // A candidate from elsewhere that breaks the mate constraint is checked physically: the beam

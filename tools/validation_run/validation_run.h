@@ -1,0 +1,134 @@
+#pragma once
+// A validation run as `asmv validate` makes it, as a library: plan the scene, select the
+// sequences, settle the subassemblies they pass through (here, or elsewhere and adopted),
+// judge every selected sequence, and produce the result files of docs/formats.md
+// ("Validation results"). The command line, batch runs and distributed drivers share it;
+// only where the settles are computed differs between them.
+//
+// A run with an output folder journals every finished settle (settled.journal.jsonl), so an
+// interrupted run resumes without recomputing it.
+
+#include <gmpxx.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "planner/first_failure.h"
+#include "planner/part_set.h"
+#include "planner/subassembly_lattice.h"
+#include "sim/plan_pipeline.h"
+#include "sim/validation.h"
+#include "tools/validation_run/settle_journal.h"
+
+namespace asmv::run {
+
+using Json = nlohmann::ordered_json;
+
+/// Which sequences a run checks.
+struct SequenceSelection {
+  enum class Kind { kAll, kSequence, kSequences, kRange, kSample };
+  Kind kind = Kind::kAll;
+  /// kSequence: part ids separated by spaces; kSequences: the candidates file; kRange: "K:M".
+  std::string text;
+  int sample = 0;     ///< kSample: how many
+  uint64_t seed = 1;  ///< kSample
+};
+
+/// "all", "sequence", "sequences", "range", "sample".
+const char* SelectionName(SequenceSelection::Kind kind);
+
+/// One sequence to check: its rank in tree order (nullopt for a candidate outside the tree)
+/// and its tasks.
+struct SelectedSequence {
+  std::optional<mpz_class> rank;
+  std::vector<planner::Vertex> parts;
+};
+
+/// --all lists every sequence; past this many a run needs a range or a sample (the counts by
+/// verdict stay exact either way).
+inline constexpr double kMaxListedSequences = 1e7;
+
+/// The sequences `selection` names among the feasible ones of `graph` (part ids in taught
+/// order). Throws asmv::Error naming `scene_path`, the file and line or the option for an
+/// unknown part, a part twice or missing, an empty candidates file, a range outside the
+/// count, too many sequences for kAll.
+std::vector<SelectedSequence> SelectSequences(const SequenceSelection& selection,
+                                              const planner::PrecedenceGraph& graph,
+                                              const std::vector<std::string>& part_ids,
+                                              const std::string& scene_path);
+
+struct ValidationRequest {
+  std::string scene_path;  ///< folder or scene.yaml
+  SequenceSelection selection;
+  int jobs = 1;  ///< threads for the plan, the sweeps and the settles; results do not depend on it
+  /// Where the result files and the journal go; empty: nothing is written. A run that does
+  /// not resume first removes the result files of an earlier one there, so that a run
+  /// interrupted later leaves no finished-looking results behind.
+  std::string out_dir;
+  /// Reuse the settles of an earlier run in out_dir (its journal and lattice.jsonl).
+  bool resume = false;
+  /// The decomposition cache (parts::DecompositionOptions::cache_dir); empty: none.
+  std::string cache_dir;
+  /// Progress of the local settles (done, total), from the thread that settles.
+  std::function<void(size_t done, size_t total)> progress;
+};
+
+/// What a run produced: the contents of its result files, and the figures people read.
+struct ValidationOutputs {
+  std::vector<Json> rows;          ///< sequences.jsonl, one per selected sequence
+  Json summary;                    ///< summary.json (deterministic)
+  std::vector<Json> lattice_rows;  ///< lattice.jsonl: subassemblies, then placements
+  Json run;                        ///< run.json: timings, jobs, work done (varies per run)
+};
+
+/// One validation run. Construction plans the scene and selects the sequences (and reads
+/// back the settles of an earlier run when resuming); Settle() or Adopt() provide the
+/// settles; Finish() judges and assembles the outputs.
+class ValidationRun {
+ public:
+  /// Throws asmv::Error as sim::RunPlanPipeline and SelectSequences do, for --resume
+  /// without an output folder, and when the output folder cannot be made.
+  explicit ValidationRun(ValidationRequest request);
+  ValidationRun(const ValidationRun&) = delete;  // the validator's journal callback holds `this`
+  ValidationRun& operator=(const ValidationRun&) = delete;
+
+  const sim::PlanResult& plan() const { return *plan_; }
+  const std::vector<SelectedSequence>& selected() const { return selected_; }
+  /// Settles read back from an earlier run.
+  size_t resumed() const { return resumed_; }
+
+  /// The subassemblies the selection (and the taught sequence) passes through that are not
+  /// settled yet, in a fixed order (sorted by their bits).
+  std::vector<planner::PartSet> Unsettled() const;
+  /// Settles `sets` here with `jobs` threads, journalling each as it finishes.
+  void Settle(const std::vector<planner::PartSet>& sets);
+  /// Takes `result`, computed elsewhere, as the settle of `parts`, and journals it.
+  void Adopt(const planner::PartSet& parts, sim::StabilityResult result);
+
+  /// Judges every selected sequence and the taught one, settling on demand whatever is still
+  /// unsettled; with --all, counts every feasible sequence by first failure on the lattice.
+  ValidationOutputs Finish();
+
+ private:
+  ValidationRequest request_;
+  std::vector<sim::PlanPhase> timings_;
+  std::shared_ptr<const sim::PlanResult> plan_;
+  std::vector<SelectedSequence> selected_;
+  std::optional<planner::SubassemblyLattice> lattice_;
+  std::optional<SettleJournal> journal_;
+  std::unique_ptr<sim::SequenceValidator> validator_;
+  size_t resumed_ = 0;
+};
+
+/// Writes sequences.jsonl, lattice.jsonl, run.json and summary.json into `out_dir`, each
+/// atomically (summary.json last: a folder with it holds a finished run), then removes the
+/// journal. Throws asmv::Error naming a file that cannot be written.
+void WriteValidationOutputs(const std::string& out_dir, const ValidationOutputs& outputs);
+
+}  // namespace asmv::run
