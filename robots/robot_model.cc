@@ -9,11 +9,13 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <mutex>
 #include <sstream>
 
 #include "parts/mesh_import.h"
 #include "tools/base/error.h"
+#include "tools/base/utf8.h"
 
 namespace asmv::robots {
 namespace {
@@ -51,6 +53,49 @@ urdf::ModelInterfaceSharedPtr ParseUrdf(const std::string& text, std::string* me
   console_bridge::useOutputHandler(previous);
   *messages = handler.messages;
   return model;
+}
+
+// The joints must make a tree before it is walked: urdfdom keeps only the last parent of a
+// link with two, adds the link to both parents' children, and lets a loop through, so a walk
+// from the root would visit a link twice, or for ever.
+void CheckTree(const urdf::ModelInterface& urdf_model, const std::string& where) {
+  if (urdf_model.links_.size() > static_cast<size_t>(kMaxRobotLinks)) {
+    throw Error(where + std::to_string(urdf_model.links_.size()) + " links, more than the " +
+                std::to_string(kMaxRobotLinks) + " a robot may have");
+  }
+  std::map<std::string, std::string> parent_joint;  // child link -> its joint
+  for (const auto& [name, joint] : urdf_model.joints_) {
+    const auto [it, inserted] = parent_joint.emplace(joint->child_link_name, name);
+    if (!inserted) {
+      throw Error(where + "link '" + joint->child_link_name + "' has two parent joints, '" +
+                  it->second + "' and '" + name + "' (a URDF robot is a tree)");
+    }
+  }
+  // Each link has at most one parent now, so walking up from any link either reaches a link
+  // without one or comes round a loop; the walk is bounded by the number of links.
+  const std::string& root = urdf_model.getRoot()->name;
+  for (const auto& [name, link] : urdf_model.links_) {
+    std::vector<std::string> joints;
+    std::string at = name;
+    for (auto up = parent_joint.find(at); up != parent_joint.end(); up = parent_joint.find(at)) {
+      joints.push_back(up->second);
+      at = urdf_model.joints_.at(up->second)->parent_link_name;
+      if (at == name || joints.size() > urdf_model.links_.size()) {
+        std::string names;
+        for (const std::string& j : joints) names += (names.empty() ? "'" : ", '") + j + "'";
+        throw Error(where + "joints " + names + " form a loop through link '" + name +
+                    "' (a URDF robot is a tree)");
+      }
+    }
+    if (at != root) {
+      throw Error(where + "link '" + name + "' is not connected to the root link '" + root + "'");
+    }
+    if (joints.size() > static_cast<size_t>(kMaxChainJoints)) {
+      throw Error(where + "link '" + name + "' is " + std::to_string(joints.size()) +
+                  " joints from the root, more than the " + std::to_string(kMaxChainJoints) +
+                  " a chain may have (the joint next to it: '" + joints.front() + "')");
+    }
+  }
 }
 
 Eigen::Isometry3d ToIsometry(const urdf::Pose& pose) {
@@ -196,6 +241,7 @@ RobotModel RobotModel::LoadFile(const std::string& urdf_path, const RobotLoadOpt
 RobotModel RobotModel::FromString(const std::string& urdf_text, const std::string& source_name,
                                   const std::string& base_dir, const RobotLoadOptions& options) {
   const std::string where = source_name + ": ";
+  RequireUtf8(urdf_text, source_name);  // link and joint names end up in JSON
   {
     // urdfdom's own message for text that is not XML at all is terse: say it first.
     TiXmlDocument document;
@@ -211,6 +257,7 @@ RobotModel RobotModel::FromString(const std::string& urdf_text, const std::strin
   if (!urdf_model || !urdf_model->getRoot()) {
     throw Error(where + "not a valid URDF robot" + (messages.empty() ? "" : ": " + messages));
   }
+  CheckTree(*urdf_model, where);
 
   RobotModel model;
   model.name_ = urdf_model->getName();

@@ -88,6 +88,10 @@ struct RobotLoadOptions {
   bool use_environment = true;  ///< also search ASMV_PACKAGE_PATH
 };
 
+/// Bounds on a URDF robot (documented in docs/cli.md): an arm with its tool has tens of links.
+inline constexpr int kMaxRobotLinks = 1000;
+inline constexpr int kMaxChainJoints = 100;
+
 /// A robot read from URDF. Links are ordered depth-first from the root (index 0), parents
 /// before children, and joint i moves link i + 1, so that a single forward pass over
 /// joints() evaluates the tree.
@@ -95,8 +99,11 @@ class RobotModel {
  public:
   /// Reads a URDF file. Relative mesh paths are resolved against the file's folder,
   /// `package://` through the search paths of `options`. Throws asmv::Error naming the file
-  /// (and the link or joint) when it is not XML, not a valid URDF, uses a joint type other
-  /// than fixed/revolute/continuous/prismatic, or names a collision mesh that is not found.
+  /// (and the link or joint) when it is not XML, not a valid URDF, is not a tree (a link
+  /// with two parent joints, joints in a loop, links not connected to the root), has more
+  /// than kMaxRobotLinks links or a chain deeper than kMaxChainJoints joints, uses a joint
+  /// type other than fixed/revolute/continuous/prismatic, or names a collision mesh that
+  /// is not found.
   static RobotModel LoadFile(const std::string& urdf_path, const RobotLoadOptions& options = {});
 
   /// Reads URDF text. `source_name` names it in messages; relative mesh paths are resolved

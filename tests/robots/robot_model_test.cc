@@ -233,6 +233,48 @@ TEST(RobotModelTest, RejectsUnsupportedJointsAndBadMimic) {
       {"mimic.urdf", "joint 'j'", "unknown joint 'nowhere'"});
 }
 
+// Fixed joints from `parent` to `child`, in URDF.
+std::string FixedJoint(const std::string& name, const std::string& parent, const std::string& child) {
+  return "<joint name='" + name + "' type='fixed'><parent link='" + parent + "'/><child link='" +
+         child + "'/></joint>";
+}
+
+TEST(RobotModelTest, RejectsJointsThatDoNotMakeATree) {
+  // A link with two parents (urdfdom keeps one and lists the link under both): named.
+  ExpectError(
+      [] {
+        RobotModel::FromString("<robot name='r'><link name='base'/><link name='a'/><link name='b'/>" +
+                                   FixedJoint("j1", "base", "a") + FixedJoint("j2", "base", "b") +
+                                   FixedJoint("j3", "b", "a") + "</robot>",
+                               "two.urdf", ".");
+      },
+      {"two.urdf", "link 'a' has two parent joints, 'j1' and 'j3'"});
+  // A loop beside the root (urdfdom finds the root and leaves the loop out).
+  ExpectError(
+      [] {
+        RobotModel::FromString("<robot name='r'><link name='base'/><link name='a'/><link name='b'/>" +
+                                   FixedJoint("ab", "a", "b") + FixedJoint("ba", "b", "a") + "</robot>",
+                               "loop.urdf", ".");
+      },
+      {"loop.urdf", "form a loop", "'ab'", "'ba'"});
+}
+
+TEST(RobotModelTest, RejectsAChainDeeperThanTheBound) {
+  // kMaxChainJoints + 1 fixed joints in a row: the last link is one joint too far.
+  std::string urdf = "<robot name='r'><link name='l0'/>";
+  for (int k = 1; k <= kMaxChainJoints + 1; ++k) {
+    urdf += "<link name='l" + std::to_string(k) + "'/>" +
+            FixedJoint("j" + std::to_string(k), "l" + std::to_string(k - 1), "l" + std::to_string(k));
+  }
+  urdf += "</robot>";
+  ExpectError([&] { RobotModel::FromString(urdf, "deep.urdf", "."); },
+              {"deep.urdf", "link 'l101' is 101 joints from the root", "'j101'"});
+  // One joint fewer is fine.
+  urdf.erase(urdf.rfind("<link name='l101'/>"));
+  EXPECT_EQ(RobotModel::FromString(urdf + "</robot>", "deep.urdf", ".").joints().size(),
+            static_cast<size_t>(kMaxChainJoints));
+}
+
 TEST(RobotModelTest, MissingFileAndUnknownNamesAreErrors) {
   ExpectError([] { RobotModel::LoadFile("/nonexistent/robot.urdf"); },
               {"/nonexistent/robot.urdf", "cannot read"});

@@ -1,7 +1,10 @@
 // asmv: the command line. Parses arguments and dispatches to the command families.
 
 #include <CLI/CLI.hpp>
+#include <exception>
 #include <iostream>
+#include <new>
+#include <string>
 
 #include "tools/base/error.h"
 #include "tools/base/log.h"
@@ -40,6 +43,22 @@ int main(int argc, char** argv) {
     std::cout.flush();
     std::cerr << "asmv: error: " << e.what() << '\n';
     return 1;
+  } catch (...) {
+    // Anything else is a defect of asmv, not of the input: say so, with what was asked.
+    std::cout.flush();
+    std::string what = "unknown exception";
+    try {
+      throw;
+    } catch (const std::bad_alloc&) {
+      what = "out of memory";
+    } catch (const std::exception& e) {
+      what = e.what();
+    } catch (...) {
+    }
+    std::string command_line = "asmv";
+    for (int k = 1; k < argc; ++k) command_line += std::string(" ") + argv[k];
+    std::cerr << "asmv: internal error: " << what << " (command line: " << command_line << ")\n";
+    return 3;
   }
   return 0;
 }

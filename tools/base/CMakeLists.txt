@@ -5,6 +5,7 @@ asmv_add_library(base
     error.cc
     log.cc
     number_format.cc
+    utf8.cc
     yaml_input.cc
   PUBLIC_LIBS yaml-cpp
 )

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "tools/base/error.h"
+#include "tools/base/utf8.h"
 
 namespace asmv {
 namespace {
@@ -36,6 +37,7 @@ YamlFile YamlFile::Load(const std::string& path) {
 }
 
 YamlFile YamlFile::Parse(std::string_view text, const std::string& name) {
+  RequireUtf8(text, name);  // YAML is Unicode text, and its names end up in JSON
   try {
     YAML::Node root = YAML::Load(std::string(text));
     return YamlFile(std::move(root), name);

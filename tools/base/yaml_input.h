@@ -15,7 +15,7 @@ namespace asmv {
 class YamlFile {
  public:
   /// Parses `path`. Throws asmv::Error naming the file (and line, for a syntax error) when
-  /// the file cannot be read or is not valid YAML.
+  /// the file cannot be read, is not valid UTF-8 or is not valid YAML.
   static YamlFile Load(const std::string& path);
   /// Parses `text` as if it were the contents of a file called `name` (for tests).
   static YamlFile Parse(std::string_view text, const std::string& name);

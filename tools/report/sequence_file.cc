@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "tools/base/error.h"
+#include "tools/base/utf8.h"
 #include "tools/base/yaml_input.h"
 
 namespace asmv::report {
@@ -50,6 +51,7 @@ std::vector<std::string> JsonIds(const std::string& line, const std::string& whe
 std::vector<CandidateSequence> ParseCandidateSequences(std::string_view text,
                                                        const std::string& name,
                                                        const std::vector<std::string>& part_ids) {
+  RequireUtf8(text, name);
   std::vector<CandidateSequence> candidates;
   std::istringstream in{std::string(text)};
   std::string line;
