@@ -5,6 +5,8 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "tools/base/error.h"
 #include "sim/trace.h"
@@ -32,12 +34,14 @@ void RunSynth(const SynthArguments& args) {
   options.csv_prefix = output.stem().string() + "_";
   const sim::Trace trace = sim::SynthesizeTrace(keyframes, options);
   const std::filesystem::path folder = output.parent_path();
-  // The CSVs first, the YAML that points at them last: a failed run leaves no trace.yaml
-  // naming missing or stale samples.
+  // All or nothing, the YAML that points at the CSVs last: a failed run leaves the earlier
+  // trace and its CSVs as they were.
+  std::vector<std::pair<std::string, std::string>> files;
   for (const sim::TraceTask& task : trace.tasks) {
-    WriteFileAtomically((folder / task.samples_file).string(), sim::FormatTraceCsv(task));
+    files.emplace_back((folder / task.samples_file).string(), sim::FormatTraceCsv(task));
   }
-  WriteFileAtomically(args.output, sim::FormatTraceYaml(trace));
+  files.emplace_back(args.output, sim::FormatTraceYaml(trace));
+  WriteFilesAtomically(files);
 }
 
 }  // namespace

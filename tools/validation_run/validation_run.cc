@@ -298,10 +298,10 @@ ValidationOutputs ValidationRun::Finish() {
 
 void WriteValidationOutputs(const std::string& out_dir, const ValidationOutputs& outputs) {
   const fs::path dir(out_dir);
-  WriteFileAtomically((dir / "sequences.jsonl").string(), JsonLines(outputs.rows));
-  WriteFileAtomically((dir / "lattice.jsonl").string(), JsonLines(outputs.lattice_rows));
-  WriteFileAtomically((dir / "run.json").string(), outputs.run.dump(2) + "\n");
-  WriteFileAtomically((dir / "summary.json").string(), outputs.summary.dump(2) + "\n");
+  WriteFilesAtomically({{(dir / "sequences.jsonl").string(), JsonLines(outputs.rows)},
+                        {(dir / "lattice.jsonl").string(), JsonLines(outputs.lattice_rows)},
+                        {(dir / "run.json").string(), outputs.run.dump(2) + "\n"},
+                        {(dir / "summary.json").string(), outputs.summary.dump(2) + "\n"}});
   SettleJournal(dir / kSettleJournalName).Remove();
 }
 

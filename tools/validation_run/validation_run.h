@@ -126,8 +126,8 @@ class ValidationRun {
   size_t resumed_ = 0;
 };
 
-/// Writes sequences.jsonl, lattice.jsonl, run.json and summary.json into `out_dir`, each
-/// atomically (summary.json last: a folder with it holds a finished run), then removes the
+/// Writes sequences.jsonl, lattice.jsonl, run.json and summary.json into `out_dir`, all or
+/// nothing (summary.json last: a folder with it holds a finished run), then removes the
 /// journal. Throws asmv::Error naming a file that cannot be written.
 void WriteValidationOutputs(const std::string& out_dir, const ValidationOutputs& outputs);
 
