@@ -40,6 +40,10 @@ class PartIndex {
 /// The workstation, P0.
 inline constexpr PartIndex kWorkstation{};
 
+/// The most parts a product may have: the deduction matrix holds (n + 1)^2 cells, 17 million
+/// at this bound, and products planned from one demonstration have tens of parts.
+inline constexpr int kMaxParts = 4096;
+
 /// A vertex of a precedence graph: 0..n-1 for the parts P1..Pn in taught order (the
 /// workstation precedes every part and is no vertex). Subgraphs number their own vertices
 /// 0..k-1 (PrecedenceGraph::Subgraph). Assembly sequences, subassemblies (PartSet) and

@@ -4,6 +4,7 @@
 #include <map>
 #include <sstream>
 
+#include "planner/part_index.h"
 #include "tools/base/error.h"
 #include "tools/base/yaml_input.h"
 
@@ -32,6 +33,10 @@ PrecedenceSpec ReadSpec(const YamlFile& file) {
   const YAML::Node parts = file.Required(root, "parts");
   if (!parts.IsSequence() || parts.size() == 0)
     file.Fail(parts, "expected a non-empty list of part names");
+  if (parts.size() > static_cast<size_t>(kMaxParts)) {
+    file.Fail(parts, std::to_string(parts.size()) + " parts, more than the " +
+                         std::to_string(kMaxParts) + " a product may have");
+  }
   std::map<std::string, PartIndex> index;
   for (const YAML::Node& part : parts) {
     const std::string name = file.As<std::string>(part, "a part name");

@@ -7,6 +7,7 @@
 #include <map>
 
 #include "parts/mesh_import.h"
+#include "planner/part_index.h"
 #include "parts/shapes.h"
 #include "tools/base/error.h"
 #include "tools/base/yaml_input.h"
@@ -48,6 +49,10 @@ class SceneReader {
     scene.workstation = ReadWorkstation(file_.Required(root, "workstation"));
     const YAML::Node parts = file_.Required(root, "parts");
     if (!parts.IsSequence() || parts.size() == 0) file_.Fail(parts, "expected a list of parts");
+    if (parts.size() > static_cast<size_t>(planner::kMaxParts)) {
+      file_.Fail(parts, std::to_string(parts.size()) + " parts, more than the " +
+                            std::to_string(planner::kMaxParts) + " a product may have");
+    }
     std::map<std::string, YAML::Node> seen;
     for (const YAML::Node& node : parts) {
       ScenePart part = ReadPart(node);

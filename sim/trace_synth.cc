@@ -7,6 +7,7 @@
 #include <set>
 
 #include "tools/base/error.h"
+#include "tools/base/number_format.h"
 #include "tools/base/yaml_input.h"
 #include "tools/base/constants.h"
 
@@ -213,6 +214,16 @@ KeyframeFile LoadKeyframes(const std::string& path) {
 Trace SynthesizeTrace(const KeyframeFile& keyframes, const SynthOptions& options) {
   const double rate_hz = options.rate_hz.value_or(keyframes.rate_hz);
   if (!(rate_hz > 0) || !std::isfinite(rate_hz)) throw Error("trace synthesis: rate must be positive");
+  double samples = 0;  // counted in doubles: a huge rate or time must not overflow
+  for (const KeyframeTask& task : keyframes.tasks) {
+    samples += (task.keyframes.back().t_s - task.keyframes.front().t_s) * rate_hz + 2;
+  }
+  if (samples > options.max_samples) {
+    throw Error(keyframes.path + ": the trace would have " + Significant(samples, 3) +
+                " samples at " + Significant(rate_hz, 6) + " Hz, more than the " +
+                Significant(options.max_samples, 6) +
+                " allowed (check the rate and the keyframe times, or raise --max-samples)");
+  }
   std::mt19937_64 generator(options.seed.value_or(keyframes.seed));
   Trace trace;
   for (const KeyframeTask& task : keyframes.tasks) {

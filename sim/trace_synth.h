@@ -65,6 +65,9 @@ struct SynthOptions {
   std::optional<double> rate_hz;
   /// CSV names: `<csv_prefix><part>.csv`.
   std::string csv_prefix = "trace_";
+  /// The most samples the whole trace may have (a 64-byte pose each): 10^6 is three hours
+  /// at 90 Hz. A larger trace is refused before anything is allocated.
+  double max_samples = 1e6;
 };
 
 /// The trace of `keyframes`: per task, samples every 1/rate seconds from the first keyframe
@@ -72,7 +75,8 @@ struct SynthOptions {
 /// with noise; grasp at sample 0, release at the last sample. Motion between keyframes is
 /// minimum-jerk (position and rotation angle follow 10s^3 - 15s^4 + 6s^5), so it starts
 /// and stops smoothly at each keyframe. The same keyframes, seed and rate give the same
-/// trace, to the bit.
+/// trace, to the bit. Throws asmv::Error naming the keyframe file when the trace would have
+/// more than `options.max_samples` samples.
 Trace SynthesizeTrace(const KeyframeFile& keyframes, const SynthOptions& options = {});
 
 }  // namespace asmv::sim

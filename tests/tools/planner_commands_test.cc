@@ -95,6 +95,12 @@ TEST(PlannerCommandsTest, BadInputExitsNonZeroNamingFileAndLine) {
       EXPECT_EQ(r.out, "") << "no partial output on error";
     }
   }
+  // More parts than a product may have: refused at the list, before any matrix is made.
+  std::string many = "parts: [p0";
+  for (int k = 1; k <= 4096; ++k) many += ", p" + std::to_string(k);
+  const auto too_many = RunAsmv({"matrix", "--precedence", testing::WriteFile(dir + "/many.yaml", many + "]\n")});
+  EXPECT_EQ(too_many.exit_code, 1);
+  EXPECT_THAT(too_many.err, HasSubstr("many.yaml:1:8: 4097 parts, more than the 4096 a product may have"));
   const auto missing = RunAsmv({"matrix", "--precedence", dir + "/none.yaml"});
   EXPECT_EQ(missing.exit_code, 2);  // a usage error: the file does not exist
   EXPECT_THAT(missing.err, HasSubstr("none.yaml"));

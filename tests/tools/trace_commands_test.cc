@@ -81,5 +81,22 @@ TEST(TraceCommandsTest, BadKeyframesFailWithTheFileAndNoOutput) {
   EXPECT_EQ(RunAsmv({"trace", "synth", keyframes, "-o", dir + "/t.yaml", "--rate", "-5"}).exit_code, 2);
 }
 
+// A rate or a keyframe time far too large used to allocate until the process aborted; the
+// trace's sample count is checked first. At 1e9 Hz the two tasks (2 s and 1.5 s) would have
+// 3.5e9 samples.
+TEST(TraceCommandsTest, TraceTooLargeIsRefusedBeforeAllocating) {
+  const std::string dir = MakeTempDir();
+  const std::string keyframes = WriteFile(dir + "/keyframes.yaml", kKeyframes);
+  const auto huge = RunAsmv({"trace", "synth", keyframes, "-o", dir + "/t.yaml", "--rate", "1e9"});
+  EXPECT_EQ(huge.exit_code, 1) << huge.err;
+  EXPECT_THAT(huge.err, HasSubstr("keyframes.yaml: the trace would have 3.5e+09 samples"));
+  EXPECT_THAT(huge.err, HasSubstr("--max-samples"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/t.yaml"));
+  // The bound counts duration x rate + 2 per task (a sample to spare for the rounding): at
+  // 90 Hz 182 + 137 = 319, within 320, not within 300.
+  EXPECT_EQ(RunAsmv({"trace", "synth", keyframes, "-o", dir + "/t.yaml", "--max-samples", "320"}).exit_code, 0);
+  EXPECT_EQ(RunAsmv({"trace", "synth", keyframes, "-o", dir + "/u.yaml", "--max-samples", "300"}).exit_code, 1);
+}
+
 }  // namespace
 }  // namespace asmv

@@ -22,6 +22,7 @@ struct SynthArguments {
   std::string output;
   std::optional<std::uint64_t> seed;
   std::optional<double> rate_hz;
+  double max_samples = sim::SynthOptions().max_samples;
 };
 
 void RunSynth(const SynthArguments& args) {
@@ -29,6 +30,7 @@ void RunSynth(const SynthArguments& args) {
   sim::SynthOptions options;
   options.seed = args.seed;
   options.rate_hz = args.rate_hz;
+  options.max_samples = args.max_samples;
   const std::filesystem::path output(args.output);
   // CSVs beside the trace, named after it: trace.yaml -> trace_<part>.csv.
   options.csv_prefix = output.stem().string() + "_";
@@ -59,6 +61,9 @@ void AddTraceCommands(CLI::App& app) {
   synth->add_option("-o,--output", args->output, "Trace file to write (YAML)")->required();
   synth->add_option("--seed", args->seed, "Noise seed (default: the keyframe file's)");
   synth->add_option("--rate", args->rate_hz, "Sample rate in Hz (default: the keyframe file's)")
+      ->check(CLI::PositiveNumber);
+  synth->add_option("--max-samples", args->max_samples, "Most samples the trace may have")
+      ->capture_default_str()
       ->check(CLI::PositiveNumber);
   synth->callback([args] { RunSynth(*args); });
 }
