@@ -104,6 +104,17 @@ TEST(PlannerCommandsTest, BadInputExitsNonZeroNamingFileAndLine) {
   const auto missing = RunAsmv({"matrix", "--precedence", dir + "/none.yaml"});
   EXPECT_EQ(missing.exit_code, 2);  // a usage error: the file does not exist
   EXPECT_THAT(missing.err, HasSubstr("none.yaml"));
+  // Values that were accepted silently: -1 became 2^64 - 1; an offset past the count printed
+  // nothing. The die-set has 10 sequences.
+  for (const char* option : {"--limit", "--seed", "--memory-budget"}) {
+    const auto r = RunAsmv({"sequences", "--precedence", Data("die-set.yaml"), option, "-1"});
+    EXPECT_EQ(r.exit_code, 2) << option;
+    EXPECT_THAT(r.err, HasSubstr(std::string(option) + ": must be 0 or more, got -1"));
+  }
+  const auto past = RunAsmv({"sequences", "--precedence", Data("die-set.yaml"), "--offset", "10"});
+  EXPECT_EQ(past.exit_code, 1);
+  EXPECT_THAT(past.err, HasSubstr("--offset: 10 is past the 10 feasible sequences (ranks 0 to 9)"));
+  EXPECT_EQ(RunAsmv({"sequences", "--precedence", Data("die-set.yaml"), "--offset", "9"}).exit_code, 0);
   const auto offset =
       RunAsmv({"sequences", "--precedence", Data("die-set.yaml"), "--offset", "-3"});
   EXPECT_EQ(offset.exit_code, 1);

@@ -154,6 +154,21 @@ TEST(RobotCommandsTest, NanPose) {
                 {"--pose", "expected 7 values"});
 }
 
+// Values that were accepted silently: a quaternion that is not of unit length (scene files
+// refuse it too), a position no cell has, joint values outside the limits.
+TEST(RobotCommandsTest, ValuesOutsideTheirRangeAreRefused) {
+  ExpectFailure(RunAsmv({"robot", "ik", Arm(), "--tip", "tool0", "--pose", "0.4,0,0.3,1,1,0,0"}),
+                {"--pose", "not of unit length (norm 1.414"});
+  ExpectFailure(RunAsmv({"robot", "ik", Arm(), "--tip", "tool0", "--pose", "1e300,0,0.3,1,0,0,0"}),
+                {"--pose", "is not within 1000 m of the base"});
+  // The UR5e's wrist 3 turns +-2 pi: 7 rad is past it.
+  ExpectFailure(RunAsmv({"robot", "fk", Arm(), "--tip", "tool0", "--q", "0,0,0,0,0,7"}),
+                {"ur5e.urdf", "--q value 6 (7) is outside the limits", "'wrist_3_joint'"});
+  ExpectFailure(RunAsmv({"robot", "ik", Arm(), "--tip", "tool0", "--pose", "0.4,0,0.3,1,0,0,0",
+                         "--seed", "0,0,0,0,0,-7"}),
+                {"--seed value 6 (-7) is outside the limits"});
+}
+
 TEST(RobotCommandsTest, MissingFile) {
   ExpectFailure(RunAsmv({"robot", "info", "/nonexistent/arm.urdf"}),
                 {"/nonexistent/arm.urdf", "cannot read"});

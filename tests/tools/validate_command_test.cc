@@ -209,8 +209,15 @@ TEST(ValidateCommandTest, BadInputIsRefusedWithThePlace) {
   expect_error({"validate", Bridge(), "--sequences", dir + "/empty.txt"}, "empty.txt: no sequence");
   expect_error({"validate", Bridge(), "--range", "10:13"}, "goes past the 12 feasible sequences");
   expect_error({"validate", Bridge(), "--range", "5"}, "expected K:M");
-  expect_error({"validate", Bridge(), "--all", "--sample", "3"}, "choose one of");
-  expect_error({"validate", Bridge(), "--resume"}, "--resume needs --out");
+  // Usage errors: exit 2.
+  for (const auto& [args, text] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"validate", Bridge(), "--all", "--sample", "3"}, "choose one of"},
+           {{"validate", Bridge(), "--resume"}, "--resume needs --out"},
+           {{"validate", Bridge(), "--sample", "0"}, "--sample: must be more than 0, got 0"}}) {
+    const auto r = RunAsmv(args);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_THAT(r.err, HasSubstr(text));
+  }
   // A scene without a trace: the bridge's file with its trace line dropped and its robot
   // file named from where the copy is.
   fs::copy(Bridge(), dir + "/bridge", fs::copy_options::recursive);

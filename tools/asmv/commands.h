@@ -5,7 +5,28 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cmath>
+#include <cstdlib>
+#include <string>
+
 namespace asmv::cli {
+
+/// Option checks for numbers that must be >= 0 (NonNegative) or > 0 (Positive), with plain
+/// messages ("--limit: must be 0 or more, got -1"); CLI11's own quote a range up to the
+/// largest double.
+inline CLI::Validator NumberAtLeast(bool allow_zero) {
+  return CLI::Validator(
+      [allow_zero](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double value = std::strtod(text.c_str(), &end);
+        if (text.empty() || *end != '\0' || !std::isfinite(value)) return "expected a number, got '" + text + "'";
+        if (allow_zero ? value >= 0 : value > 0) return "";
+        return std::string(allow_zero ? "must be 0 or more" : "must be more than 0") + ", got " + text;
+      },
+      allow_zero ? "NUMBER >= 0" : "NUMBER > 0");
+}
+inline CLI::Validator NonNegative() { return NumberAtLeast(true); }
+inline CLI::Validator Positive() { return NumberAtLeast(false); }
 
 void AddPlannerCommands(CLI::App& app);  // sequences, matrix       (planner_commands.cc)
 void AddRobotCommands(CLI::App& app);    // robot info|fk|ik        (robot_commands.cc)

@@ -60,7 +60,7 @@ void AddPlanCommand(CLI::App& app) {
   plan->add_flag("--json", args->json, "Print JSON (the planner's keys plus mates, warnings, evidence)");
   plan->add_option("--limit", args->limit, "Print at most this many sequences (0: all)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(NonNegative());
   plan->add_flag("--check-all", args->check_all, "Ask the geometry about every cell, even those inferable");
   plan->add_flag("--robot-sweeps", args->robot_sweeps,
                  "Also derive constraints from the arm and gripper sweeping a later part's final pose");
@@ -68,7 +68,7 @@ void AddPlanCommand(CLI::App& app) {
   plan->add_flag("--timings", args->timings, "Report the wall time of each phase");
   plan->add_option("--threads", args->threads, "Sweep worker threads (0: one per core); results do not depend on it")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(NonNegative());
   plan->callback([args] { RunPlan(*args); });
 }
 

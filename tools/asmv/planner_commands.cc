@@ -66,6 +66,10 @@ void RunSequences(const SequencesOptions& o) {
   const planner::LatticeOptions lattice{.memory_budget_bytes = o.memory_budget_mib << 20};
   const planner::SequenceCount count = planner::CountSequences(p.graph, lattice);
   const mpz_class offset = ParseRank(o.offset);
+  if (count.exact && offset > 0 && offset >= count.upper) {
+    throw Error("--offset: " + offset.get_str() + " is past the " + count.upper.get_str() +
+                " feasible sequences (ranks 0 to " + mpz_class(count.upper - 1).get_str() + ")");
+  }
 
   std::vector<std::vector<planner::Vertex>> sequences;
   if (!o.count_only) {
@@ -148,17 +152,21 @@ void AddPlannerCommands(CLI::App& app) {
                    "Start at this rank in tree order (0-based, any size)")
       ->capture_default_str();
   sequences->add_option("--limit", options->limit, "Print at most this many sequences (0: all)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(NonNegative());
   sequences
       ->add_option("--sample", options->sample,
                    "Draw this many sequences uniformly at random instead")
-      ->check(CLI::NonNegativeNumber);
-  sequences->add_option("--seed", options->seed, "Seed of --sample")->capture_default_str();
+      ->check(NonNegative());
+  sequences->add_option("--seed", options->seed, "Seed of --sample")
+      ->capture_default_str()
+      ->check(NonNegative());
   sequences->add_flag("--json", options->json, "Print JSON (keys in docs/cli.md)");
   sequences
       ->add_option("--memory-budget", options->memory_budget_mib,
                    "MiB the subassembly lattice may take; beyond it counts become bounds")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(NonNegative());
   sequences->callback([options] { RunSequences(*options); });
 
   auto matrix_file = std::make_shared<std::string>();

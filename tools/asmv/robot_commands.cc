@@ -69,7 +69,8 @@ std::string BaseOf(const RobotModel& model, const RobotOptions& o) {
   return o.base.empty() ? model.links()[0].name : o.base;
 }
 
-// The values of --q (or --seed) for a chain, with the count checked against the chain.
+// The values of --q (or --seed) for a chain, with the count checked against the chain and
+// each value against its joint's limits.
 Eigen::VectorXd ChainValues(const KinematicChain& chain, const std::string& text,
                             const std::string& option) {
   const Eigen::VectorXd q = ParseList(text, option);
@@ -77,6 +78,14 @@ Eigen::VectorXd ChainValues(const KinematicChain& chain, const std::string& text
     throw Error(chain.model().source() + ": " + option + " has " + std::to_string(q.size()) +
                 " values but the chain from '" + chain.base_link() + "' to '" + chain.tip_link() +
                 "' has " + std::to_string(chain.num_joints()) + " joints");
+  }
+  const std::vector<std::string> names = chain.joint_names();
+  for (int i = 0; i < q.size(); ++i) {
+    if (!(q[i] >= chain.lower()[i] && q[i] <= chain.upper()[i])) {
+      throw Error(chain.model().source() + ": " + option + " value " + std::to_string(i + 1) +
+                  " (" + Shortest(q[i]) + ") is outside the limits [" + Shortest(chain.lower()[i]) +
+                  ", " + Shortest(chain.upper()[i]) + "] of joint '" + names[i] + "'");
+    }
   }
   return q;
 }
@@ -248,9 +257,19 @@ void RunIk(const RobotOptions& o) {
   if (pose.size() != 7) {
     throw Error("--pose: expected 7 values x,y,z,qw,qx,qy,qz, got " + std::to_string(pose.size()));
   }
+  // A cell is metres across: a position farther than this is a units mistake or a typo.
+  constexpr double kFarthestPosition_m = 1e3;
+  if (pose.head<3>().allFinite() && pose.head<3>().norm() > kFarthestPosition_m) {
+    throw Error("--pose: the position (" + Shortest(pose[0]) + ", " + Shortest(pose[1]) + ", " +
+                Shortest(pose[2]) + ") m is not within " + Shortest(kFarthestPosition_m) +
+                " m of the base");
+  }
   Eigen::Quaterniond quaternion(pose[3], pose[4], pose[5], pose[6]);
-  if (std::isfinite(quaternion.norm()) && quaternion.norm() < 1e-9) {
-    throw Error("--pose: the quaternion qw,qx,qy,qz has zero length");
+  // As in scene files: a quaternion written with a few digits is unit to about 1e-4.
+  constexpr double kQuaternionNormTolerance = 1e-3;
+  if (std::isfinite(quaternion.norm()) && std::abs(quaternion.norm() - 1) > kQuaternionNormTolerance) {
+    throw Error("--pose: the quaternion qw,qx,qy,qz is not of unit length (norm " +
+                Shortest(quaternion.norm()) + ")");
   }
   quaternion.normalize();
   Eigen::Isometry3d target = Eigen::Isometry3d::Identity();

@@ -275,7 +275,8 @@ void AddSceneCommands(CLI::App& app) {
   init->add_flag("--assembled", init_options->assembled,
                  "The meshes are in assembly coordinates: record each part's assembled pose");
   init->add_option("--density", init_options->density_kg_m3, "Density of every part, kg/m^3 (steel)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(Positive());
   init->callback([init_options] { RunInit(*init_options); });
 
   auto check_options = std::make_shared<CheckOptions>();

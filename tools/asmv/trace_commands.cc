@@ -59,12 +59,13 @@ void AddTraceCommands(CLI::App& app) {
       "one CSV per task beside it (<output stem>_<part>.csv).");
   synth->add_option("KEYFRAMES", args->keyframes, "Keyframe file (YAML)")->required();
   synth->add_option("-o,--output", args->output, "Trace file to write (YAML)")->required();
-  synth->add_option("--seed", args->seed, "Noise seed (default: the keyframe file's)");
+  synth->add_option("--seed", args->seed, "Noise seed (default: the keyframe file's)")
+      ->check(NonNegative());
   synth->add_option("--rate", args->rate_hz, "Sample rate in Hz (default: the keyframe file's)")
-      ->check(CLI::PositiveNumber);
+      ->check(Positive());
   synth->add_option("--max-samples", args->max_samples, "Most samples the trace may have")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(Positive());
   synth->callback([args] { RunSynth(*args); });
 }
 

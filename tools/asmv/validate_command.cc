@@ -70,7 +70,11 @@ run::SequenceSelection SelectionOf(const ValidateArguments& args) {
   using Kind = run::SequenceSelection::Kind;
   const int modes = args.all + !args.sequence.empty() + !args.sequences_file.empty() +
                     !args.range.empty() + (args.sample > 0);
-  if (modes > 1) throw Error("choose one of --all, --sequence, --sequences, --range, --sample");
+  // Usage errors (exit 2), as CLI11's own.
+  if (modes > 1) throw CLI::ValidationError("choose one of --all, --sequence, --sequences, --range, --sample");
+  if (args.resume && args.out.empty()) {
+    throw CLI::ValidationError("--resume needs --out DIR (where the interrupted run wrote)");
+  }
   run::SequenceSelection selection;
   if (!args.sequence.empty()) {
     selection = {Kind::kSequence, args.sequence};
@@ -168,17 +172,17 @@ void AddValidateCommand(CLI::App& app) {
                        "Candidate sequences, one per line (part ids) or JSON Lines with a \"sequence\" array")
       ->check(CLI::ExistingFile);
   validate->add_option("--range", args->range, "Ranks K to M-1 in tree order (K:M, any number of digits)");
-  validate->add_option("--sample", args->sample, "N sequences drawn uniformly at random")->check(CLI::PositiveNumber);
-  validate->add_option("--seed", args->seed, "Seed of --sample")->capture_default_str()->check(CLI::NonNegativeNumber);
+  validate->add_option("--sample", args->sample, "N sequences drawn uniformly at random")->check(Positive());
+  validate->add_option("--seed", args->seed, "Seed of --sample")->capture_default_str()->check(NonNegative());
   validate->add_option("--jobs", args->jobs, "Worker threads; results do not depend on it")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(Positive());
   validate->add_option("--out", args->out, "Write sequences.jsonl, summary.json, lattice.jsonl and run.json here");
   validate->add_flag("--resume", args->resume, "Carry on an interrupted run in --out, reusing every finished settle");
   validate->add_flag("--json", args->json, "Print the summary and every row as JSON");
   validate->add_option("--show", args->show, "Rows of the terminal table (0: all)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(NonNegative());
   validate->callback([args] { RunValidate(*args); });
 }
 
