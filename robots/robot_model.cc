@@ -246,6 +246,9 @@ RobotModel RobotModel::FromString(const std::string& urdf_text, const std::strin
     // urdfdom's own message for text that is not XML at all is terse: say it first.
     TiXmlDocument document;
     document.Parse(urdf_text.c_str());
+    if (document.ErrorId() == TiXmlBase::TIXML_ERROR_DOCUMENT_EMPTY) {
+      throw Error(where + "not an XML document (no XML element in it)");
+    }
     if (document.Error()) {
       throw Error(where + "not an XML document (line " + std::to_string(document.ErrorRow()) +
                   ", column " + std::to_string(document.ErrorCol()) + ": " + document.ErrorDesc() +

@@ -1,6 +1,7 @@
 #include "sim/trace.h"
 
 #include <charconv>
+#include <string_view>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -33,25 +34,29 @@ std::vector<TraceSample> ReadCsv(const std::string& path, double quaternion_tole
       continue;
     }
     if (line.empty()) continue;
+    // Fields first, then each field whole as a number, so a message counts what is there.
+    std::vector<std::string_view> fields;
+    for (size_t begin = 0;;) {
+      const size_t comma = line.find(',', begin);
+      fields.emplace_back(line.data() + begin, (comma == std::string::npos ? line.size() : comma) - begin);
+      if (comma == std::string::npos) break;
+      begin = comma + 1;
+    }
+    if (fields.size() != 8) {
+      fail("expected 8 comma-separated numbers (t,x,y,z,qw,qx,qy,qz), got " +
+           std::to_string(fields.size()) + " fields");
+    }
     double v[8];
-    const char* p = line.data();
-    const char* end = line.data() + line.size();
     for (int k = 0; k < 8; ++k) {
-      while (p < end && *p == ' ') ++p;
-      const auto parsed = std::from_chars(p, end, v[k]);
+      std::string_view field = fields[k];
+      while (!field.empty() && field.front() == ' ') field.remove_prefix(1);
+      while (!field.empty() && field.back() == ' ') field.remove_suffix(1);
       // from_chars reads "nan" and "inf" too; those are rejected below with a clear message.
-      if (parsed.ec != std::errc()) {
-        fail("expected 8 comma-separated numbers (t,x,y,z,qw,qx,qy,qz); value " +
-             std::to_string(k + 1) + " is not a number");
-      }
-      p = parsed.ptr;
-      while (p < end && *p == ' ') ++p;
-      if (k < 7) {
-        if (p >= end || *p != ',') fail("expected 8 comma-separated numbers, got " + std::to_string(k + 1));
-        ++p;
+      const auto parsed = std::from_chars(field.data(), field.data() + field.size(), v[k]);
+      if (field.empty() || parsed.ec != std::errc() || parsed.ptr != field.data() + field.size()) {
+        fail("value " + std::to_string(k + 1) + " ('" + std::string(field) + "') is not a number");
       }
     }
-    if (p != end) fail("expected 8 comma-separated numbers, got more");
     for (int k = 0; k < 8; ++k) {
       if (!std::isfinite(v[k])) fail(std::string("value ") + std::to_string(k + 1) + " is not finite");
     }

@@ -206,6 +206,9 @@ TEST(RobotModelTest, RejectsTextThatIsNotXml) {
   const std::string path =
       testing::WriteFile(testing::MakeTempDir() + "/broken.urdf", "this is { not xml");
   ExpectError([&] { RobotModel::LoadFile(path); }, {"broken.urdf", "not an XML document"});
+  // Plain text without any element (it was reported as "document empty").
+  ExpectError([] { RobotModel::FromString("hello world\n", "words.urdf", "."); },
+              {"words.urdf", "not an XML document (no XML element in it)"});
 }
 
 TEST(RobotModelTest, RejectsXmlThatIsNotARobot) {

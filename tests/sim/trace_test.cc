@@ -109,8 +109,15 @@ TEST(TraceTest, MalformedRowsAndHeaderAreRejected) {
               ThrowsMessage<Error>(AllOf(HasSubstr("peg.csv:1:"), HasSubstr("header"))));
   EXPECT_THAT([&] { LoadTrace(WriteTrace("t,x,y,z,qw,qx,qy,qz\n0,0,0,0,1,0,0\n")); },
               ThrowsMessage<Error>(AllOf(HasSubstr("peg.csv:2:"), HasSubstr("8 comma-separated"))));
+  EXPECT_THAT([&] { LoadTrace(WriteTrace("t,x,y,z,qw,qx,qy,qz\n0,0,0,0,1,0,0\n")); },
+              ThrowsMessage<Error>(HasSubstr("got 7 fields")));
   EXPECT_THAT([&] { LoadTrace(WriteTrace("t,x,y,z,qw,qx,qy,qz\n0,0,zero,0,1,0,0,0\n")); },
-              ThrowsMessage<Error>(AllOf(HasSubstr("peg.csv:2:"), HasSubstr("value 3 is not a number"))));
+              ThrowsMessage<Error>(AllOf(HasSubstr("peg.csv:2:"), HasSubstr("value 3 ('zero') is not a number"))));
+  // A number followed by letters is one bad value among 8 fields (it was "got 4 numbers").
+  EXPECT_THAT([&] { LoadTrace(WriteTrace("t,x,y,z,qw,qx,qy,qz\n0,0,0,1.0abc,1,0,0,0\n")); },
+              ThrowsMessage<Error>(HasSubstr("peg.csv:2: value 4 ('1.0abc') is not a number")));
+  EXPECT_THAT([&] { LoadTrace(WriteTrace("t,x,y,z,qw,qx,qy,qz\n0, 0 ,0,0,1,0,0,0,\n")); },
+              ThrowsMessage<Error>(HasSubstr("got 9 fields")));
 }
 
 TEST(TraceTest, SampleIndicesAreChecked) {
