@@ -23,6 +23,10 @@ namespace fs = std::filesystem;
 using Eigen::Isometry3d;
 using Eigen::Vector3d;
 
+// No robot cell is larger: a part mesh reaching farther from its origin is in the wrong unit
+// (millimetres read as metres is the common mistake), or broken.
+constexpr double kLargestCell_m = 100.0;
+
 // A quaternion written with a few digits is unit to about 1e-4; farther off is a typo.
 constexpr double kQuaternionNormTolerance = 1e-3;
 
@@ -335,6 +339,24 @@ class SceneReader {
       return part;
     }
     part.mesh_P = ImportMesh(mesh, part.mesh_path, &part.import_warnings);
+    double reach_m = 0;  // farthest coordinate from the part's origin, metres
+    for (const Eigen::Vector3d& v : part.mesh_P.vertices) reach_m = std::max(reach_m, v.cwiseAbs().maxCoeff());
+    if (!(reach_m <= kLargestCell_m) && std::isfinite(reach_m)) {
+      // The units that would bring it to a part's size (under 20 m), millimetres first: the
+      // unit CAD exports most often.
+      std::string hint;
+      for (const LengthUnit unit : {LengthUnit::kMillimetre, LengthUnit::kCentimetre}) {
+        const double scaled = reach_m / length_scale_ * MetresPer(unit);
+        if (scaled < 20.0 && MetresPer(unit) < length_scale_) {
+          hint += (hint.empty() ? "; in " : ", in ") + std::string(LengthUnitName(unit)) +
+                  " it would reach " + Significant(scaled, 3) + " m";
+        }
+      }
+      if (!hint.empty()) hint += " (set the scene's units)";
+      file_.Fail(mesh, where + "mesh " + part.mesh_path + " reaches " + Significant(reach_m, 3) +
+                           " m from the part's origin, more than any robot cell (" +
+                           Significant(kLargestCell_m, 3) + " m)" + hint);
+    }
     part.mesh_report = parts::CheckMesh(part.mesh_P);
     // Parts move: mass properties and collision need a closed solid.
     if (!part.mesh_report.usable_for_dynamics()) {

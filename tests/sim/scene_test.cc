@@ -134,6 +134,7 @@ class SceneLoaderErrorTest : public ::testing::TestWithParam<BadScene> {};
 TEST_P(SceneLoaderErrorTest, NamesFileAndElement) {
   const std::string dir = testing::MakeTempDir();
   BoxStl(dir, "cube.stl", 0.02);
+  BoxStl(dir, "huge.stl", 300);  // a 300 mm cube read as metres
   {
     // An open box: the cube without its last triangle.
     parts::TriangleMesh open = parts::MakeBox(Vector3d(0.02, 0.02, 0.02));
@@ -188,6 +189,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{"MissingStartPose", "  - id: a\n    mesh: cube.stl\n", "", {"missing key 'start_pose'"}},
         BadScene{"PositionNotTriple", "  - id: a\n    mesh: cube.stl\n    start_pose: {position: [0, 0]}\n", "",
                  {"list of 3 numbers"}},
+        BadScene{"MeshInTheWrongUnit", "  - id: a\n    mesh: huge.stl\n    start_pose: {position: [0, 0, 0]}\n", "",
+                 {"huge.stl reaches 150 m from the part's origin, more than any robot cell (100 m)",
+                  "in mm it would reach 0.15 m"}},
         BadScene{"MissingUrdf", std::string("  - id: a\n") + kCube, "robot: {urdf: none.urdf}\n",
                  {"URDF file not found", "none.urdf"}}),
     [](const auto& info) { return std::string(info.param.name); });
