@@ -54,6 +54,11 @@ const char* StabilityVerdictName(StabilityVerdict verdict) {
 }
 
 StabilityResult SettleWorld(DynamicsWorld& world, const StabilityOptions& options) {
+  return SettleWorld(world, options, SettleWatch{});
+}
+
+StabilityResult SettleWorld(DynamicsWorld& world, const StabilityOptions& options,
+                            const SettleWatch& watch) {
   CheckPositive(options.settle_time_s, "settle_time_s");
   CheckPositive(options.max_drift_m, "max_drift_m");
   CheckPositive(options.max_tilt_deg, "max_tilt_deg");
@@ -68,6 +73,7 @@ StabilityResult SettleWorld(DynamicsWorld& world, const StabilityOptions& option
   StabilityResult result;
   result.time_step_s = world.settings().time_step_s;
   std::vector<RigidBodyState> start;
+  std::vector<bool> referenced;  // measured from a reference pose, not from the start
   double total_mass_kg = 0;
   for (RigidBodyId id = 0; id < world.BodyCount(); ++id) {
     if (world.Kind(id) != RigidBodyKind::kDynamic) continue;
@@ -75,7 +81,16 @@ StabilityResult SettleWorld(DynamicsWorld& world, const StabilityOptions& option
     drift.body = id;
     drift.name = world.Name(id);
     result.bodies.push_back(drift);
-    start.push_back(world.State(id));
+    RigidBodyState from = world.State(id);
+    referenced.push_back(id < static_cast<int>(watch.X_WP_reference.size()) &&
+                         watch.X_WP_reference[id].has_value());
+    if (referenced.back()) {
+      // The centre of mass where it would be at the reference pose.
+      const Eigen::Vector3d p_PCm = from.X_WP.inverse() * from.p_WCm;
+      from.X_WP = *watch.X_WP_reference[id];
+      from.p_WCm = from.X_WP * p_PCm;
+    }
+    start.push_back(from);
     total_mass_kg += world.Mass(id);
   }
 
@@ -94,6 +109,7 @@ StabilityResult SettleWorld(DynamicsWorld& world, const StabilityOptions& option
     world.Step();
     ++result.steps;
     if ((result.divergence = world.CheckDivergence(limits))) break;
+    if (watch.after_step) watch.after_step(world);
     for (size_t i = 0; i < result.bodies.size(); ++i) {
       BodyDrift& b = result.bodies[i];
       const RigidBodyState s = world.State(b.body);
@@ -134,7 +150,8 @@ StabilityResult SettleWorld(DynamicsWorld& world, const StabilityOptions& option
     result.verdict = StabilityVerdict::kUnstable;
     result.cause = Quoted(b.name) + " moved first, at " + Fixed(b.moved_at_s, 3) +
                    " s, and ended " + Fixed(b.drift_m * kMmPerM, 3) + " mm and " +
-                   Fixed(b.tilt_deg, 3) + " deg from its start";
+                   Fixed(b.tilt_deg, 3) + " deg from its " +
+                   (referenced[result.first_moved] ? watch.reference_name : std::string("start"));
   } else if (!result.all_asleep &&
              (result.max_end_speed_m_s > options.rest_speed_m_s ||
               result.max_end_angular_speed_rad_s > options.rest_angular_speed_rad_s)) {

@@ -12,6 +12,7 @@
 
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -97,6 +98,26 @@ struct StabilityResult {
 /// stop_when_asleep), or until the simulation diverges. Kinematic bodies are not moved.
 /// Throws asmv::Error for a non-positive settle time or threshold.
 StabilityResult SettleWorld(DynamicsWorld& world, const StabilityOptions& options = {});
+
+/// What a settle inside a longer simulation measures against, and who watches it step by
+/// step (a replay that records the world while it settles).
+struct SettleWatch {
+  /// By body id: the pose to measure a dynamic body's drift and tilt from (its assembled
+  /// pose, say, when it may have been pushed before the settle); a body without one, or past
+  /// the end, is measured from its pose at the start. A body already past a threshold counts
+  /// as moved at the first step.
+  std::vector<std::optional<Eigen::Isometry3d>> X_WP_reference;
+  /// What the reference poses are, for the cause: "... ended 2 mm and 1 deg from its
+  /// <reference_name>".
+  std::string reference_name = "reference pose";
+  /// Called after every step that did not diverge, with the world.
+  std::function<void(const DynamicsWorld&)> after_step;
+};
+
+/// SettleWorld with drift and tilt measured from `watch.X_WP_reference` and
+/// `watch.after_step` called after each step. Same verdict rules and errors.
+StabilityResult SettleWorld(DynamicsWorld& world, const StabilityOptions& options,
+                            const SettleWatch& watch);
 
 /// Settles `bodies` at their poses on `statics` (the workstation) in a fresh world made
 /// with `options.dynamics`. Throws asmv::Error as DynamicsWorld and SettleWorld do.

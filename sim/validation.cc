@@ -21,28 +21,9 @@ std::string Mm(double metres) { return Fixed(metres * 1000, 2) + " mm"; }
 // The bodies of a subassembly at their assembled (final, snapped) poses on the workstation.
 void SubassemblyBodies(const Scene& scene, const ReplayResult& replay, const PartSet& parts,
                        std::vector<StaticBodySpec>& statics, std::vector<DynamicBodySpec>& bodies) {
-  StaticBodySpec table;
-  table.name = "workstation";
-  if (scene.workstation.mesh_path.empty()) {
-    table.box_size_m = scene.workstation.table_size_m;
-  } else {
-    table.mesh_T = scene.workstation.mesh_T;
-  }
-  table.X_WT = scene.workstation.X_WT;
-  table.friction = scene.workstation.friction;
-  statics = {table};
+  statics = {WorkstationBody(scene)};
   bodies.clear();
-  for (planner::Vertex v : parts.Members()) {
-    const TaskReplay& task = replay.tasks[v.value()];
-    const ScenePart& part = scene.parts[task.scene_part];
-    DynamicBodySpec body;
-    body.name = task.part;
-    body.shapes_P = replay.part_shapes[task.scene_part];
-    body.mass = part.mass;
-    body.friction = part.friction;
-    body.X_WP = task.X_WP_final;
-    bodies.push_back(std::move(body));
-  }
+  for (planner::Vertex v : parts.Members()) bodies.push_back(AssembledPartBody(scene, replay, v));
 }
 
 std::string StabilityCause(const StabilityResult& result) {
@@ -65,6 +46,32 @@ const char* VerdictName(Verdict verdict) {
     case Verdict::kDiverged: return "diverged";
   }
   return "?";
+}
+
+StaticBodySpec WorkstationBody(const Scene& scene) {
+  StaticBodySpec table;
+  table.name = kWorkstationName;
+  if (scene.workstation.mesh_path.empty()) {
+    table.box_size_m = scene.workstation.table_size_m;
+  } else {
+    table.mesh_T = scene.workstation.mesh_T;
+  }
+  table.X_WT = scene.workstation.X_WT;
+  table.friction = scene.workstation.friction;
+  return table;
+}
+
+DynamicBodySpec AssembledPartBody(const Scene& scene, const ReplayResult& replay,
+                                  planner::Vertex task) {
+  const TaskReplay& taught = replay.tasks[task.value()];
+  const ScenePart& part = scene.parts[taught.scene_part];
+  DynamicBodySpec body;
+  body.name = taught.part;
+  body.shapes_P = replay.part_shapes[taught.scene_part];
+  body.mass = part.mass;
+  body.friction = part.friction;
+  body.X_WP = taught.X_WP_final;
+  return body;
 }
 
 StabilityOptions StabilityOptionsFor(const Scene& scene) {

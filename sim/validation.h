@@ -89,6 +89,16 @@ struct ValidationOptions {
 /// thresholds.
 StabilityOptions StabilityOptionsFor(const Scene& scene);
 
+/// The scene's workstation as a static body named kWorkstationName: its table box, or its
+/// mesh, with its friction.
+StaticBodySpec WorkstationBody(const Scene& scene);
+
+/// The part of replay task `task` (vertex k: replay.tasks[k]) as a dynamic body named by its
+/// id, with its collision shapes, mass properties and friction, at its assembled (final,
+/// snapped) pose.
+DynamicBodySpec AssembledPartBody(const Scene& scene, const ReplayResult& replay,
+                                  planner::Vertex task);
+
 /// The verdict of one sequence.
 struct SequenceVerdict {
   Verdict verdict = Verdict::kValid;

@@ -13,7 +13,9 @@
 #include <cmath>
 #include <initializer_list>
 #include <limits>
+#include <map>
 #include <memory>
+#include <set>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -393,7 +395,9 @@ class PatchAlgorithm : public btCollisionAlgorithm {
 };
 
 // Gives every contact manifold the same breaking threshold (Bullet's is relative to the
-// shapes' sizes).
+// shapes' sizes), and skips the pairs of bodies whose contacts are turned off. Bullet asks
+// needsCollision of every overlapping pair at every step, and of every candidate of a
+// continuous (CCD) sweep, so a pair left out here neither touches nor is swept against.
 class Dispatcher : public btCollisionDispatcher {
  public:
   using btCollisionDispatcher::btCollisionDispatcher;
@@ -403,6 +407,17 @@ class Dispatcher : public btCollisionDispatcher {
     manifold->setContactBreakingThreshold(kContactBreakingMm);
     return manifold;
   }
+  bool needsCollision(const btCollisionObject* b0, const btCollisionObject* b1) override {
+    if (!disabled.empty() && disabled.count(PairOf(b0->getUserIndex(), b1->getUserIndex()))) {
+      return false;
+    }
+    return btCollisionDispatcher::needsCollision(b0, b1);
+  }
+
+  static std::pair<int, int> PairOf(int a, int b) { return {std::min(a, b), std::max(a, b)}; }
+
+  // Body id pairs (lower first) whose contacts are off.
+  std::set<std::pair<int, int>> disabled;
 };
 
 struct Body {
@@ -493,7 +508,12 @@ struct DynamicsWorld::Impl {
     if (b.kind == RigidBodyKind::kDynamic && !settings.allow_sleeping) {
       b.rigid->setActivationState(DISABLE_DEACTIVATION);
     }
-    world.addRigidBody(b.rigid.get());
+    if (b.kind == RigidBodyKind::kKinematic && b.compound.children.empty()) {
+      // A frame without shapes: its filter mask matches no body, so it never pairs.
+      world.addRigidBody(b.rigid.get(), btBroadphaseProxy::StaticFilter, 0);
+    } else {
+      world.addRigidBody(b.rigid.get());
+    }
     bodies.push_back(std::move(b));
     return id;
   }
@@ -606,7 +626,7 @@ RigidBodyId DynamicsWorld::AddKinematicBody(const std::string& name,
   Body b;
   b.name = name;
   b.kind = RigidBodyKind::kKinematic;
-  b.compound = MakeCompound(shapes_L, Eigen::Isometry3d::Identity(), what);
+  if (!shapes_L.empty()) b.compound = MakeCompound(shapes_L, Eigen::Isometry3d::Identity(), what);
   b.motion = std::make_unique<btDefaultMotionState>(ToBtMm(X_WL));
   btRigidBody::btRigidBodyConstructionInfo info(0, b.motion.get(), b.compound.shape.get());
   b.rigid = std::make_unique<btRigidBody>(info);
@@ -622,6 +642,47 @@ void DynamicsWorld::SetKinematicPose(RigidBodyId id, const Eigen::Isometry3d& X_
   // Bullet reads the motion state at the start of the next step and moves the body there,
   // with the velocity that covers the difference in one step.
   b.motion->setWorldTransform(ToBtMm(X_WL));
+}
+
+void DynamicsWorld::SetPose(RigidBodyId id, const Eigen::Isometry3d& X_WP) {
+  Body& b = impl_->body(id);
+  ASMV_CHECK(b.kind != RigidBodyKind::kStatic);
+  const btTransform X_WB = ToBtMm(X_WP * b.X_PB);
+  btRigidBody& r = *b.rigid;
+  // A kinematic body's velocity over a step is the motion from its interpolation transform
+  // to its motion state's: both at the new pose, it stands still.
+  if (b.motion) b.motion->setWorldTransform(X_WB);
+  r.setWorldTransform(X_WB);
+  r.setInterpolationWorldTransform(X_WB);
+  const btVector3 zero(0, 0, 0);
+  r.setLinearVelocity(zero);
+  r.setAngularVelocity(zero);
+  r.setInterpolationLinearVelocity(zero);
+  r.setInterpolationAngularVelocity(zero);
+  r.clearForces();
+  if (b.kind == RigidBodyKind::kDynamic) r.activate(true);  // also restarts its rest time
+  impl_->world.updateSingleAabb(&r);
+}
+
+void DynamicsWorld::SetPairCollision(RigidBodyId a, RigidBodyId b, bool collide) {
+  ASMV_CHECK(a != b);
+  impl_->body(a);
+  impl_->body(b);
+  const std::pair<int, int> pair = Dispatcher::PairOf(a, b);
+  if (collide) {
+    impl_->dispatcher.disabled.erase(pair);
+    return;
+  }
+  impl_->dispatcher.disabled.insert(pair);
+  // The pair's manifolds (one per pair of child shapes) are no longer refreshed: empty them,
+  // or the solver would go on using their last points.
+  for (int i = 0; i < impl_->dispatcher.getNumManifolds(); ++i) {
+    btPersistentManifold* manifold = impl_->dispatcher.getManifoldByIndexInternal(i);
+    if (Dispatcher::PairOf(manifold->getBody0()->getUserIndex(),
+                           manifold->getBody1()->getUserIndex()) == pair) {
+      manifold->clearManifold();
+    }
+  }
 }
 
 GraspId DynamicsWorld::Grasp(RigidBodyId body, RigidBodyId holder) {
@@ -686,6 +747,36 @@ RigidBodyState DynamicsWorld::State(RigidBodyId id) const {
   s.w_WP = FromBt(r.getAngularVelocity());
   s.sleeping = b.kind == RigidBodyKind::kDynamic && r.getActivationState() == ISLAND_SLEEPING;
   return s;
+}
+
+std::vector<BodyContact> DynamicsWorld::Contacts() const {
+  // A pair of compound bodies has one manifold per pair of child shapes: merged by pair.
+  std::map<std::pair<int, int>, BodyContact> pairs;
+  const Dispatcher& dispatcher = impl_->dispatcher;
+  for (int i = 0; i < dispatcher.getNumManifolds(); ++i) {
+    const btPersistentManifold* manifold = dispatcher.getManifoldByIndexInternal(i);
+    const std::pair<int, int> pair = Dispatcher::PairOf(manifold->getBody0()->getUserIndex(),
+                                                        manifold->getBody1()->getUserIndex());
+    for (int k = 0; k < manifold->getNumContacts(); ++k) {
+      const btManifoldPoint& point = manifold->getContactPoint(k);
+      if (point.getDistance() > 0) continue;  // speculative: not touching yet
+      BodyContact& contact = pairs[pair];
+      contact.a = pair.first;
+      contact.b = pair.second;
+      contact.points.push_back(
+          {(FromBt(point.getPositionWorldOnA()) + FromBt(point.getPositionWorldOnB())) /
+               (2 * kMmPerM),
+           -point.getDistance() / kMmPerM});
+    }
+  }
+  std::vector<BodyContact> contacts;
+  for (auto& [pair, contact] : pairs) {
+    std::stable_sort(
+        contact.points.begin(), contact.points.end(),
+        [](const ContactPoint& p, const ContactPoint& q) { return p.depth_m > q.depth_m; });
+    contacts.push_back(std::move(contact));
+  }
+  return contacts;
 }
 
 bool DynamicsWorld::AllAsleep() const {

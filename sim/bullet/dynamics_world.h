@@ -4,7 +4,8 @@
 // Bodies are static (the workstation: a box or a triangle mesh), dynamic (parts, with the
 // mass, centre of mass and inertia of their meshes) or kinematic (robot links: placed by
 // the caller every step; they push dynamic bodies and are never pushed). A dynamic body
-// can be held to a kinematic one by a fixed constraint (a grasp) and released again.
+// can be held to a kinematic one by a fixed constraint (a grasp) and released again. Contacts
+// can be turned off pair by pair, and the touching pairs read back after a step.
 //
 // The interface speaks SI units and poses of the part frame P (X_WP); inside, Bullet runs
 // in double precision with millimetres as its unit and each dynamic body's frame at its
@@ -83,6 +84,20 @@ struct RigidBodyState {
   bool sleeping = false;                            ///< dynamic bodies only
 };
 
+/// A point where two bodies touch or overlap.
+struct ContactPoint {
+  /// Midway between the two surfaces, W, metres.
+  Eigen::Vector3d point_W = Eigen::Vector3d::Zero();
+  double depth_m = 0;  ///< how far the surfaces overlap there, m (0: touching)
+};
+
+/// Two bodies touching after a step.
+struct BodyContact {
+  RigidBodyId a = -1;                ///< the lower id
+  RigidBodyId b = -1;                ///< the higher id
+  std::vector<ContactPoint> points;  ///< deepest first (at least one)
+};
+
 /// What counts as a simulation gone wrong (DynamicsWorld::CheckDivergence).
 struct DivergenceLimits {
   /// Every dynamic body's centre of mass must stay in this box (W, metres); an empty box
@@ -130,8 +145,9 @@ class DynamicsWorld {
   /// symmetric positive definite, a negative friction.
   RigidBodyId AddDynamicBody(const DynamicBodySpec& spec);
 
-  /// Adds a kinematic body made of `shapes_L` (in its frame L, metres) at `X_WL`. Throws
-  /// asmv::Error naming it as AddDynamicBody does for the shapes and the friction.
+  /// Adds a kinematic body made of `shapes_L` (in its frame L, metres) at `X_WL`. A body
+  /// without shapes collides with nothing: a frame to hold grasps by (a TCP). Throws
+  /// asmv::Error naming it as AddDynamicBody does for an invalid shape and the friction.
   RigidBodyId AddKinematicBody(const std::string& name,
                                const std::vector<parts::CollisionShape>& shapes_L,
                                const Eigen::Isometry3d& X_WL, double friction = 0.5);
@@ -139,6 +155,18 @@ class DynamicsWorld {
   /// Moves kinematic body `id` to `X_WL` over the next Step(), with the constant velocity
   /// that takes it there (so it pushes what it meets on the way).
   void SetKinematicPose(RigidBodyId id, const Eigen::Isometry3d& X_WL);
+
+  /// Puts body `id` at `X_WP` (of its frame, P or L) at rest, now: a dynamic body with zero
+  /// velocities, awake, its rest time started afresh; a kinematic body without the velocity
+  /// SetKinematicPose would give it, so it pushes nothing on the next step (it stays there
+  /// until moved again). Static bodies do not move (ASMV_CHECK).
+  void SetPose(RigidBodyId id, const Eigen::Isometry3d& X_WP);
+
+  /// Turns contacts between bodies `a` and `b` off (`collide` false) or back on. Turning
+  /// them off drops the contact points the pair has now, so neither pushes the other from
+  /// the next step on. Bodies that can never collide (static and kinematic ones with each
+  /// other) are accepted and stay as they are.
+  void SetPairCollision(RigidBodyId a, RigidBodyId b, bool collide);
 
   /// Holds dynamic body `body` to kinematic body `holder` at their present relative pose
   /// (a fixed constraint; the two no longer collide with each other) and wakes it.
@@ -163,6 +191,11 @@ class DynamicsWorld {
   Eigen::AlignedBox3d Bounds(RigidBodyId id) const;
   /// Pose, speeds and sleeping state of body `id` now.
   RigidBodyState State(RigidBodyId id) const;
+  /// The pairs of bodies touching or overlapping after the last Step(), sorted by (a, b):
+  /// the contact points at a distance of zero or less (Bullet keeps points up to 0.02 mm
+  /// apart as well; they are left out). Static and kinematic bodies collide with dynamic
+  /// bodies only, so a pair always holds a dynamic body. Empty before the first step.
+  std::vector<BodyContact> Contacts() const;
   /// True when every dynamic body sleeps (and there is at least one).
   bool AllAsleep() const;
   /// Kinetic energy of the dynamic bodies plus their potential energy in gravity

@@ -1,5 +1,6 @@
 // The dynamics world against closed-form mechanics: free fall, sliding on a slope, a
-// kinematic pusher, a grasp; pose conversions; determinism; bad input.
+// kinematic pusher, a grasp; setting poses, contacts on and off, the touching pairs; pose
+// conversions; determinism; bad input.
 
 #include "sim/bullet/dynamics_world.h"
 
@@ -176,6 +177,130 @@ TEST(DynamicsWorldTest, GraspCarriesABoxAndReleaseLetsItFall) {
   const double kIntegratorTolerance = 0.5 * kG * t * kDt + kHoldTolerance;  // as in free fall
   EXPECT_NEAR(held.p_WCm.z() - world.State(box).p_WCm.z(), 0.5 * kG * t * t, kIntegratorTolerance);
   EXPECT_NEAR(world.State(box).p_WCm.x(), held.p_WCm.x(), kHoldTolerance);
+}
+
+// A box set back up where it fell from starts again at rest: it falls g t^2 / 2 again.
+TEST(DynamicsWorldTest, SetPosePutsADynamicBodyThereAtRest) {
+  DynamicsWorld world;
+  const Eigen::Isometry3d top = Translation(0, 0, 1.0);
+  const RigidBodyId box = world.AddDynamicBody(BoxBody("box", {0.02, 0.02, 0.02}, top));
+  const double t = 0.1;
+  StepFor(world, t);
+  const double fallen = top.translation().z() - world.State(box).p_WCm.z();
+  EXPECT_GT(world.State(box).v_WCm.norm(), 0.5 * kG * t);  // falling at about g t
+  world.SetPose(box, top);
+  const RigidBodyState reset = world.State(box);
+  EXPECT_TRUE(reset.X_WP.isApprox(top, 1e-12));
+  EXPECT_EQ(reset.v_WCm.norm(), 0.0);
+  EXPECT_EQ(reset.w_WP.norm(), 0.0);
+  StepFor(world, t);
+  // The same fall from rest, to the bit: the same steps from the same state.
+  EXPECT_EQ(top.translation().z() - world.State(box).p_WCm.z(), fallen);
+}
+
+// A kinematic body jumped with SetPose stands still over the next step; moved with
+// SetKinematicPose it has the speed that covers the distance in one step.
+TEST(DynamicsWorldTest, SetPoseOfAKinematicBodyGivesItNoSpeed) {
+  DynamicsWorld world;
+  parts::BoxShape shape;
+  shape.half_extents_m = {0.01, 0.01, 0.01};
+  const RigidBodyId hand = world.AddKinematicBody("hand", {shape}, Translation(0, 0, 0.5));
+  world.SetPose(hand, Translation(0.3, 0, 0.5));
+  world.Step();
+  EXPECT_TRUE(world.State(hand).X_WP.isApprox(Translation(0.3, 0, 0.5), 1e-12));
+  EXPECT_LT(world.State(hand).v_WCm.norm(), 1e-9);
+  world.SetKinematicPose(hand, Translation(0.301, 0, 0.5));
+  world.Step();
+  constexpr double kSpeedTolerance = 1e-6;  // m/s: rounding of a 1 mm move in mm units
+  EXPECT_NEAR(world.State(hand).v_WCm.x(), 0.001 / kDt, kSpeedTolerance);
+}
+
+// A box resting on the table touches it over its bottom face, sunk by about the solver's
+// 1 um slop; a box in the air touches nothing.
+TEST(DynamicsWorldTest, ContactsListTheTouchingPairsWithTheirDepth) {
+  DynamicsWorld world;
+  EXPECT_TRUE(world.Contacts().empty());
+  const RigidBodyId table = world.AddStaticBody(Table());
+  const RigidBodyId box =
+      world.AddDynamicBody(BoxBody("box", {0.04, 0.04, 0.04}, Translation(0.1, 0, 0.02)));
+  world.AddDynamicBody(BoxBody("floating", {0.04, 0.04, 0.04}, Translation(-0.2, 0, 0.5)));
+  StepFor(world, 0.05);
+  const std::vector<BodyContact> contacts = world.Contacts();
+  ASSERT_EQ(contacts.size(), 1u);
+  EXPECT_EQ(contacts[0].a, table);
+  EXPECT_EQ(contacts[0].b, box);
+  ASSERT_GE(contacts[0].points.size(), 3u);  // a face, not a corner
+  constexpr double kSlopTolerance = 1e-5;    // m: the slop (1 um) and a step of sinking
+  for (const ContactPoint& p : contacts[0].points) {
+    EXPECT_GE(p.depth_m, 0.0);
+    EXPECT_LT(p.depth_m, kSlopTolerance);
+    EXPECT_NEAR(p.point_W.z(), 0.0, kSlopTolerance);
+    EXPECT_LE(std::abs(p.point_W.x() - 0.1), 0.02 + kSlopTolerance);  // under the box
+    EXPECT_LE(std::abs(p.point_W.y()), 0.02 + kSlopTolerance);
+  }
+  for (size_t k = 1; k < contacts[0].points.size(); ++k) {
+    EXPECT_GE(contacts[0].points[k - 1].depth_m, contacts[0].points[k].depth_m);
+  }
+}
+
+// With the pair's contacts off, a paddle passes through the box it would push, and a box
+// falls through the one below it; turned back on, the paddle pushes again.
+TEST(DynamicsWorldTest, PairCollisionOffLetsBodiesPassThroughEachOther) {
+  DynamicsWorld world;
+  const RigidBodyId table = world.AddStaticBody(Table());
+  const RigidBodyId box =
+      world.AddDynamicBody(BoxBody("box", {0.04, 0.04, 0.04}, Translation(0, 0, 0.02)));
+  const RigidBodyId above =
+      world.AddDynamicBody(BoxBody("above", {0.02, 0.02, 0.02}, Translation(0, 0, 0.06)));
+  parts::BoxShape paddle_shape;
+  paddle_shape.half_extents_m = {0.005, 0.05, 0.01};
+  const RigidBodyId paddle =
+      world.AddKinematicBody("paddle", {paddle_shape}, Translation(-0.1, 0, 0.011));
+  world.SetPairCollision(box, paddle, false);
+  world.SetPairCollision(box, above, false);
+  world.SetPairCollision(table, paddle, false);  // never collide: accepted as it is
+  for (int k = 1; k <= 200; ++k) {               // 0.2 m in 0.2 s: through the box and out
+    world.SetKinematicPose(paddle, Translation(-0.1 + 0.001 * k, 0, 0.011));
+    world.Step();
+  }
+  constexpr double kRestTolerance = 1e-5;  // m: resting on the table, untouched
+  EXPECT_NEAR(world.State(box).p_WCm.x(), 0.0, kRestTolerance);
+  // The small box fell through the big one onto the table (its centre 10 mm up).
+  EXPECT_NEAR(world.State(above).p_WCm.z(), 0.01, kRestTolerance);
+  for (const BodyContact& c : world.Contacts()) EXPECT_FALSE(c.a == box && c.b == above);
+  world.SetPairCollision(box, paddle, true);
+  for (int k = 1; k <= 150; ++k) {  // back again, from x = 0.1 to -0.05
+    world.SetKinematicPose(paddle, Translation(0.1 - 0.001 * k, 0, 0.011));
+    world.Step();
+  }
+  EXPECT_LT(world.State(box).p_WCm.x(), -0.05);  // pushed ahead of the paddle
+}
+
+// A TCP frame without shapes collides with nothing: it carries a box through another one,
+// which stays where it is, and the grasp holds as with a shaped holder.
+TEST(DynamicsWorldTest, KinematicBodyWithoutShapesHoldsAGraspAndTouchesNothing) {
+  DynamicsWorld world;
+  world.AddStaticBody(Table());
+  const RigidBodyId held =
+      world.AddDynamicBody(BoxBody("held", {0.02, 0.02, 0.02}, Translation(-0.1, 0, 0.05)));
+  const RigidBodyId standing =
+      world.AddDynamicBody(BoxBody("standing", {0.04, 0.04, 0.04}, Translation(0.1, 0, 0.02)));
+  const RigidBodyId tcp = world.AddKinematicBody("tcp", {}, Translation(-0.1, 0, 0.05));
+  world.SetPairCollision(held, standing, false);
+  world.Grasp(held, tcp);
+  for (int k = 1; k <= 300; ++k) {  // 0.3 m along x in 0.3 s, through the standing box
+    world.SetKinematicPose(tcp, Translation(-0.1 + 0.001 * k, 0, 0.05));
+    world.Step();
+  }
+  // Carried at 1 m/s, the part is off the TCP by about one step of its motion (v dt).
+  constexpr double kOneStepAtSpeed = 1.0 * 1e-3 * 1.5;  // m: v dt, and half again for the solver
+  EXPECT_NEAR(world.State(held).p_WCm.x(), 0.2, kOneStepAtSpeed);
+  world.SetPose(tcp, Translation(0.1, 0, 0.02));  // into the standing box: it collides with nothing
+  StepFor(world, 0.1);
+  constexpr double kRestTolerance = 1e-5;  // m: resting on the table, untouched
+  EXPECT_NEAR(world.State(standing).p_WCm.x(), 0.1, kRestTolerance);
+  EXPECT_NEAR(world.State(standing).p_WCm.z(), 0.02, kRestTolerance);
+  for (const BodyContact& c : world.Contacts()) EXPECT_NE(c.b, tcp);
 }
 
 TEST(DynamicsWorldTest, RestingBoxFallsAsleepAndSleepingCanBeOff) {

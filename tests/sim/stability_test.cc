@@ -1,6 +1,7 @@
 // Settling under gravity, with verdicts that statics predicts: friction on a slope, a
 // beam's centre of mass over its support, a stack, a body in the air, the Factory peg in
-// its hole; a diverging simulation; determinism; bad options.
+// its hole; a diverging simulation; drift measured from reference poses; determinism; bad
+// options.
 
 #include "sim/stability.h"
 
@@ -155,6 +156,49 @@ TEST(StabilityTest, HugeInitialOverlapDiverges) {
   ASSERT_TRUE(r.divergence);
   EXPECT_EQ(r.divergence->kind, DivergenceKind::kEnergyGrowth);
   EXPECT_THAT(r.cause, HasSubstr("energy"));
+}
+
+// Two boxes resting on the table, one 3 mm beside its reference pose (pushed there before
+// the settle), the other at it: against the references the first has moved from the first
+// step (3 mm > 1 mm) and the settle is unstable although nothing moves; the other stays. The
+// watcher sees every step.
+TEST(StabilityTest, DriftIsMeasuredFromTheReferencePoses) {
+  DynamicsWorld world;
+  world.AddStaticBody(Table());
+  const RigidBodyId pushed =
+      world.AddDynamicBody(BoxBody("pushed", {0.04, 0.04, 0.04}, Translation(0.003, 0, 0.02)));
+  const RigidBodyId stayed =
+      world.AddDynamicBody(BoxBody("stayed", {0.04, 0.04, 0.04}, Translation(0.2, 0, 0.02)));
+  SettleWatch watch;
+  watch.X_WP_reference.resize(world.BodyCount());
+  watch.X_WP_reference[pushed] = Translation(0, 0, 0.02);
+  watch.X_WP_reference[stayed] = Translation(0.2, 0, 0.02);
+  watch.reference_name = "assembled pose";
+  std::int64_t watched = 0;
+  watch.after_step = [&](const DynamicsWorld& w) {
+    ++watched;
+    EXPECT_EQ(w.step_count(), watched);
+  };
+  const StabilityResult r = SettleWorld(world, StabilityOptions{}, watch);
+  EXPECT_EQ(r.verdict, StabilityVerdict::kUnstable);
+  EXPECT_EQ(watched, r.steps);
+  ASSERT_EQ(r.bodies.size(), 2u);
+  constexpr double kRestTolerance = 1e-5;  // m: resting boxes sink by the 1 um slop
+  EXPECT_NEAR(r.bodies[0].drift_m, 0.003, kRestTolerance);
+  EXPECT_TRUE(r.bodies[0].moved);
+  EXPECT_EQ(r.bodies[0].moved_at_s, kDt);
+  EXPECT_LT(r.bodies[1].drift_m, kRestTolerance);
+  EXPECT_FALSE(r.bodies[1].moved);
+  EXPECT_EQ(r.first_moved, 0);
+  EXPECT_THAT(r.cause, HasSubstr("'pushed' moved first"));
+  EXPECT_THAT(r.cause, HasSubstr("3.00"));
+  EXPECT_THAT(r.cause, HasSubstr("from its assembled pose"));
+  // Measured from where they start, the same world is stable.
+  DynamicsWorld again;
+  again.AddStaticBody(Table());
+  again.AddDynamicBody(BoxBody("pushed", {0.04, 0.04, 0.04}, Translation(0.003, 0, 0.02)));
+  again.AddDynamicBody(BoxBody("stayed", {0.04, 0.04, 0.04}, Translation(0.2, 0, 0.02)));
+  EXPECT_EQ(SettleWorld(again).verdict, StabilityVerdict::kStable);
 }
 
 TEST(StabilityTest, SettleIsDeterministic) {
