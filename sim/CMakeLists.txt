@@ -5,6 +5,7 @@ asmv_add_library(sim
     pair_sweeps.cc
     bullet/collision_world.cc
     bullet/dynamics_world.cc
+    dynamic_replay.cc
     plan_pipeline.cc
     replay.cc
     scene.cc
