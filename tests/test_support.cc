@@ -70,6 +70,13 @@ std::string WriteFile(const std::string& path, const std::string& text) {
   return path;
 }
 
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
 std::string CommandCacheDir() {
   static const std::string dir = MakeTempDir();
   return dir;

@@ -10,6 +10,7 @@ add_executable(asmv
   asmv/trace_commands.cc
   asmv/plan_command.cc
   asmv/validate_command.cc
+  asmv/replay_command.cc
 )
 target_compile_options(asmv PRIVATE ${ASMV_COMPILE_OPTIONS})
 target_link_libraries(asmv PRIVATE

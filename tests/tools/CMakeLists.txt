@@ -8,3 +8,4 @@ asmv_add_test(plan_command_test SOURCES plan_command_test.cc LIBS nlohmann_json:
 asmv_add_test(plan_report_test SOURCES plan_report_test.cc LIBS asmv::report)
 asmv_add_test(sequence_file_test SOURCES sequence_file_test.cc LIBS asmv::report)
 asmv_add_test(validate_command_test SOURCES validate_command_test.cc LIBS nlohmann_json::nlohmann_json)
+asmv_add_test(replay_command_test SOURCES replay_command_test.cc LIBS asmv::sim nlohmann_json::nlohmann_json)

@@ -1,9 +1,10 @@
-# Reports of planner, plan and validation results (text and JSON), candidate sequence
-# files, shared by the command line and later
-# stages (validation, batch runs). See tools/report/README.md.
+# Reports of planner, plan, validation and dynamic replay results (text, JSON, CSV),
+# candidate sequence files, shared by the command line and later stages (validation, batch
+# runs). See tools/report/README.md.
 asmv_add_library(report
   SOURCES
     plan_report.cc
+    dynamic_replay_report.cc
     planner_report.cc
     sequence_file.cc
     validation_json.cc
