@@ -15,6 +15,8 @@ packages=(
   # geometry, physics, robots
   libeigen3-dev libbullet-dev libassimp-dev
   liburdfdom-dev liburdfdom-headers-dev libconsole-bridge-dev
+  # rendering: offscreen OpenGL, PNG files
+  libosmesa6-dev libpng-dev
 )
 
 if [[ ! -r /etc/debian_version ]] || ! command -v dpkg-query >/dev/null; then
