@@ -25,6 +25,9 @@ pkg_check_modules(GMPXX REQUIRED IMPORTED_TARGET gmpxx)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 find_package(assimp REQUIRED CONFIG)
 find_package(urdfdom REQUIRED)
+# Rendering: link libOSMesa alone (never OpenGL::GL as well: frames come out black).
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_package(PNG REQUIRED)
 
 # asmv_add_library(NAME SOURCES ... [PUBLIC_LIBS ...] [PRIVATE_LIBS ...])
 # Defines asmv_NAME with the alias asmv::NAME, includes rooted at the repository.

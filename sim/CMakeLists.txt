@@ -17,3 +17,4 @@ asmv_add_library(sim
   PUBLIC_LIBS asmv::robots asmv::parts asmv::planner asmv::base Eigen3::Eigen
   PRIVATE_LIBS PkgConfig::BULLET
 )
+add_subdirectory(render)

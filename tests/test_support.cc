@@ -71,6 +71,8 @@ std::string WriteFile(const std::string& path, const std::string& text) {
   return path;
 }
 
+std::string ReadFile(const std::string& path) { return ReadAll(path); }
+
 std::string CommandCacheDir() {
   static const std::string dir = MakeTempDir();
   return dir;

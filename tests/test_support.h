@@ -26,6 +26,9 @@ std::string MakeTempDir();
 /// Writes `text` to `path` (creating parent directories) and returns `path`.
 std::string WriteFile(const std::string& path, const std::string& text);
 
+/// The bytes of the file at `path` ("" when it cannot be read).
+std::string ReadFile(const std::string& path);
+
 struct CommandResult {
   int exit_code = -1;
   std::string out;  ///< standard output

@@ -11,10 +11,12 @@ add_executable(asmv
   asmv/trace_commands.cc
   asmv/plan_command.cc
   asmv/validate_command.cc
+  asmv/render_command.cc
+  asmv/number_list.cc
 )
 target_compile_options(asmv PRIVATE ${ASMV_COMPILE_OPTIONS})
 target_link_libraries(asmv PRIVATE
-  asmv::validation_run asmv::report asmv::sim asmv::robots asmv::parts asmv::planner asmv::base
+  asmv::validation_run asmv::report asmv::render asmv::sim asmv::robots asmv::parts asmv::planner asmv::base
   CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(asmv PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 

@@ -19,3 +19,5 @@ asmv_add_benchmark(decomposition_bench SOURCES decomposition_bench.cc LIBS asmv:
 target_compile_definitions(decomposition_bench PRIVATE ASMV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 asmv_add_benchmark(dynamics_bench SOURCES dynamics_bench.cc LIBS asmv::sim)
 target_compile_definitions(dynamics_bench PRIVATE ASMV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+asmv_add_benchmark(render_bench SOURCES render_bench.cc LIBS asmv::render)
+target_compile_definitions(render_bench PRIVATE ASMV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -13,5 +13,6 @@ void AddSceneCommands(CLI::App& app);    // scene init|check        (scene_comma
 void AddTraceCommands(CLI::App& app);    // trace synth             (trace_commands.cc)
 void AddPlanCommand(CLI::App& app);      // plan                    (plan_command.cc)
 void AddValidateCommand(CLI::App& app);  // validate                (validate_command.cc)
+void AddRenderCommand(CLI::App& app);    // render                  (render_command.cc)
 
 }  // namespace asmv::cli

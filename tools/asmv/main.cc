@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   asmv::cli::AddTraceCommands(app);
   asmv::cli::AddPlanCommand(app);
   asmv::cli::AddValidateCommand(app);
+  asmv::cli::AddRenderCommand(app);
 
   try {
     app.parse(argc, argv);

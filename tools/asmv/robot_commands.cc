@@ -5,12 +5,12 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "tools/base/error.h"
 #include "robots/kinematics.h"
 #include "robots/robot_model.h"
 #include "tools/asmv/commands.h"
+#include "tools/asmv/number_list.h"
 #include "tools/base/number_format.h"
 
 namespace asmv::cli {
@@ -38,27 +38,6 @@ std::string Numbers(const Eigen::VectorXd& values, const char* separator) {
   return out;
 }
 
-// "a,b,c" -> numbers ("nan" and "inf" read as such; the libraries reject them with context).
-Eigen::VectorXd ParseList(const std::string& text, const std::string& option) {
-  std::vector<double> values;
-  std::stringstream stream(text);
-  std::string item;
-  while (std::getline(stream, item, ',')) {
-    const size_t first = item.find_first_not_of(' ');
-    const size_t last = item.find_last_not_of(' ');
-    const std::string trimmed =
-        first == std::string::npos ? "" : item.substr(first, last - first + 1);
-    char* end = nullptr;
-    const double value = std::strtod(trimmed.c_str(), &end);
-    if (trimmed.empty() || *end != '\0') {
-      throw Error(option + ": '" + trimmed + "' is not a number (expected comma-separated values)");
-    }
-    values.push_back(value);
-  }
-  if (values.empty()) throw Error(option + ": expected comma-separated values");
-  return Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
-}
-
 RobotModel Load(const RobotOptions& o) {
   robots::RobotLoadOptions load;
   load.package_paths = o.package_paths;
@@ -72,7 +51,7 @@ std::string BaseOf(const RobotModel& model, const RobotOptions& o) {
 // The values of --q (or --seed) for a chain, with the count checked against the chain.
 Eigen::VectorXd ChainValues(const KinematicChain& chain, const std::string& text,
                             const std::string& option) {
-  const Eigen::VectorXd q = ParseList(text, option);
+  const Eigen::VectorXd q = ParseNumberList(text, option);
   if (q.size() != chain.num_joints()) {
     throw Error(chain.model().source() + ": " + option + " has " + std::to_string(q.size()) +
                 " values but the chain from '" + chain.base_link() + "' to '" + chain.tip_link() +
@@ -244,7 +223,7 @@ void RunFk(const RobotOptions& o) {
 void RunIk(const RobotOptions& o) {
   const RobotModel model = Load(o);
   const KinematicChain chain(model, BaseOf(model, o), o.tip);
-  const Eigen::VectorXd pose = ParseList(o.pose, "--pose");
+  const Eigen::VectorXd pose = ParseNumberList(o.pose, "--pose");
   if (pose.size() != 7) {
     throw Error("--pose: expected 7 values x,y,z,qw,qx,qy,qz, got " + std::to_string(pose.size()));
   }

@@ -1,0 +1,10 @@
+# The renderer: see sim/render/README.md. OSMesa is seen by sim/render/osmesa/ only.
+asmv_add_library(render
+  SOURCES
+    osmesa/osmesa_rasterizer.cc
+    png_file.cc
+    render.cc
+    scene_snapshot.cc
+  PUBLIC_LIBS asmv::sim asmv::robots asmv::parts asmv::base Eigen3::Eigen
+  PRIVATE_LIBS PkgConfig::OSMESA PNG::PNG
+)
