@@ -35,5 +35,6 @@ void AddTraceCommands(CLI::App& app);    // trace synth             (trace_comma
 void AddPlanCommand(CLI::App& app);      // plan                    (plan_command.cc)
 void AddValidateCommand(CLI::App& app);  // validate                (validate_command.cc)
 void AddReplayCommand(CLI::App& app);    // replay                  (replay_command.cc)
+void AddRenderCommand(CLI::App& app);    // render                  (render_command.cc)
 
 }  // namespace asmv::cli

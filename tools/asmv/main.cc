@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   asmv::cli::AddPlanCommand(app);
   asmv::cli::AddValidateCommand(app);
   asmv::cli::AddReplayCommand(app);
+  asmv::cli::AddRenderCommand(app);
 
   try {
     app.parse(argc, argv);
