@@ -59,6 +59,7 @@ StabilityResult SettleWorld(DynamicsWorld& world, const StabilityOptions& option
   CheckPositive(options.max_tilt_deg, "max_tilt_deg");
   CheckPositive(options.rest_speed_m_s, "rest_speed_m_s");
   CheckPositive(options.rest_angular_speed_rad_s, "rest_angular_speed_rad_s");
+  CheckPositive(options.rest_window_s, "rest_window_s");
   if (!(options.energy_tolerance_height_m >= 0) || !(options.workspace_margin_m >= 0)) {
     throw Error(
         "stability options: energy_tolerance_height_m and workspace_margin_m must not "
@@ -88,8 +89,14 @@ StabilityResult SettleWorld(DynamicsWorld& world, const StabilityOptions& option
                         total_mass_kg * (g * options.energy_tolerance_height_m + 0.5 * v * v);
 
   const double t0 = world.time_s();
-  const auto steps =
-      std::max<std::int64_t>(1, std::llround(options.settle_time_s / world.settings().time_step_s));
+  const double dt = world.settings().time_step_s;
+  const auto steps = std::max<std::int64_t>(1, std::llround(options.settle_time_s / dt));
+  // Each body's states over the last rest window, a ring: the state after n steps is at
+  // n % (window_steps + 1) (the start at every place before they are written).
+  const auto window_steps =
+      static_cast<size_t>(std::max<std::int64_t>(1, std::llround(options.rest_window_s / dt)));
+  std::vector<std::vector<RigidBodyState>> window(result.bodies.size());
+  for (size_t i = 0; i < result.bodies.size(); ++i) window[i].assign(window_steps + 1, start[i]);
   for (std::int64_t k = 0; k < steps; ++k) {
     world.Step();
     ++result.steps;
@@ -97,6 +104,7 @@ StabilityResult SettleWorld(DynamicsWorld& world, const StabilityOptions& option
     for (size_t i = 0; i < result.bodies.size(); ++i) {
       BodyDrift& b = result.bodies[i];
       const RigidBodyState s = world.State(b.body);
+      window[i][static_cast<size_t>(result.steps) % (window_steps + 1)] = s;
       b.drift_m = (s.p_WCm - start[i].p_WCm).norm();
       b.tilt_deg = TiltDeg(start[i].X_WP, s.X_WP);
       b.max_drift_m = std::max(b.max_drift_m, b.drift_m);
@@ -113,6 +121,11 @@ StabilityResult SettleWorld(DynamicsWorld& world, const StabilityOptions& option
   }
   result.simulated_time_s = world.time_s() - t0;
   result.all_asleep = world.AllAsleep();
+  // The window's first state, after (taken - window_steps) steps, or the start when fewer
+  // were taken (its place is still unwritten then).
+  const size_t taken = static_cast<size_t>(result.steps);
+  const double window_s = static_cast<double>(std::min(taken, window_steps)) * dt;
+  bool still_moving = false;
   for (size_t i = 0; i < result.bodies.size(); ++i) {
     const RigidBodyState s = world.State(result.bodies[i].body);
     const double speed = s.v_WCm.norm();
@@ -122,6 +135,18 @@ StabilityResult SettleWorld(DynamicsWorld& world, const StabilityOptions& option
     }
     result.max_end_angular_speed_rad_s =
         std::max(result.max_end_angular_speed_rad_s, s.w_WP.norm());
+    const RigidBodyState& before = window[i][(taken + 1) % (window_steps + 1)];
+    const double mean_speed = (s.p_WCm - before.p_WCm).norm() / window_s;
+    const double mean_angular_speed = TiltDeg(before.X_WP, s.X_WP) * kRadPerDeg / window_s;
+    const bool fast_now =
+        speed > options.rest_speed_m_s || s.w_WP.norm() > options.rest_angular_speed_rad_s;
+    const bool fast_on_average = mean_speed > options.rest_speed_m_s ||
+                                 mean_angular_speed > options.rest_angular_speed_rad_s;
+    if (s.sleeping) continue;
+    result.max_window_speed_m_s = std::max(result.max_window_speed_m_s, mean_speed);
+    result.max_window_angular_speed_rad_s =
+        std::max(result.max_window_angular_speed_rad_s, mean_angular_speed);
+    still_moving = still_moving || (fast_now && fast_on_average);
   }
 
   const std::string at = " after " + Fixed(result.simulated_time_s, 3) + " s";
@@ -135,14 +160,15 @@ StabilityResult SettleWorld(DynamicsWorld& world, const StabilityOptions& option
     result.cause = Quoted(b.name) + " moved first, at " + Fixed(b.moved_at_s, 3) +
                    " s, and ended " + Fixed(b.drift_m * kMmPerM, 3) + " mm and " +
                    Fixed(b.tilt_deg, 3) + " deg from its start";
-  } else if (!result.all_asleep &&
-             (result.max_end_speed_m_s > options.rest_speed_m_s ||
-              result.max_end_angular_speed_rad_s > options.rest_angular_speed_rad_s)) {
+  } else if (still_moving) {
     result.verdict = StabilityVerdict::kUnstable;
     result.cause = "the motion had not died out" + at + ": speeds up to " +
                    Significant(result.max_end_speed_m_s, 3) + " m/s and " +
                    Significant(result.max_end_angular_speed_rad_s, 3) + " rad/s (fastest " +
-                   Quoted(result.bodies[result.fastest].name) + ")";
+                   Quoted(result.bodies[result.fastest].name) + "), " +
+                   Significant(result.max_window_speed_m_s, 3) + " m/s and " +
+                   Significant(result.max_window_angular_speed_rad_s, 3) + " rad/s over the last " +
+                   Shortest(window_s) + " s";
   }
   return result;
 }

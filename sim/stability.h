@@ -43,6 +43,14 @@ struct StabilityOptions {
   /// whole settle time to drift the 1 mm threshold.
   double rest_speed_m_s = 1e-3;
   double rest_angular_speed_rad_s = 1e-2;
+  /// ... where a body still moves when it is faster than a rest speed both at the last
+  /// step and on average over the last `rest_window_s` of the settle (the distance its
+  /// centre of mass moved, or the angle it turned, divided by the window; the whole settle
+  /// when it is shorter). Contacts that carry a part hanging below them (a pendulum on its
+  /// pin) pass its weight between their points from one step to the next, which gives it
+  /// speeds above the rest speeds that reverse every few steps and move it nowhere. The
+  /// window is as long as a body must stay slow to fall asleep.
+  double rest_window_s = 0.1;
   /// The box every centre of mass must stay in (W, m). Unset: the workstation box, i.e.
   /// the box around the static bodies and the dynamic bodies at the start, grown by
   /// `workspace_margin_m` on every side. A body below the workstation has passed through
@@ -83,6 +91,10 @@ struct StabilityResult {
   double max_end_speed_m_s = 0;
   double max_end_angular_speed_rad_s = 0;
   int fastest = -1;
+  /// Largest mean linear and angular speed over the last rest window
+  /// (StabilityOptions::rest_window_s) of any body awake at the end, m/s and rad/s.
+  double max_window_speed_m_s = 0;
+  double max_window_angular_speed_rad_s = 0;
   bool all_asleep = false;  ///< every dynamic body sleeps at the end
   double simulated_time_s = 0;
   std::int64_t steps = 0;

@@ -116,6 +116,23 @@ TEST(StabilityTest, MotionThatHasNotDiedOutIsUnstable) {
   EXPECT_THAT(r.cause, HasSubstr("had not died out"));
   EXPECT_NEAR(r.max_end_speed_m_s, kG * 0.01, 1e-9);  // v = g n dt, exactly up to rounding
   EXPECT_EQ(r.steps, 10);
+  // The rest window (0.1 s) is longer than the settle: the mean speed is over all of it,
+  // the fall g dt^2 n (n + 1) / 2 over n dt, i.e. g dt (n + 1) / 2 with n = 10.
+  EXPECT_NEAR(r.max_window_speed_m_s, kG * kDt * 11 / 2, 1e-9);
+  EXPECT_THAT(r.cause, HasSubstr("over the last 0.01 s"));
+}
+
+TEST(StabilityTest, RestWindowIsTheLastStepsOfTheSettle) {
+  // The same fall with a 4-step window: from step 6 to step 10 it falls
+  // g dt^2 (10 * 11 - 6 * 7) / 2 = 34 g dt^2, a mean of 8.5 g dt over 4 dt.
+  StabilityOptions options;
+  options.settle_time_s = 10 * kDt;
+  options.rest_window_s = 4 * kDt;
+  const StabilityResult r =
+      Settle({Table()}, {BoxBody("falling", {0.02, 0.02, 0.02}, Translation(0, 0, 0.06))}, options);
+  EXPECT_EQ(r.verdict, StabilityVerdict::kUnstable);
+  EXPECT_NEAR(r.max_window_speed_m_s, 8.5 * kG * kDt, 1e-9);
+  EXPECT_EQ(r.max_window_angular_speed_rad_s, 0.0);  // it falls without turning
 }
 
 TEST(StabilityTest, FactoryRoundPegRestsInItsHole) {

@@ -41,6 +41,8 @@ Json StabilityJson(const sim::StabilityResult& result) {
   json["max_end_speed_m_s"] = result.max_end_speed_m_s;
   json["max_end_angular_speed_rad_s"] = result.max_end_angular_speed_rad_s;
   json["fastest"] = result.fastest;
+  json["max_window_speed_m_s"] = result.max_window_speed_m_s;
+  json["max_window_angular_speed_rad_s"] = result.max_window_angular_speed_rad_s;
   json["all_asleep"] = result.all_asleep;
   json["simulated_time_s"] = result.simulated_time_s;
   json["steps"] = result.steps;
@@ -79,6 +81,9 @@ sim::StabilityResult StabilityFromJson(const Json& json, const std::string& wher
   result.max_end_speed_m_s = Get<double>(json, "max_end_speed_m_s", where);
   result.max_end_angular_speed_rad_s = Get<double>(json, "max_end_angular_speed_rad_s", where);
   result.fastest = Get<int>(json, "fastest", where);
+  result.max_window_speed_m_s = Get<double>(json, "max_window_speed_m_s", where);
+  result.max_window_angular_speed_rad_s =
+      Get<double>(json, "max_window_angular_speed_rad_s", where);
   result.all_asleep = Get<bool>(json, "all_asleep", where);
   result.simulated_time_s = Get<double>(json, "simulated_time_s", where);
   result.steps = Get<std::int64_t>(json, "steps", where);
