@@ -25,11 +25,11 @@ tasks:
     keyframes:
       - {t: 0, position: [0.3, 0.26, 0], rpy_deg: [0, 0, 0]}
       - {t: 0.8, position: [0.3, 0.26, 0.2], rpy_deg: [0, 0, 0]}
-      - {t: 2.3, position: [0.085, 0.545, 0.2], rpy_deg: [0, 0, 0]}
-      - {t: 2.9, position: [0.085, 0.545, 0.07], rpy_deg: [0, 0, 0]}
-      - {t: 4.1, position: [0.085, 0.545, 0.01], rpy_deg: [0, 0, 0]}
+      - {t: 2, position: [0.085, 0.455, 0.2], rpy_deg: [0, 0, 0]}
+      - {t: 2.6, position: [0.085, 0.455, 0.07], rpy_deg: [0, 0, 0]}
+      - {t: 3.8, position: [0.085, 0.455, 0.01], rpy_deg: [0, 0, 0]}
   - part: punch_holder   # P4
-    grasp: {position: [0, 0.015, 0.017], rpy_deg: [180, 0, 0]}
+    grasp: {position: [0, 0, 0.017], rpy_deg: [180, 0, 0]}
     keyframes:
       - {t: 0, position: [0.36, 0.4, 0], rpy_deg: [0, 0, 0]}
       - {t: 1, position: [0.36, 0.4, 0.24], rpy_deg: [0, 0, 0]}

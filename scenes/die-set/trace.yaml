@@ -12,7 +12,7 @@ tasks:
   - part: guidepost_b
     samples: trace_guidepost_b.csv
     grasp_sample: 0
-    release_sample: 369
+    release_sample: 342
   - part: punch_holder
     samples: trace_punch_holder.csv
     grasp_sample: 0

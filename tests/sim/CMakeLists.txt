@@ -11,6 +11,8 @@ asmv_add_test(paper_tables_test SOURCES paper_tables_test.cc sampled_overlap.cc 
 asmv_add_test(replay_hash_test SOURCES replay_hash_test.cc LIBS asmv::sim)
 asmv_add_test(robot_sweep_test SOURCES robot_sweep_test.cc LIBS asmv::sim)
 asmv_add_test(bridge_scene_test SOURCES bridge_scene_test.cc LIBS asmv::sim asmv::planner)
+asmv_add_test(die_set_scene_test SOURCES die_set_scene_test.cc LIBS asmv::sim asmv::planner)
+asmv_add_test(pendulum_scene_test SOURCES pendulum_scene_test.cc LIBS asmv::sim asmv::planner)
 asmv_add_test(alignment_test SOURCES alignment_test.cc LIBS asmv::sim)
 asmv_add_test(replay_robot_test SOURCES replay_robot_test.cc LIBS asmv::sim asmv::robots)
 asmv_add_test(plan_pipeline_test SOURCES plan_pipeline_test.cc LIBS asmv::sim)

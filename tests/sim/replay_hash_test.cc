@@ -21,7 +21,7 @@
 namespace asmv::sim {
 namespace {
 
-constexpr uint64_t kDieSetReplayHash = 0xf4e44787e6cde1a6;
+constexpr uint64_t kDieSetReplayHash = 0x92f56bfa6f0234c3;
 
 // FNV-1a over the bytes of doubles.
 class Fnv1a {

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "parts/convex_hull.h"
 #include "planner/deduction.h"
 #include "robots/kinematics.h"
 #include "robots/robot_model.h"
@@ -240,6 +241,7 @@ struct Expected {
   std::set<std::pair<int, int>> sweeps;  // taught motion of i passes through j (deep)
   std::set<std::pair<int, int>> free;    // taught motion of i stays clear of j
   std::set<std::pair<int, int>> blocked_mates;  // mates whose taught motion also sweeps
+  std::set<std::string> explicit_shapes;        // parts giving their collision shapes (README.md)
   testing::PaperTable paper;             // the matrix, checks and sequences to reproduce
 };
 
@@ -252,6 +254,7 @@ Expected DieSet() {
   e.sweeps = {{3, 4}};
   // The 0 cells of Table 1, and the -1 cells whose geometry is kept free too.
   e.free = {{2, 3}, {2, 6}, {3, 6}, {4, 6}, {5, 6}, {1, 4}, {1, 5}, {2, 5}, {3, 5}};
+  e.explicit_shapes = {"guidepost_a", "guidepost_b", "punch"};  // prisms of their steps
   return e;
 }
 
@@ -271,6 +274,8 @@ Expected Pendulum() {
   // The cover's three mates are sweeps as well (its top plate lies over the posts and the
   // bar), so the matrix holds even if a replay records one mate per release.
   e.blocked_mates = {{4, 9}, {5, 9}, {7, 9}};
+  // Prisms of their steps; the pivot post's foot, column and pin.
+  e.explicit_shapes = {"pillar_left", "pillar_right", "post_left", "post_right", "pivot_post"};
   return e;
 }
 
@@ -351,26 +356,52 @@ double ShapeVolume(const parts::CollisionShape& shape) {
   return 0;
 }
 
-TEST_P(ShippedSceneGeometryTest, ExplicitPrimitivesMatchTheirMesh) {
-  const ShippedScene& s = Scene(GetParam().name);
-  int checked = 0;
+// Whether p lies in `hull` (outward triangles), within `slack`.
+bool InHull(const parts::ConvexHull& hull, const Vector3d& p, double slack) {
+  for (const Eigen::Vector3i& t : hull.triangles) {
+    const Vector3d& a = hull.vertices[t[0]];
+    const Vector3d n = (hull.vertices[t[1]] - a).cross(hull.vertices[t[2]] - a).normalized();
+    if ((p - a).dot(n) > slack) return false;
+  }
+  return true;
+}
+
+TEST_P(ShippedSceneGeometryTest, ExplicitCollisionShapesMatchTheirMesh) {
+  const Expected& e = GetParam();
+  const ShippedScene& s = Scene(e.name);
+  std::set<std::string> checked;
   for (const ScenePart& part : s.scene.parts) {
-    if (part.collision_source != CollisionSource::kPrimitives) continue;
-    ++checked;
-    // Every mesh vertex on or in the primitives (float32 STL rounding), and the primitives'
-    // volume (disjoint, touching) within 0.5% of the mesh's: a 48-gon has 0.29% less area
-    // than its circle, a 32-gon 0.64% (the pin, a small part of its post).
+    if (part.collision_source == CollisionSource::kDecompose) continue;
+    checked.insert(part.id);
+    // Every mesh vertex on or in the shapes (float32 STL rounding), and the shapes' volume
+    // (disjoint, touching) that of the mesh: convex pieces are the mesh's own polygons
+    // (written to 0.1 um); primitives within 0.5%, since a 48-gon has 0.29% less area than
+    // its circle and a 32-gon 0.64%.
     constexpr double kStlRounding_m = 1e-6;
+    constexpr double kPieceVolumeTolerance = 1e-4;
+    constexpr double kPrimitiveVolumeTolerance = 0.005;
+    std::vector<parts::ConvexHull> hulls;
+    double volume = 0;
+    for (const parts::CollisionShape& shape : part.collision_shapes) {
+      if (const auto* piece = std::get_if<parts::ConvexPiece>(&shape)) {
+        hulls.push_back(parts::ComputeConvexHull(piece->points_P));
+        volume += parts::ConvexHullVolume(hulls.back());
+      } else {
+        volume += ShapeVolume(shape);
+      }
+    }
     for (const Vector3d& v : part.mesh_P.vertices) {
       bool inside = false;
       for (const parts::CollisionShape& shape : part.collision_shapes) inside |= InShape(shape, v, kStlRounding_m);
+      for (const parts::ConvexHull& hull : hulls) inside |= InHull(hull, v, kStlRounding_m);
       EXPECT_TRUE(inside) << part.id << " vertex " << v.transpose();
     }
-    double volume = 0;
-    for (const parts::CollisionShape& shape : part.collision_shapes) volume += ShapeVolume(shape);
-    EXPECT_NEAR(volume / part.mass.volume_m3, 1.0, 0.005) << part.id;
+    const bool pieces = part.collision_source == CollisionSource::kPieces;
+    EXPECT_NEAR(volume / part.mass.volume_m3, 1.0,
+                pieces ? kPieceVolumeTolerance : kPrimitiveVolumeTolerance)
+        << part.id;
   }
-  EXPECT_EQ(checked, 1) << "one part of each shipped scene is given as primitives";
+  EXPECT_EQ(checked, e.explicit_shapes);
 }
 
 TEST_P(ShippedSceneGeometryTest, AssembledPosesDoNotOverlap) {

@@ -34,8 +34,8 @@ ScenePartDesign AluminiumBox(const std::string& id, const std::string& descripti
       .mesh_P =
           parts::TransformMesh(At(0, 0, size_mm.z() / 2),
                                parts::MakeBox(MmPoint(size_mm.x(), size_mm.y(), size_mm.z()))),
-      .collision_primitives = {parts::BoxShape{MmPoint(size_mm.x() / 2, size_mm.y() / 2, size_mm.z() / 2),
-                                               At(0, 0, size_mm.z() / 2)}},
+      .collision_shapes = {parts::BoxShape{
+          MmPoint(size_mm.x() / 2, size_mm.y() / 2, size_mm.z() / 2), At(0, 0, size_mm.z() / 2)}},
       .density_kg_m3 = kAluminium_kg_m3,
       .X_WP_start = X_WP_start,
       .X_WP_assembled = X_WP_assembled,

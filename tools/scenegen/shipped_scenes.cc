@@ -8,6 +8,7 @@
 #include <map>
 #include <sstream>
 #include <tuple>
+#include <variant>
 
 #include "parts/mesh_check.h"
 #include "parts/shapes.h"
@@ -57,6 +58,28 @@ Polygon2d Circle(double r_mm, double u_mm, double v_mm, int segments = kRoundSeg
   return parts::MakeCirclePolygon(Mm(r_mm), segments, Mm2(u_mm, v_mm));
 }
 
+// The convex pieces of a stepped round part (Revolved() of a profile made of radial and
+// axial segments only): one prism per axial segment, the kRoundSegments-gon of the mesh at
+// both ends. Their union is exactly the mesh. A stepped part's decomposition cuts it into
+// thin slabs and wedges (the shoulder rings are reflex edges all round), whose contacts keep
+// a loaded post rocking in the dynamics world; prisms give whole ring faces.
+std::vector<parts::CollisionShape> RevolvedPieces(
+    const std::vector<std::pair<double, double>>& profile_rz_mm) {
+  std::vector<parts::CollisionShape> pieces;
+  for (size_t i = 0; i + 1 < profile_rz_mm.size(); ++i) {
+    const auto [r, z0] = profile_rz_mm[i];
+    const auto [r1, z1] = profile_rz_mm[i + 1];
+    if (r != r1 || r == 0) continue;  // a radial segment, or the axis
+    parts::ConvexPiece piece;
+    for (const double z : {z0, z1}) {
+      for (const Vector2d& p : Circle(r, 0, 0))
+        piece.points_P.push_back(Vector3d(p.x(), p.y(), Mm(z)));
+    }
+    pieces.push_back(std::move(piece));
+  }
+  return pieces;
+}
+
 // Appends the points of the arc of radius r about (cu, cv) from angle a0 to a1 (degrees,
 // either direction), both ends included, in steps of at most 7.5 degrees.
 void AppendArc(double cu, double cv, double r, double a0_deg, double a1_deg, Polygon2d& out) {
@@ -93,15 +116,16 @@ TriangleMesh Scaled(const TriangleMesh& mesh, double factor) {
   return out;
 }
 
-// A box column x in [-a, a], y in [-b, b], z in [0, h] with a round pin of radius r coming
-// out of its -y face along -y for `pin_length`, its axis at height zp. One closed surface:
-// the -y face is the cap of an extruded rectangle with a round hole, and the pin's side
-// joins the hole's edge.
-TriangleMesh PostWithSidePin(double a, double b, double h, double r, double pin_length,
-                             double zp) {
+// A post on a foot (an L in side view): a box column x in [-a, a], y in [-b, b], z in [t, h] on a
+// foot x in [-a, a], y in [-b - f, b], z in [0, t] that reaches f in front of the column (-y), with
+// a round pin of radius r coming out of the column's -y face along -y for `pin_length`, its axis at
+// height zp. One closed surface: the column's -y face is the cap of an extruded rectangle with a
+// round hole, the pin's side joins the hole's edge, and the two x faces are the L-shaped profile.
+TriangleMesh PostOnFootWithSidePin(double a, double b, double h, double f, double t, double r,
+                                   double pin_length, double zp) {
   const Polygon2d hole = Circle(r, 0, zp, kPinSegments);
   const TriangleMesh plate =
-      parts::MakeExtrusion(Rectangle(-a, 0, a, h), {hole}, Mm(b));  // w in [0, b]
+      parts::MakeExtrusion(Rectangle(-a, t, a, h), {hole}, Mm(b));  // w in [0, b]
   TriangleMesh mesh;
   std::map<std::tuple<double, double, double>, int> index;
   auto vertex = [&](const Vector3d& p) {
@@ -117,12 +141,12 @@ TriangleMesh PostWithSidePin(double a, double b, double h, double r, double pin_
     const int i = vertex(p), j = vertex(q), k = vertex(s);
     mesh.triangles.emplace_back(i, flip ? k : j, flip ? j : k);
   };
-  auto quad = [&](const Vector3d& p, const Vector3d& q, const Vector3d& s, const Vector3d& t,
+  auto quad = [&](const Vector3d& p, const Vector3d& q, const Vector3d& s, const Vector3d& u,
                   const Vector3d& outward) {
     triangle(p, q, s, outward);
-    triangle(p, s, t, outward);
+    triangle(p, s, u, outward);
   };
-  // The -y face: the top cap (w = b) of the plate, mapped by u -> x, v -> z, w -> -y.
+  // The column's -y face: the top cap (w = b) of the plate, mapped by u -> x, v -> z, w -> -y.
   const Eigen::Matrix3d R = UvwToXzMinusY();
   for (const Eigen::Vector3i& tri : plate.triangles) {
     const Vector3d p = plate.vertices[tri[0]], q = plate.vertices[tri[1]],
@@ -130,13 +154,20 @@ TriangleMesh PostWithSidePin(double a, double b, double h, double r, double pin_
     if (p.z() != Mm(b) || q.z() != Mm(b) || s.z() != Mm(b)) continue;
     triangle(R * p, R * q, R * s, -Vector3d::UnitY());
   }
-  const double A = Mm(a), B = Mm(b), H = Mm(h);
-  auto corner = [&](double x, double y, double z) { return Vector3d(x, y, z); };
-  quad(corner(-A, B, 0), corner(A, B, 0), corner(A, B, H), corner(-A, B, H), Vector3d::UnitY());
-  quad(corner(-A, -B, 0), corner(-A, B, 0), corner(-A, B, H), corner(-A, -B, H), -Vector3d::UnitX());
-  quad(corner(A, -B, 0), corner(A, B, 0), corner(A, B, H), corner(A, -B, H), Vector3d::UnitX());
-  quad(corner(-A, -B, H), corner(A, -B, H), corner(A, B, H), corner(-A, B, H), Vector3d::UnitZ());
-  quad(corner(-A, -B, 0), corner(A, -B, 0), corner(A, B, 0), corner(-A, B, 0), -Vector3d::UnitZ());
+  const double A = Mm(a), B = Mm(b), H = Mm(h), T = Mm(t), F = -Mm(b + f);  // F: foot's front
+  const Vector3d ex = Vector3d::UnitX(), ey = Vector3d::UnitY(), ez = Vector3d::UnitZ();
+  auto at = [](double x, double y, double z) { return Vector3d(x, y, z); };
+  quad(at(-A, B, 0), at(A, B, 0), at(A, B, H), at(-A, B, H), ey);    // back
+  quad(at(-A, -B, H), at(A, -B, H), at(A, B, H), at(-A, B, H), ez);  // top
+  quad(at(-A, F, T), at(A, F, T), at(A, -B, T), at(-A, -B, T), ez);  // foot's top
+  quad(at(-A, F, 0), at(A, F, 0), at(A, F, T), at(-A, F, T), -ey);   // foot's front
+  quad(at(-A, F, 0), at(A, F, 0), at(A, B, 0), at(-A, B, 0), -ez);   // bottom
+  for (const double x : {-A, A}) {
+    // The L profile in (y, z), fanned from its back bottom corner, which sees every corner.
+    const std::vector<Vector3d> l = {at(x, B, 0),  at(x, B, H), at(x, -B, H),
+                                     at(x, -B, T), at(x, F, T), at(x, F, 0)};
+    for (size_t k = 1; k + 1 < l.size(); ++k) triangle(l[0], l[k], l[k + 1], x * ex);
+  }
   // The pin: side bands from the hole's edge out to y = -b - pin_length, and an end cap fan.
   const double y_end = -B - Mm(pin_length);
   const Vector3d centre_end(0, y_end, Mm(zp));
@@ -147,9 +178,35 @@ TriangleMesh PostWithSidePin(double a, double b, double h, double r, double pin_
     const Vector3d e0(u0.x(), y_end, u0.y()), e1(u1.x(), y_end, u1.y());
     const Vector3d radial = Vector3d(u0.x() + u1.x(), 0, u0.y() + u1.y() - 2 * Mm(zp));
     quad(p0, p1, e1, e0, radial);
-    triangle(e0, e1, centre_end, -Vector3d::UnitY());
+    triangle(e0, e1, centre_end, -ey);
   }
   return mesh;
+}
+
+// The convex pieces of PostOnFootWithSidePin(a, b, h, f, t, r, pin_length, zp), whose union
+// is exactly its mesh: the foot and the column (boxes, as their eight corners) and the pin
+// (the prism of its kPinSegments-gon). A cylinder for the pin would touch the pendulum's
+// polygonal bore at one point per step and let it roll; the polygons of pin and bore, in
+// phase, seat the pendulum on two faces.
+std::vector<parts::CollisionShape> PostOnFootPieces(double a, double b, double h, double f,
+                                                    double t, double r, double pin_length,
+                                                    double zp) {
+  auto box = [](double x0, double x1, double y0, double y1, double z0, double z1) {
+    parts::ConvexPiece piece;
+    for (const double x : {x0, x1}) {
+      for (const double y : {y0, y1}) {
+        for (const double z : {z0, z1}) piece.points_P.push_back(MmPoint(x, y, z));
+      }
+    }
+    return piece;
+  };
+  parts::ConvexPiece pin;
+  for (const double y : {-b, -b - pin_length}) {
+    for (const Vector2d& p : Circle(r, 0, zp, kPinSegments)) {
+      pin.points_P.push_back(Vector3d(p.x(), Mm(y), p.y()));
+    }
+  }
+  return {box(-a, a, -b - f, b, 0, t), box(-a, a, -b, b, t, h), pin};
 }
 
 void RequireClosed(const ScenePartDesign& part) {
@@ -208,9 +265,11 @@ sim::Scene SceneOf(const SceneDesign& design, const std::string& directory) {
     sim::ScenePart& part = scene.parts.emplace_back();
     part.id = designed.id;
     part.mesh_path = (folder / "meshes" / (designed.id + ".stl")).string();
-    if (!designed.collision_primitives.empty()) {
-      part.collision_source = sim::CollisionSource::kPrimitives;
-      part.collision_shapes = designed.collision_primitives;
+    if (!designed.collision_shapes.empty()) {
+      const bool pieces = std::holds_alternative<parts::ConvexPiece>(designed.collision_shapes[0]);
+      part.collision_source =
+          pieces ? sim::CollisionSource::kPieces : sim::CollisionSource::kPrimitives;
+      part.collision_shapes = designed.collision_shapes;
     }
     part.density_kg_m3 = designed.density_kg_m3;
     part.friction = designed.friction;
@@ -262,7 +321,8 @@ SceneDesign MakeDieSet() {
   SceneDesign design;
   design.name = "die-set";
   // The punch holder is released with its corner holes already on the two pins, which hold
-  // it square: a hand cannot turn it there by the default 2 degrees (3.5 mm at the holes).
+  // it square: a hand cannot turn it there by the default 2 degrees (3.4 mm at the holes, 96 mm
+  // from the hand).
   design.release_angle_deg = 0.3;
   PlaceWorkstation(design);
   design.workstation_frames.push_back(Frame("die_holder_seat", FrameRole::kReference, 0, kAssemblyY_mm, 0));
@@ -275,22 +335,22 @@ SceneDesign MakeDieSet() {
   holder.paper_name = "P1";
   holder.description = "die holder: plate with two guide holes and a half-open hole";
   {
-    // 240 x 150 x 30 plate; a 30 mm wide slot from its right edge ends in a half circle at
-    // the centre (the half-open hole); guide holes of 20.5 mm at (+-85, 45).
-    Polygon2d outline = {Mm2(-120, -75), Mm2(120, -75), Mm2(120, -15)};
-    AppendArc(0, 0, 15, -90, -270, outline);  // the slot's round end, material outside
-    outline.push_back(Mm2(120, 15));
-    outline.push_back(Mm2(120, 75));
-    outline.push_back(Mm2(-120, 75));
-    holder.mesh_P = parts::MakeExtrusion(outline, {Circle(10.25, -85, 45), Circle(10.25, 85, 45)},
-                                         Mm(30));
+    // 240 x 150 x 30 plate; the half-open hole is a 30 mm wide slot from its right edge to
+    // 15 mm past the centre, square-ended (a round end decomposes into a fan of thin wedges
+    // whose contacts with the 3 mm strip never come to rest); guide holes of 20.5 mm at
+    // diagonal corners, (-85, 45) and (85, -45) (a diagonal-post die set: the line between
+    // the posts passes under the punch, so the punch holder stands on the two shoulders).
+    const Polygon2d outline = {Mm2(-120, -75), Mm2(120, -75), Mm2(120, -15), Mm2(-15, -15),
+                               Mm2(-15, 15),   Mm2(120, 15),  Mm2(120, 75),  Mm2(-120, 75)};
+    holder.mesh_P =
+        parts::MakeExtrusion(outline, {Circle(10.25, -85, 45), Circle(10.25, 85, -45)}, Mm(30));
   }
   holder.density_kg_m3 = kAluminium;
   holder.X_WP_start = At(-320, 240, 0);
   holder.X_WP_assembled = InAssembly(0, 0, 0);
   holder.frames = {Frame("seat", FrameRole::kAlignment, 0, 0, 0),
                    Frame("guide_hole_a", FrameRole::kReference, -85, 45, 30),
-                   Frame("guide_hole_b", FrameRole::kReference, 85, 45, 30),
+                   Frame("guide_hole_b", FrameRole::kReference, 85, -45, 30),
                    Frame("strip_seat", FrameRole::kReference, 0, 0, 30)};
   holder.X_PG = GraspClosingAlongY(0, 0, 20);
 
@@ -304,6 +364,7 @@ SceneDesign MakeDieSet() {
   post_a.paper_name = "P2";
   post_a.description = "guidepost in guide hole a; the punch holder is located on its pin";
   post_a.mesh_P = Revolved(post_profile);
+  post_a.collision_shapes = RevolvedPieces(post_profile);
   post_a.density_kg_m3 = kSteel;
   post_a.X_WP_start = At(240, 260, 0);
   post_a.X_WP_assembled = InAssembly(-85, 45, 10);
@@ -316,31 +377,34 @@ SceneDesign MakeDieSet() {
   post_b.paper_name = "P3";
   post_b.description = "guidepost in guide hole b; passes through the punch holder's second hole";
   post_b.X_WP_start = At(300, 260, 0);
-  post_b.X_WP_assembled = InAssembly(85, 45, 10);
+  post_b.X_WP_assembled = InAssembly(85, -45, 10);
   post_b.frames = {Frame("foot", FrameRole::kAlignment, 0, 0, 20)};
 
   ScenePartDesign punch_holder;
   punch_holder.id = "punch_holder";
   punch_holder.paper_name = "P4";
   punch_holder.description = "punch holder: corner holes on the guidepost pins, bigger central hole";
+  // The die holder's footprint, 240 x 150, with the corner holes over the guide holes: the
+  // plate and its holes are symmetric about the punch axis, so its centre of mass lies on
+  // the line between the two shoulders it rests on.
   punch_holder.mesh_P = parts::MakeExtrusion(
-      Rectangle(-120, -45, 120, 75),
-      {Circle(8.25, -85, 45), Circle(8.25, 85, 45), Circle(12.75, 0, 0)}, Mm(30));
+      Rectangle(-120, -75, 120, 75),
+      {Circle(8.25, -85, 45), Circle(8.25, 85, -45), Circle(12.75, 0, 0)}, Mm(30));
   punch_holder.density_kg_m3 = kAluminium;
   punch_holder.X_WP_start = At(360, 400, 0);
   punch_holder.X_WP_assembled = InAssembly(0, 0, 130);
   punch_holder.frames = {Frame("post_hole", FrameRole::kAlignment, -85, 45, 0),
                          Frame("punch_hole", FrameRole::kReference, 0, 0, 30)};
-  punch_holder.X_PG = GraspClosingAlongY(0, 15, 17);
+  punch_holder.X_PG = GraspClosingAlongY(0, 0, 17);
 
   ScenePartDesign punch;
   punch.id = "punch";
   punch.paper_name = "P5";
   punch.description = "stamping punch: 25 mm shank half-way through the punch holder, 45 mm head";
-  punch.mesh_P = Revolved({{0, 0}, {12.5, 0}, {12.5, 60}, {22.5, 60}, {22.5, 80}, {0, 80}});
-  // Exactly two cylinders: physics uses them as they are.
-  punch.collision_primitives = {parts::CylinderShape{Mm(12.5), Mm(60), At(0, 0, 30)},
-                                parts::CylinderShape{Mm(22.5), Mm(20), At(0, 0, 70)}};
+  const std::vector<std::pair<double, double>> punch_profile = {{0, 0},     {12.5, 0},  {12.5, 60},
+                                                                {22.5, 60}, {22.5, 80}, {0, 80}};
+  punch.mesh_P = Revolved(punch_profile);
+  punch.collision_shapes = RevolvedPieces(punch_profile);
   punch.density_kg_m3 = kSteel;
   punch.X_WP_start = At(360, 260, 0);
   punch.X_WP_assembled = InAssembly(0, 0, 100);
@@ -424,6 +488,7 @@ SceneDesign MakePendulum() {
   pillar_left.paper_name = "P2";
   pillar_left.description = "back pillar, left; the crossbar is located on its top";
   pillar_left.mesh_P = Revolved(pillar_profile);
+  pillar_left.collision_shapes = RevolvedPieces(pillar_profile);
   pillar_left.density_kg_m3 = kAluminium;
   pillar_left.X_WP_start = At(250, 250, 0);
   pillar_left.X_WP_assembled = InAssembly(-100, 50, 5);
@@ -447,6 +512,7 @@ SceneDesign MakePendulum() {
   post_left.paper_name = "P4";
   post_left.description = "front post, left corner; carries the cover";
   post_left.mesh_P = Revolved(post_profile);
+  post_left.collision_shapes = RevolvedPieces(post_profile);
   post_left.density_kg_m3 = kAluminium;
   post_left.X_WP_start = At(370, 250, 0);
   post_left.X_WP_assembled = InAssembly(-100, -50, 5);
@@ -464,13 +530,13 @@ SceneDesign MakePendulum() {
   ScenePartDesign pivot;
   pivot.id = "pivot_post";
   pivot.paper_name = "P6";
-  pivot.description = "pivot post on the base with a 10 mm horizontal pin pointing forward";
-  pivot.mesh_P = PostWithSidePin(15, 10, 130, 5, 40, 110);
-  // Exactly a box and a cylinder (the pin, axis along y): physics uses them as they are.
-  Isometry3d X_PS_pin = At(0, -30, 110);  // cylinder axis z turned onto -y
-  X_PS_pin.linear() = Eigen::AngleAxisd(kPi / 2, Vector3d::UnitX()).toRotationMatrix();
-  pivot.collision_primitives = {parts::BoxShape{MmPoint(15, 10, 65), At(0, 0, 65)},
-                                parts::CylinderShape{Mm(5), Mm(40), X_PS_pin}};
+  pivot.description =
+      "pivot post on a foot on the base, with a 10 mm horizontal pin pointing forward";
+  // A 30 x 20 column to 130 mm on an 8 mm foot that reaches 40 mm forward, under the
+  // pendulum's bob (7 mm below it): the pendulum hangs in front of the column, and the foot
+  // keeps the centre of mass of post and pendulum over the post's footprint.
+  pivot.mesh_P = PostOnFootWithSidePin(15, 10, 130, 40, 8, 5, 40, 110);  // mm, as the pieces
+  pivot.collision_shapes = PostOnFootPieces(15, 10, 130, 40, 8, 5, 40, 110);
   pivot.density_kg_m3 = kSteel;
   pivot.X_WP_start = At(200, 340, 0);
   pivot.X_WP_assembled = InAssembly(0, 10, 20);

@@ -33,9 +33,10 @@ struct ScenePartDesign {
   std::string paper_name;   ///< "P1".."Pn": the part's place in the taught order
   std::string description;  ///< one line for the scene file's comment
   parts::TriangleMesh mesh_P;  ///< closed, outward oriented, part frame P, metres
-  /// Explicit collision primitives (poses X_PS) for parts that are exactly primitives;
-  /// empty: the part's mesh is decomposed.
-  std::vector<parts::CollisionShape> collision_primitives;
+  /// Explicit collision shapes in P for parts that are exactly a union of them: either
+  /// primitives (poses X_PS) or convex pieces, not both; empty: the part's mesh is
+  /// decomposed.
+  std::vector<parts::CollisionShape> collision_shapes;
   double density_kg_m3 = 7850;
   double friction = 0.5;
   Eigen::Isometry3d X_WP_start = Eigen::Isometry3d::Identity();
