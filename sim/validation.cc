@@ -18,33 +18,6 @@ using planner::PartSet;
 
 std::string Mm(double metres) { return Fixed(metres * 1000, 2) + " mm"; }
 
-// The bodies of a subassembly at their assembled (final, snapped) poses on the workstation.
-void SubassemblyBodies(const Scene& scene, const ReplayResult& replay, const PartSet& parts,
-                       std::vector<StaticBodySpec>& statics, std::vector<DynamicBodySpec>& bodies) {
-  StaticBodySpec table;
-  table.name = "workstation";
-  if (scene.workstation.mesh_path.empty()) {
-    table.box_size_m = scene.workstation.table_size_m;
-  } else {
-    table.mesh_T = scene.workstation.mesh_T;
-  }
-  table.X_WT = scene.workstation.X_WT;
-  table.friction = scene.workstation.friction;
-  statics = {table};
-  bodies.clear();
-  for (planner::Vertex v : parts.Members()) {
-    const TaskReplay& task = replay.tasks[v.value()];
-    const ScenePart& part = scene.parts[task.scene_part];
-    DynamicBodySpec body;
-    body.name = task.part;
-    body.shapes_P = replay.part_shapes[task.scene_part];
-    body.mass = part.mass;
-    body.friction = part.friction;
-    body.X_WP = task.X_WP_final;
-    bodies.push_back(std::move(body));
-  }
-}
-
 std::string StabilityCause(const StabilityResult& result) {
   if (result.verdict == StabilityVerdict::kDiverged) {
     return "the settling simulation diverged (" +
@@ -75,6 +48,32 @@ StabilityOptions StabilityOptionsFor(const Scene& scene) {
   options.max_drift_m = scene.physics.stable_drift_m;
   options.max_tilt_deg = scene.physics.stable_tilt_rad * kDegPerRad;
   return options;
+}
+
+void SubassemblyBodies(const Scene& scene, const ReplayResult& replay, const PartSet& parts,
+                       std::vector<StaticBodySpec>& statics, std::vector<DynamicBodySpec>& bodies) {
+  StaticBodySpec table;
+  table.name = "workstation";
+  if (scene.workstation.mesh_path.empty()) {
+    table.box_size_m = scene.workstation.table_size_m;
+  } else {
+    table.mesh_T = scene.workstation.mesh_T;
+  }
+  table.X_WT = scene.workstation.X_WT;
+  table.friction = scene.workstation.friction;
+  statics = {table};
+  bodies.clear();
+  for (planner::Vertex v : parts.Members()) {
+    const TaskReplay& task = replay.tasks[v.value()];
+    const ScenePart& part = scene.parts[task.scene_part];
+    DynamicBodySpec body;
+    body.name = task.part;
+    body.shapes_P = replay.part_shapes[task.scene_part];
+    body.mass = part.mass;
+    body.friction = part.friction;
+    body.X_WP = task.X_WP_final;
+    bodies.push_back(std::move(body));
+  }
 }
 
 SequenceValidator::SequenceValidator(std::shared_ptr<const Scene> scene,

@@ -89,6 +89,13 @@ struct ValidationOptions {
 /// thresholds.
 StabilityOptions StabilityOptionsFor(const Scene& scene);
 
+/// The bodies of subassembly `parts` at their assembled (final, snapped) poses:
+/// `statics` becomes the workstation, `bodies` one dynamic body per part (in vertex order,
+/// named by part id, shapes from `replay.part_shapes`).
+void SubassemblyBodies(const Scene& scene, const ReplayResult& replay,
+                       const planner::PartSet& parts, std::vector<StaticBodySpec>& statics,
+                       std::vector<DynamicBodySpec>& bodies);
+
 /// The verdict of one sequence.
 struct SequenceVerdict {
   Verdict verdict = Verdict::kValid;

@@ -5,6 +5,8 @@
 
 #include <BulletCollision/CollisionDispatch/btConvexConvexAlgorithm.h>
 #include <BulletCollision/NarrowPhaseCollision/btGjkEpaPenetrationDepthSolver.h>
+#include <BulletCollision/NarrowPhaseCollision/btGjkPairDetector.h>
+#include <BulletCollision/NarrowPhaseCollision/btPointCollector.h>
 #include <BulletCollision/NarrowPhaseCollision/btPolyhedralContactClipping.h>
 #include <btBulletDynamicsCommon.h>
 
@@ -355,6 +357,100 @@ class PatchResult : public btManifoldResult {
   std::vector<PatchPoint> points_;
 };
 
+// Child pairs that are apart. A body made of many convex pieces meets every piece of another
+// body whose bounding box overlaps one of its own, and most of those pairs are farther apart
+// than the contact breaking threshold: GJK finds nothing for them, step after step. A pair
+// found apart keeps a separating axis, the gap between the shapes along it (from their
+// support points: a lower bound of their distance) and the relative pose it held at. While
+// shape 1, seen from shape 0, has moved by less than that gap minus the reach of a contact,
+// the pair is still beyond reach and the test, whose outcome (no contact) is known, is
+// skipped; when it has moved more, the gap along the same axis is measured again (two support
+// points), and only when that is within reach does the full test run. A point c + y of shape
+// 1 (c the centre of its bounding sphere, |y| <= r) moves by at most
+// |(R - R0) c + p - p0| + |R - R0|_F r when its pose relative to shape 0 goes from (R0, p0)
+// to (R, p).
+class Separation {
+ public:
+  // True when the shapes at X_W0 and X_W1 are provably more than `reach` mm apart.
+  bool Apart(const btConvexShape& s0, const btTransform& X_W0, const btConvexShape& s1,
+             const btTransform& X_W1, double reach) {
+    if (!known_) return false;
+    const btTransform X_01 = X_W0.inverseTimes(X_W1);
+    const btMatrix3x3 dR = X_01.getBasis() - X_01_.getBasis();
+    double frobenius2 = 0;
+    for (int r = 0; r < 3; ++r) frobenius2 += dR[r].length2();
+    const double motion = (dR * centre1_ + X_01.getOrigin() - X_01_.getOrigin()).length() +
+                          std::sqrt(frobenius2) * radius1_;
+    if (gap_ - motion > reach) return true;
+    const double gap = Gap(s0, X_W0, s1, X_W1, X_W0.getBasis() * axis0_);
+    if (gap > reach) {
+      gap_ = gap;
+      X_01_ = X_01;
+      return true;
+    }
+    known_ = false;
+    return false;
+  }
+
+  // After a test that found no contact: a separating axis from GJK and the gap along it,
+  // kept when it is beyond `reach`. A pair found within reach is measured again only after a
+  // few steps, so that pairs that stay close cost a GJK query only now and then.
+  void Update(const btConvexShape& s0, const btTransform& X_W0, const btConvexShape& s1,
+              const btTransform& X_W1, double reach) {
+    known_ = false;
+    if (wait_ > 0) {
+      --wait_;
+      return;
+    }
+    btVoronoiSimplexSolver simplex;
+    btGjkPairDetector gjk(&s0, &s1, &simplex, nullptr);
+    btGjkPairDetector::ClosestPointInput input;
+    input.m_transformA = X_W0;
+    input.m_transformB = X_W1;
+    input.m_maximumDistanceSquared = BT_LARGE_FLOAT;
+    btPointCollector closest;
+    gjk.getClosestPoints(input, closest, nullptr);
+    const btVector3 n = closest.m_normalOnBInWorld;  // from shape 1 towards shape 0
+    const bool unit = std::abs(n.length2() - 1) < 1e-6;
+    gap_ = closest.m_hasResult && unit ? Gap(s0, X_W0, s1, X_W1, n) : 0;
+    if (gap_ > reach) {
+      known_ = true;
+      axis0_ = n * X_W0.getBasis();
+      X_01_ = X_W0.inverseTimes(X_W1);
+      btScalar radius;
+      s1.getBoundingSphere(centre1_, radius);
+      radius1_ = radius;
+      backoff_ = 0;
+    } else {
+      backoff_ = std::min(2 * backoff_ + 1, kMaxBackoffSteps);
+      wait_ = backoff_;
+    }
+  }
+
+  void Forget() { known_ = false; }
+
+ private:
+  static constexpr int kMaxBackoffSteps = 15;
+
+  // The gap between the shapes along unit axis n (from shape 1 towards shape 0), margins
+  // included: a lower bound of their distance.
+  static double Gap(const btConvexShape& s0, const btTransform& X_W0, const btConvexShape& s1,
+                    const btTransform& X_W1, const btVector3& n) {
+    const btVector3 nearest0 = X_W0(s0.localGetSupportingVertex(-n * X_W0.getBasis()));
+    const btVector3 farthest1 = X_W1(s1.localGetSupportingVertex(n * X_W1.getBasis()));
+    return n.dot(nearest0) - n.dot(farthest1);
+  }
+
+  bool known_ = false;
+  double gap_ = 0;
+  btVector3 axis0_;  // the separating axis in shape 0's frame
+  btTransform X_01_;
+  btVector3 centre1_;  // shape 1's bounding sphere in its own frame
+  double radius1_ = 0;
+  int backoff_ = 0;
+  int wait_ = 0;
+};
+
 class PatchAlgorithm : public btCollisionAlgorithm {
  public:
   PatchAlgorithm(const btCollisionAlgorithmConstructionInfo& ci, const btCollisionObjectWrapper* b0,
@@ -363,11 +459,30 @@ class PatchAlgorithm : public btCollisionAlgorithm {
 
   void processCollision(const btCollisionObjectWrapper* b0, const btCollisionObjectWrapper* b1,
                         const btDispatcherInfo& info, btManifoldResult* out) override {
+    const auto& s0 = *static_cast<const btConvexShape*>(b0->getCollisionShape());
+    const auto& s1 = *static_cast<const btConvexShape*>(b1->getCollisionShape());
+    // How far apart the shapes may be for the test to make a contact point (GJK's largest
+    // distance in btConvexConvexAlgorithm, margins included), with room for rounding.
+    const auto reach = [&] {
+      constexpr double kRoundingMm = 1e-9;
+      return manifold_->getContactBreakingThreshold() + out->m_closestPointDistanceThreshold +
+             s0.getMargin() + s1.getMargin() + kRoundingMm;
+    };
+    if (manifold_ && manifold_->getNumContacts() == 0 &&
+        separation_.Apart(s0, b0->getWorldTransform(), s1, b1->getWorldTransform(), reach())) {
+      return;
+    }
     PatchResult patch(b0, b1, out->m_closestPointDistanceThreshold);
     inner_.processCollision(b0, b1, info, &patch);
-    if (patch.getPersistentManifold() == nullptr) return;
+    manifold_ = patch.getPersistentManifold();
+    if (manifold_ == nullptr) return;
     patch.ClipIfTouching(b0, b1);
     patch.Flush(*out);
+    if (manifold_->getNumContacts() == 0) {
+      separation_.Update(s0, b0->getWorldTransform(), s1, b1->getWorldTransform(), reach());
+    } else {
+      separation_.Forget();
+    }
   }
   btScalar calculateTimeOfImpact(btCollisionObject* b0, btCollisionObject* b1,
                                  const btDispatcherInfo& info, btManifoldResult* out) override {
@@ -390,6 +505,8 @@ class PatchAlgorithm : public btCollisionAlgorithm {
 
  private:
   btConvexConvexAlgorithm inner_;
+  btPersistentManifold* manifold_ = nullptr;  // inner_'s, once it has made it
+  Separation separation_;
 };
 
 // Gives every contact manifold the same breaking threshold (Bullet's is relative to the
@@ -404,6 +521,14 @@ class Dispatcher : public btCollisionDispatcher {
     return manifold;
   }
 };
+
+// The collision configuration's pool of algorithms must hold PatchAlgorithm, which is larger
+// than Bullet's own (the dispatcher's pool does not check the size it hands out).
+btDefaultCollisionConstructionInfo CollisionConfigurationInfo() {
+  btDefaultCollisionConstructionInfo info;
+  info.m_customCollisionAlgorithmMaxElementSize = sizeof(PatchAlgorithm);
+  return info;
+}
 
 struct Body {
   std::string name;
@@ -441,7 +566,7 @@ struct DynamicsWorld::Impl {
   DynamicsSettings settings;
   btGjkEpaPenetrationDepthSolver depth_solver;
   PatchAlgorithm::CreateFunc patch_algorithm{&depth_solver};
-  btDefaultCollisionConfiguration configuration;
+  btDefaultCollisionConfiguration configuration{CollisionConfigurationInfo()};
   Dispatcher dispatcher{&configuration};
   btDbvtBroadphase broadphase;
   btSequentialImpulseConstraintSolver solver;

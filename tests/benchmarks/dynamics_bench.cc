@@ -10,16 +10,25 @@
 //   sim_s_per_cpu_s: simulated seconds per second of CPU time.
 // BM_Settle/*: what validation runs, Settle() with its defaults (1 s at most, stopping when
 //   everything sleeps). sim_s: the simulated time it took; sim_s_per_cpu_s; stable.
+// BM_SceneSettle/SCENE/N: a shipped scene's first N parts in taught order at their assembled
+//   poses, settled as `asmv validate` settles them (the scene's physics settings), and
+//   BM_SceneSteps/SCENE/N the same bodies stepped for 0.5 s with sleeping off: the cost of
+//   a step whatever the geometry does. cpu_ms_per_sim_s: CPU time per simulated second.
 
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
 #include "parts/convex_decomposition.h"
+#include "planner/part_set.h"
+#include "sim/plan_pipeline.h"
 #include "sim/stability.h"
+#include "sim/validation.h"
 #include "tests/sim/rigid_bodies.h"
 #include "tools/base/constants.h"
 
@@ -74,6 +83,72 @@ void Settle(benchmark::State& state, const std::vector<DynamicBodySpec>& bodies)
   state.counters["stable"] = result.verdict == asmv::sim::StabilityVerdict::kStable ? 1 : 0;
 }
 
+// The first `count` parts of a shipped scene in taught order, as validation settles them.
+struct SceneBodies {
+  std::vector<asmv::sim::StaticBodySpec> statics;
+  std::vector<DynamicBodySpec> bodies;
+  asmv::sim::StabilityOptions options;
+};
+
+SceneBodies ShippedSubassembly(const asmv::sim::PlanResult& plan, int count) {
+  SceneBodies s;
+  asmv::planner::PartSet parts(static_cast<int>(plan.parts.size()));
+  for (int k = 0; k < count; ++k) parts.insert(asmv::planner::Vertex(k));
+  asmv::sim::SubassemblyBodies(*plan.scene, plan.replay, parts, s.statics, s.bodies);
+  s.options = asmv::sim::StabilityOptionsFor(*plan.scene);
+  return s;
+}
+
+// CPU milliseconds per simulated second, from the simulated seconds of all iterations (the
+// rate divides by their CPU time, the inversion turns it into time per simulated second).
+benchmark::Counter CpuMsPerSimulatedSecond(double simulated_s) {
+  return benchmark::Counter(simulated_s / 1e3,
+                            benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+void SceneSettle(benchmark::State& state, const SceneBodies& scene) {
+  asmv::sim::StabilityResult result;
+  double simulated_s = 0;
+  for (auto _ : state) {
+    result = asmv::sim::Settle(scene.statics, scene.bodies, scene.options);
+    simulated_s += result.simulated_time_s;
+  }
+  state.counters["sim_s"] = result.simulated_time_s;
+  state.counters["steps"] = static_cast<double>(result.steps);
+  state.counters["cpu_ms_per_sim_s"] = CpuMsPerSimulatedSecond(simulated_s);
+  state.counters["verdict"] = static_cast<double>(result.verdict);
+}
+
+void SceneSteps(benchmark::State& state, const SceneBodies& scene) {
+  double simulated_s = 0;
+  for (auto _ : state) {
+    asmv::sim::DynamicsSettings settings = scene.options.dynamics;
+    settings.allow_sleeping = false;
+    asmv::sim::DynamicsWorld world(settings);
+    for (const auto& s : scene.statics) world.AddStaticBody(s);
+    for (const DynamicBodySpec& b : scene.bodies) world.AddDynamicBody(b);
+    const int steps = static_cast<int>(std::lround(0.5 / settings.time_step_s));
+    for (int k = 0; k < steps; ++k) world.Step();
+    simulated_s += world.time_s();
+  }
+  state.counters["cpu_ms_per_sim_s"] = CpuMsPerSimulatedSecond(simulated_s);
+}
+
+void RegisterScene(const std::string& scene, std::initializer_list<int> counts) {
+  asmv::sim::PlanRequest request;
+  request.scene_path = std::string(ASMV_SOURCE_DIR) + "/scenes/" + scene;
+  request.options.sequence_limit = 1;
+  const asmv::sim::PlanResult plan = asmv::sim::RunPlanPipeline(request);
+  for (int count : counts) {
+    const SceneBodies bodies = ShippedSubassembly(plan, count);
+    const std::string name = scene + "/" + std::to_string(count);
+    benchmark::RegisterBenchmark(("BM_SceneSettle/" + name).c_str(), SceneSettle, bodies)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("BM_SceneSteps/" + name).c_str(), SceneSteps, bodies)
+        ->Unit(benchmark::kMillisecond);
+  }
+}
+
 void Register(const std::string& name, const std::vector<DynamicBodySpec>& bodies) {
   benchmark::RegisterBenchmark(("BM_Resting/" + name).c_str(), Resting, bodies, 1e-3)
       ->Unit(benchmark::kMillisecond);
@@ -96,6 +171,9 @@ int main(int argc, char** argv) {
     // No cache (empty directory): the benchmark decomposes the pair itself, once.
     Register("factory_peg", asmv::sim::testing::FactoryRoundPegInHole(data, ""));
   }
+  // No decomposition cache: each scene is planned (and its parts decomposed) once here.
+  RegisterScene("pendulum", {1, 7, 9});
+  RegisterScene("die-set", {4, 6});
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
