@@ -12,6 +12,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <initializer_list>
 #include <limits>
@@ -71,6 +72,12 @@ constexpr double kSplitImpulseErp = 0.8;
 constexpr int kSolverIterations = 100;
 constexpr int kSolverModeFlags =
     SOLVER_USE_2_FRICTION_DIRECTIONS | SOLVER_DISABLE_VELOCITY_DEPENDENT_FRICTION_DIRECTION;
+// The solver stops early when an iteration changes no constraint's velocity by more than
+// 1e-5 mm/s (Bullet compares the largest squared change, (mm/s)^2, with this; its default 0
+// never stops early). That is 10^4 times below the sleeping speed: the iterations left would
+// change nothing that is measured. A resting body on the table converges in about ten
+// iterations; bodies in motion use all of them.
+constexpr double kSolverResidualMm2PerS2 = 1e-10;
 // Sleeping: a dynamic body whose centre of mass moves slower than 0.1 mm/s and that turns
 // slower than 0.001 rad/s (0.06 deg/s) for kSleepTime_s falls asleep with the rest of its
 // island (everything in contact with it). At those speeds it would take 10 s to move the
@@ -88,6 +95,20 @@ constexpr double kCcdMotionFraction = 0.5;
 constexpr double kCcdSphereFraction = 0.2;
 // Bullet's deterministic processing of overlapping pairs, so that repeated runs agree.
 constexpr bool kDeterministicOverlappingPairs = true;
+// Contact patches (PatchAlgorithm). A patch keeps the points it holds while they still span
+// at least kPatchHoldSpan of the area (for two points, the length) that the newly chosen
+// would, and the deepest of them is within kPatchHoldDepthMm (a tenth of the linear slop) of
+// the deepest point: on a flat resting contact every point is equally deep, and choosing
+// afresh each step would hop between equivalent points, restart their impulses and keep the
+// body trembling above the sleeping speed. A patch is recomputed only when the pair has moved
+// relative to each other by more than kPatchReuseMm or turned by more than kPatchReuseRad
+// since it was made; until then its points, tracked on both bodies, stand (Bullet refreshes
+// their positions and depths every step). The distance is a tenth of the linear slop: no
+// point enters or leaves the contact breaking threshold unnoticed by more than that.
+constexpr double kPatchHoldSpan = 0.99;
+constexpr double kPatchHoldDepthMm = 1e-4;
+constexpr double kPatchReuseMm = 1e-4;
+constexpr double kPatchReuseRad = 1e-5;
 // ---------------------------------------------------------------------------------------
 
 btVector3 ToBtMm(const Eigen::Vector3d& p_m) {
@@ -290,9 +311,18 @@ class PatchResult : public btManifoldResult {
       for (const PatchPoint& p : points_) out.addContactPoint(p.normal_on_b, p.point_on_b, p.depth);
       return;
     }
-    const std::vector<int> keep = Reduce();
     const double reach2 =
         manifold.getContactBreakingThreshold() * manifold.getContactBreakingThreshold();
+    std::vector<int> keep = Reduce();
+    const std::vector<int> held = Held(manifold, reach2);
+    if (!held.empty() && held.size() == keep.size()) {
+      double deepest = points_[held[0]].depth;
+      for (int k : held) deepest = std::min<double>(deepest, points_[k].depth);
+      if (deepest <= points_[keep[0]].depth + kPatchHoldDepthMm &&
+          Span(held) >= kPatchHoldSpan * Span(keep)) {
+        keep = held;
+      }
+    }
     for (int i = manifold.getNumContacts() - 1; i >= 0; --i) {
       const btManifoldPoint& old = manifold.getContactPoint(i);
       bool replaced = false;
@@ -319,6 +349,45 @@ class PatchResult : public btManifoldResult {
 
  private:
   const btVector3& at(int i) const { return points_[i].point_on_b; }
+
+  // For each point the manifold holds, the nearest new point within `reach2` (squared, mm^2);
+  // empty unless every held point has one of its own.
+  std::vector<int> Held(const btPersistentManifold& manifold, double reach2) const {
+    std::vector<int> held;
+    for (int i = 0; i < manifold.getNumContacts(); ++i) {
+      const btVector3& q = manifold.getContactPoint(i).getPositionWorldOnB();
+      int best = -1;
+      double best_d2 = reach2;
+      for (int k = 0; k < static_cast<int>(points_.size()); ++k) {
+        const double d2 = (at(k) - q).length2();
+        if (d2 < best_d2) best = k, best_d2 = d2;
+      }
+      if (best < 0 || std::find(held.begin(), held.end(), best) != held.end()) return {};
+      held.push_back(best);
+    }
+    return held;
+  }
+
+  // How far points `ks` spread: 0 for one, the distance of two (mm), the area of the convex
+  // hull of three or four seen along the normal (mm^2: the largest of the triangles and of
+  // the three quadrilaterals through all four).
+  double Span(const std::vector<int>& ks) const {
+    if (ks.size() < 3) return ks.size() == 2 ? (at(ks[1]) - at(ks[0])).length() : 0.0;
+    const btVector3 n = points_[ks[0]].normal_on_b;
+    const auto twice = [&](int p, int q, int r) {
+      return std::abs(static_cast<double>((at(q) - at(p)).cross(at(r) - at(p)).dot(n)));
+    };
+    if (ks.size() == 3) return 0.5 * twice(ks[0], ks[1], ks[2]);
+    const int a = ks[0], b = ks[1], c = ks[2], d = ks[3];
+    double best = std::max({twice(a, b, c), twice(a, b, d), twice(a, c, d), twice(b, c, d)});
+    for (const std::array<int, 4>& o :
+         {std::array{a, b, c, d}, std::array{a, b, d, c}, std::array{a, c, b, d}}) {
+      const btVector3 quad = (at(o[1]) - at(o[0])).cross(at(o[2]) - at(o[0])) +
+                             (at(o[2]) - at(o[0])).cross(at(o[3]) - at(o[0]));
+      best = std::max(best, std::abs(static_cast<double>(quad.dot(n))));
+    }
+    return 0.5 * best;
+  }
 
   std::vector<int> Reduce() const {
     const int n = static_cast<int>(points_.size());
@@ -364,11 +433,31 @@ class PatchResult : public btManifoldResult {
 // support points: a lower bound of their distance) and the relative pose it held at. While
 // shape 1, seen from shape 0, has moved by less than that gap minus the reach of a contact,
 // the pair is still beyond reach and the test, whose outcome (no contact) is known, is
-// skipped; when it has moved more, the gap along the same axis is measured again (two support
-// points), and only when that is within reach does the full test run. A point c + y of shape
-// 1 (c the centre of its bounding sphere, |y| <= r) moves by at most
-// |(R - R0) c + p - p0| + |R - R0|_F r when its pose relative to shape 0 goes from (R0, p0)
-// to (R, p).
+// skipped; when it has moved more (MotionBetween), the gap along the same axis is measured
+// again (two support points), and only when that is within reach does the full test run.
+// How far shape 1, seen from shape 0, has moved between two of their relative poses X_01:
+// a point c + y of it (c the centre of its bounding sphere, |y| <= r) moves by at most
+// `distance_mm` = |(R - R0) c + p - p0| + |R - R0|_F r, and the rotation is bounded by
+// `turn` = |R - R0|_F (rad, to first order).
+struct Motion {
+  double distance_mm = 0;
+  double turn = 0;
+};
+Motion MotionBetween(const btTransform& X_01_then, const btTransform& X_01_now,
+                     const btConvexShape& s1) {
+  btVector3 centre;
+  btScalar radius;
+  s1.getBoundingSphere(centre, radius);
+  const btMatrix3x3 dR = X_01_now.getBasis() - X_01_then.getBasis();
+  double frobenius2 = 0;
+  for (int r = 0; r < 3; ++r) frobenius2 += dR[r].length2();
+  Motion m;
+  m.turn = std::sqrt(frobenius2);
+  m.distance_mm =
+      (dR * centre + X_01_now.getOrigin() - X_01_then.getOrigin()).length() + m.turn * radius;
+  return m;
+}
+
 class Separation {
  public:
   // True when the shapes at X_W0 and X_W1 are provably more than `reach` mm apart.
@@ -376,12 +465,7 @@ class Separation {
              const btTransform& X_W1, double reach) {
     if (!known_) return false;
     const btTransform X_01 = X_W0.inverseTimes(X_W1);
-    const btMatrix3x3 dR = X_01.getBasis() - X_01_.getBasis();
-    double frobenius2 = 0;
-    for (int r = 0; r < 3; ++r) frobenius2 += dR[r].length2();
-    const double motion = (dR * centre1_ + X_01.getOrigin() - X_01_.getOrigin()).length() +
-                          std::sqrt(frobenius2) * radius1_;
-    if (gap_ - motion > reach) return true;
+    if (gap_ - MotionBetween(X_01_, X_01, s1).distance_mm > reach) return true;
     const double gap = Gap(s0, X_W0, s1, X_W1, X_W0.getBasis() * axis0_);
     if (gap > reach) {
       gap_ = gap;
@@ -417,9 +501,6 @@ class Separation {
       known_ = true;
       axis0_ = n * X_W0.getBasis();
       X_01_ = X_W0.inverseTimes(X_W1);
-      btScalar radius;
-      s1.getBoundingSphere(centre1_, radius);
-      radius1_ = radius;
       backoff_ = 0;
     } else {
       backoff_ = std::min(2 * backoff_ + 1, kMaxBackoffSteps);
@@ -445,8 +526,6 @@ class Separation {
   double gap_ = 0;
   btVector3 axis0_;  // the separating axis in shape 0's frame
   btTransform X_01_;
-  btVector3 centre1_;  // shape 1's bounding sphere in its own frame
-  double radius1_ = 0;
   int backoff_ = 0;
   int wait_ = 0;
 };
@@ -472,12 +551,26 @@ class PatchAlgorithm : public btCollisionAlgorithm {
         separation_.Apart(s0, b0->getWorldTransform(), s1, b1->getWorldTransform(), reach())) {
       return;
     }
+    const btTransform X_01 = b0->getWorldTransform().inverseTimes(b1->getWorldTransform());
+    // A patch the pair has barely moved from stands (kPatchReuseMm): its points are only
+    // refreshed. One that lost a point to the refresh is recomputed.
+    if (manifold_ && patch_points_ > 0 && manifold_->getNumContacts() == patch_points_) {
+      const Motion motion = MotionBetween(patch_X_01_, X_01, s1);
+      if (motion.distance_mm < kPatchReuseMm && motion.turn < kPatchReuseRad) {
+        out->setPersistentManifold(manifold_);
+        out->refreshContactPoints();
+        if (manifold_->getNumContacts() != patch_points_) patch_points_ = 0;
+        return;
+      }
+    }
     PatchResult patch(b0, b1, out->m_closestPointDistanceThreshold);
     inner_.processCollision(b0, b1, info, &patch);
     manifold_ = patch.getPersistentManifold();
     if (manifold_ == nullptr) return;
     patch.ClipIfTouching(b0, b1);
     patch.Flush(*out);
+    patch_points_ = manifold_->getNumContacts();
+    patch_X_01_ = X_01;
     if (manifold_->getNumContacts() == 0) {
       separation_.Update(s0, b0->getWorldTransform(), s1, b1->getWorldTransform(), reach());
     } else {
@@ -506,6 +599,8 @@ class PatchAlgorithm : public btCollisionAlgorithm {
  private:
   btConvexConvexAlgorithm inner_;
   btPersistentManifold* manifold_ = nullptr;  // inner_'s, once it has made it
+  int patch_points_ = 0;                      // points of the last patch computed
+  btTransform patch_X_01_;                    // the relative pose it was computed at
   Separation separation_;
 };
 
@@ -593,6 +688,7 @@ struct DynamicsWorld::Impl {
     info.m_splitImpulsePenetrationThreshold = kSplitImpulsePenetrationThresholdMm;
     info.m_erp2 = kSplitImpulseErp;
     info.m_restitution = 0;
+    info.m_leastSquaresResidualThreshold = kSolverResidualMm2PerS2;
     world.getDispatchInfo().m_deterministicOverlappingPairs = kDeterministicOverlappingPairs;
   }
 
