@@ -110,6 +110,17 @@ void SequenceValidator::SettleAll(const std::vector<PartSet>& sets) {
             [](const PartSet& a, const PartSet& b) { return a.words() < b.words(); });
   todo.erase(std::unique(todo.begin(), todo.end()), todo.end());
   if (todo.empty()) return;
+  // Largest first (by collision shapes, which the cost of a step grows with), so that the
+  // last settles to start are short ones and no worker is left with a long one at the end.
+  const auto shapes = [this](const PartSet& set) {
+    size_t count = 0;
+    for (planner::Vertex v : set.Members()) {
+      count += replay_->part_shapes[replay_->tasks[v.value()].scene_part].size();
+    }
+    return count;
+  };
+  std::stable_sort(todo.begin(), todo.end(),
+                   [&](const PartSet& a, const PartSet& b) { return shapes(a) > shapes(b); });
   // Workers take the next set from a shared counter; each result goes to its own slot, so
   // the outcome does not depend on which worker settled what. The calling thread hands
   // finished results to the callbacks as they come.

@@ -173,7 +173,7 @@ int main(int argc, char** argv) {
   }
   // No decomposition cache: each scene is planned (and its parts decomposed) once here.
   RegisterScene("pendulum", {1, 7, 9});
-  RegisterScene("die-set", {4, 6});
+  RegisterScene("die-set", {3, 4, 6});
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
