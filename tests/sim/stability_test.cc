@@ -9,6 +9,7 @@
 
 #include <cmath>
 
+#include "parts/shapes.h"
 #include "tests/sim/rigid_bodies.h"
 #include "tests/test_support.h"
 #include "tools/base/constants.h"
@@ -129,6 +130,55 @@ TEST(StabilityTest, FactoryRoundPegRestsInItsHole) {
     RecordProperty(b.name + "_drift_um", std::to_string(b.max_drift_m * 1e6));
     EXPECT_FALSE(b.moved) << b.name;
   }
+}
+
+// A plate of many convex pieces with a slot through it (like the die-set's die holder), and
+// a thin strip lying across the slot: both are at rest where they are set down, so both fall
+// asleep once they have been slow for the sleeping time (0.1 s), a few steps after the start.
+// Every piece's top face is an octagon: under the strip, more equally deep corners than a
+// patch keeps.
+TEST(StabilityTest, StripAcrossASlottedPlateOfManyPiecesFallsAsleep) {
+  const double kSlotHalf = 0.015, kPlateHalfX = 0.12, kPlateY = 0.15, kPlateZ = 0.03;
+  DynamicBodySpec plate =
+      BoxBody("plate", {2 * kPlateHalfX, kPlateY, kPlateZ}, Translation(0, 0, kPlateZ / 2));
+  plate.shapes_P.clear();
+  const int kPieces = 3;  // per side, along x and along y
+  const double piece_x = (kPlateHalfX - kSlotHalf) / kPieces, piece_y = kPlateY / kPieces;
+  for (const double side : {-1.0, 1.0}) {
+    for (int i = 0; i < kPieces; ++i) {
+      for (int j = 0; j < kPieces; ++j) {
+        const Eigen::Vector3d centre(side * (kSlotHalf + (i + 0.5) * piece_x),
+                                     -kPlateY / 2 + (j + 0.5) * piece_y, 0);
+        // An octagonal prism (the box with its vertical edges cut off), so that a contact on
+        // its top face has more corners than a patch keeps.
+        std::vector<Eigen::Vector3d> corners;
+        const double cx = 0.5 * piece_x, cy = 0.5 * piece_y, cut = 0.3 * std::min(cx, cy);
+        for (const double z : {-kPlateZ / 2, kPlateZ / 2}) {
+          for (const auto& [x, y] : {std::pair{cx, cy - cut},
+                                     {cx - cut, cy},
+                                     {cut - cx, cy},
+                                     {-cx, cy - cut},
+                                     {-cx, cut - cy},
+                                     {cut - cx, -cy},
+                                     {cx - cut, -cy},
+                                     {cx, cut - cy}}) {
+            corners.push_back(centre + Eigen::Vector3d(x, y, z));
+          }
+        }
+        plate.shapes_P.push_back(parts::ConvexPiece{corners});
+      }
+    }
+  }
+  const double kStripZ = 0.003;
+  const DynamicBodySpec strip =
+      BoxBody("strip", {0.21, 0.04, kStripZ}, Translation(0.045, 0, kPlateZ + kStripZ / 2));
+  const StabilityResult r = Settle({Table()}, {plate, strip});
+  EXPECT_EQ(r.verdict, StabilityVerdict::kStable) << r.cause;
+  EXPECT_TRUE(r.all_asleep);
+  // Asleep after the sleeping time and the steps it takes the bodies to sink into the
+  // linear slop and stop.
+  constexpr double kSettlingAllowance_s = 0.05;
+  EXPECT_LT(r.simulated_time_s, 0.1 + kSettlingAllowance_s);
 }
 
 TEST(StabilityTest, AbsurdTimeStepDiverges) {
