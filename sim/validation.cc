@@ -18,14 +18,6 @@ using planner::PartSet;
 
 std::string Mm(double metres) { return Fixed(metres * 1000, 2) + " mm"; }
 
-// The bodies of a subassembly at their assembled (final, snapped) poses on the workstation.
-void SubassemblyBodies(const Scene& scene, const ReplayResult& replay, const PartSet& parts,
-                       std::vector<StaticBodySpec>& statics, std::vector<DynamicBodySpec>& bodies) {
-  statics = {WorkstationBody(scene)};
-  bodies.clear();
-  for (planner::Vertex v : parts.Members()) bodies.push_back(AssembledPartBody(scene, replay, v));
-}
-
 std::string StabilityCause(const StabilityResult& result) {
   if (result.verdict == StabilityVerdict::kDiverged) {
     return "the settling simulation diverged (" +
@@ -84,6 +76,13 @@ StabilityOptions StabilityOptionsFor(const Scene& scene) {
   return options;
 }
 
+void SubassemblyBodies(const Scene& scene, const ReplayResult& replay, const PartSet& parts,
+                       std::vector<StaticBodySpec>& statics, std::vector<DynamicBodySpec>& bodies) {
+  statics = {WorkstationBody(scene)};
+  bodies.clear();
+  for (planner::Vertex v : parts.Members()) bodies.push_back(AssembledPartBody(scene, replay, v));
+}
+
 SequenceValidator::SequenceValidator(std::shared_ptr<const Scene> scene,
                                      std::shared_ptr<const ReplayResult> replay,
                                      planner::PrecedenceGraph graph, ValidationOptions options)
@@ -119,8 +118,19 @@ std::vector<PartSet> SequenceValidator::Unsettled(std::vector<PartSet> sets) con
 }
 
 void SequenceValidator::Settle(const std::vector<PartSet>& sets) {
-  const std::vector<PartSet> todo = Unsettled(sets);
+  std::vector<PartSet> todo = Unsettled(sets);
   if (todo.empty()) return;
+  // Largest first (by collision shapes, which the cost of a step grows with), so that the
+  // last settles to start are short ones and no worker is left with a long one at the end.
+  const auto shapes = [this](const PartSet& set) {
+    size_t count = 0;
+    for (planner::Vertex v : set.Members()) {
+      count += replay_->part_shapes[replay_->tasks[v.value()].scene_part].size();
+    }
+    return count;
+  };
+  std::stable_sort(todo.begin(), todo.end(),
+                   [&](const PartSet& a, const PartSet& b) { return shapes(a) > shapes(b); });
   // Workers take the next set from a shared counter; each result goes to its own slot, so
   // the outcome does not depend on which worker settled what. The calling thread hands
   // finished results to the callbacks as they come.
