@@ -182,23 +182,34 @@ TEST(ValidationTest, SameResultsForAnyJobCount) {
 // The shipped bridge: for each of its 12 feasible sequences the step-by-step replay reaches
 // the lattice's verdict at the same step (scenes/bridge/README.md has them worked by hand;
 // tests/tools/validate_command_test.cc checks those).
-TEST(ValidationTest, BridgeStepByStepReplayAgreesWithTheLattice) {
+// Every feasible sequence of a shipped scene judged both ways: by the lattice (each
+// subassembly settled once, fresh) and step by step (one world, parts added in order, settled
+// after each). Returns how many sequences fail.
+int ExpectStepByStepAgreesWithTheLattice(const std::string& scene) {
   PlanRequest request;
-  request.scene_path = asmv::testing::SourceDir() + "/scenes/bridge";
+  request.scene_path = asmv::testing::SourceDir() + "/scenes/" + scene;
   request.options.sequence_limit = 0;
   const auto plan = std::make_shared<const PlanResult>(RunPlanPipeline(request));
   const std::shared_ptr<const ReplayResult> replay(plan, &plan->replay);
-  ASSERT_EQ(plan->sequences.size(), 12u);
   SequenceValidator validator(plan->scene, replay, plan->graph);
   int failing = 0;
   for (const std::vector<planner::Vertex>& sequence : plan->sequences) {
     const SequenceVerdict lattice = validator.Judge(sequence);
     const SequenceVerdict replayed = ReplaySequence(*plan->scene, plan->replay, sequence);
-    EXPECT_EQ(replayed.verdict, lattice.verdict);
-    EXPECT_EQ(replayed.step, lattice.step);
+    EXPECT_EQ(replayed.verdict, lattice.verdict) << scene;
+    EXPECT_EQ(replayed.step, lattice.step) << scene;
     failing += lattice.verdict != Verdict::kValid;
   }
-  EXPECT_EQ(failing, 7);  // 4 unstable + 3 blocked
+  return failing;
+}
+
+TEST(ValidationTest, BridgeStepByStepReplayAgreesWithTheLattice) {
+  EXPECT_EQ(ExpectStepByStepAgreesWithTheLattice("bridge"), 7);  // 4 unstable + 3 blocked
+}
+
+// All 10 die-set sequences: every one stands (scenes/die-set/README.md, "Validation").
+TEST(ValidationTest, DieSetStepByStepReplayAgreesWithTheLattice) {
+  EXPECT_EQ(ExpectStepByStepAgreesWithTheLattice("die-set"), 0);
 }
 
 }  // namespace
