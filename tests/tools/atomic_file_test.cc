@@ -16,13 +16,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Read(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 int FilesIn(const std::string& dir) {
   return static_cast<int>(std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
 }
@@ -31,9 +24,9 @@ TEST(AtomicFileTest, SetReplacesEveryFile) {
   const std::string dir = testing::MakeTempDir();
   testing::WriteFile(dir + "/a.csv", "old a");
   WriteFilesAtomically({{dir + "/a.csv", "new a"}, {dir + "/b.csv", "new b"}, {dir + "/t.yaml", "t"}});
-  EXPECT_EQ(Read(dir + "/a.csv"), "new a");
-  EXPECT_EQ(Read(dir + "/b.csv"), "new b");
-  EXPECT_EQ(Read(dir + "/t.yaml"), "t");
+  EXPECT_EQ(testing::ReadFile(dir + "/a.csv"), "new a");
+  EXPECT_EQ(testing::ReadFile(dir + "/b.csv"), "new b");
+  EXPECT_EQ(testing::ReadFile(dir + "/t.yaml"), "t");
   EXPECT_EQ(FilesIn(dir), 3);  // nothing kept aside, no temporary
 }
 
@@ -49,8 +42,8 @@ TEST(AtomicFileTest, SetFailingOnALaterFileLeavesTheOldSet) {
             {{dir + "/a.csv", "new a"}, {dir + "/missing/b.csv", "new b"}, {dir + "/t.yaml", "new t"}});
       },
       {"missing/b.csv", "cannot write file"});
-  EXPECT_EQ(Read(dir + "/a.csv"), "old a");
-  EXPECT_EQ(Read(dir + "/t.yaml"), "old t");
+  EXPECT_EQ(testing::ReadFile(dir + "/a.csv"), "old a");
+  EXPECT_EQ(testing::ReadFile(dir + "/t.yaml"), "old t");
   EXPECT_EQ(FilesIn(dir), 2);
 }
 

@@ -27,13 +27,6 @@ report::Json Record(std::initializer_list<int> members, double drift_m) {
   return report::SubassemblyJson(parts, result, kParts);
 }
 
-std::string Read(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 TEST(SettleJournalTest, MissingFileHoldsNoSettles) {
   EXPECT_TRUE(ReadSettles(testing::MakeTempDir() + "/none.jsonl", kParts).empty());
 }
@@ -62,7 +55,7 @@ TEST(SettleJournalTest, LineCutShortIsIgnoredThenCutOffBeforeTheNextAppend) {
     SettleJournal journal(path);  // the resumed run
     journal.Append(Record({0, 1}, 2e-4));
   }
-  EXPECT_EQ(Read(path), whole + Record({0, 1}, 2e-4).dump() + "\n");
+  EXPECT_EQ(testing::ReadFile(path), whole + Record({0, 1}, 2e-4).dump() + "\n");
   EXPECT_EQ(ReadSettles(path, kParts).size(), 2u);
 }
 
