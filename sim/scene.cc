@@ -27,9 +27,6 @@ using Eigen::Vector3d;
 // (millimetres read as metres is the common mistake), or broken.
 constexpr double kLargestCell_m = 100.0;
 
-// A quaternion written with a few digits is unit to about 1e-4; farther off is a typo.
-constexpr double kQuaternionNormTolerance = 1e-3;
-
 class SceneReader {
  public:
   SceneReader(const YamlFile& file, const SceneLoadOptions& options)
@@ -127,7 +124,7 @@ class SceneReader {
       if (!q.IsSequence() || q.size() != 4) file_.Fail(q, "expected a quaternion [w, x, y, z]");
       Eigen::Quaterniond quaternion(Number(q[0], "a quaternion"), Number(q[1], "a quaternion"),
                                     Number(q[2], "a quaternion"), Number(q[3], "a quaternion"));
-      if (std::abs(quaternion.norm() - 1.0) > kQuaternionNormTolerance) {
+      if (std::abs(quaternion.norm() - 1.0) > kUnitQuaternionTolerance) {
         file_.Fail(q, "quaternion is not of unit length (norm " + std::to_string(quaternion.norm()) + ")");
       }
       X.linear() = quaternion.normalized().toRotationMatrix();

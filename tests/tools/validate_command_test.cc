@@ -29,16 +29,9 @@ namespace fs = std::filesystem;
 
 std::string Bridge() { return testing::SourceDir() + "/scenes/bridge"; }
 
-std::string Read(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 std::vector<nlohmann::json> Rows(const std::string& path) {
   std::vector<nlohmann::json> rows;
-  std::istringstream in(Read(path));
+  std::istringstream in(testing::ReadFile(path));
   for (std::string line; std::getline(in, line);) rows.push_back(nlohmann::json::parse(line));
   return rows;
 }
@@ -93,7 +86,7 @@ TEST(ValidateCommandTest, BridgeVerdictsAreTheHandWorkedOnes) {
       EXPECT_EQ(row["evidence"]["by"], "robot");
     }
   }
-  const nlohmann::json summary = nlohmann::json::parse(Read(out + "/summary.json"));
+  const nlohmann::json summary = nlohmann::json::parse(testing::ReadFile(out + "/summary.json"));
   EXPECT_EQ(summary["all_feasible_counts"]["valid"], "5");
   EXPECT_EQ(summary["all_feasible_counts"]["unstable"], "4");
   EXPECT_EQ(summary["all_feasible_counts"]["blocked"], "3");
@@ -109,10 +102,10 @@ TEST(ValidateCommandTest, SameFilesForAnyJobsAndAfterResume) {
   const auto two = RunAsmv({"validate", Bridge(), "--jobs", "2", "--out", dir + "/two"});
   ASSERT_EQ(two.exit_code, 0) << two.err;
   for (const char* file : {"sequences.jsonl", "summary.json", "lattice.jsonl"}) {
-    EXPECT_EQ(Read(dir + "/one/" + file), Read(dir + "/two/" + file)) << file;
+    EXPECT_EQ(testing::ReadFile(dir + "/one/" + file), testing::ReadFile(dir + "/two/" + file)) << file;
   }
   fs::create_directories(dir + "/cut");
-  std::istringstream lattice(Read(dir + "/one/lattice.jsonl"));
+  std::istringstream lattice(testing::ReadFile(dir + "/one/lattice.jsonl"));
   std::string journal, line;
   for (int k = 0; k < 5 && std::getline(lattice, line); ++k) journal += line + "\n";
   std::getline(lattice, line);
@@ -121,15 +114,15 @@ TEST(ValidateCommandTest, SameFilesForAnyJobsAndAfterResume) {
   const auto resumed = RunAsmv({"validate", Bridge(), "--out", dir + "/cut", "--resume"});
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
   for (const char* file : {"sequences.jsonl", "summary.json", "lattice.jsonl"}) {
-    EXPECT_EQ(Read(dir + "/one/" + file), Read(dir + "/cut/" + file)) << file;
+    EXPECT_EQ(testing::ReadFile(dir + "/one/" + file), testing::ReadFile(dir + "/cut/" + file)) << file;
   }
-  const nlohmann::json run = nlohmann::json::parse(Read(dir + "/cut/run.json"));
-  const nlohmann::json full = nlohmann::json::parse(Read(dir + "/one/summary.json"));
+  const nlohmann::json run = nlohmann::json::parse(testing::ReadFile(dir + "/cut/run.json"));
+  const nlohmann::json full = nlohmann::json::parse(testing::ReadFile(dir + "/one/summary.json"));
   EXPECT_EQ(run["resumed_subassemblies"], 5);
   EXPECT_EQ(run["settled_this_run"].get<int>() + 5, full["subassemblies_settled"].get<int>());
   // Resuming a finished run settles nothing again.
   ASSERT_EQ(RunAsmv({"validate", Bridge(), "--out", dir + "/one", "--resume"}).exit_code, 0);
-  const nlohmann::json again = nlohmann::json::parse(Read(dir + "/one/run.json"));
+  const nlohmann::json again = nlohmann::json::parse(testing::ReadFile(dir + "/one/run.json"));
   EXPECT_EQ(again["settled_this_run"], 0);
   EXPECT_EQ(again["resumed_subassemblies"], full["subassemblies_settled"]);
 }
@@ -146,7 +139,7 @@ TEST(ValidateCommandTest, KilledRunResumesToTheSameFiles) {
   ASSERT_GT(pid, 0);
   // Poll until three settles are on disk (a line is written whole, with its newline).
   const auto lines = [&journal] {
-    const std::string text = Read(journal);
+    const std::string text = testing::ReadFile(journal);
     return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
   };
   int status = 0;
@@ -164,11 +157,11 @@ TEST(ValidateCommandTest, KilledRunResumesToTheSameFiles) {
   const auto resumed = RunAsmv({"validate", die_set, "--out", dir + "/cut", "--resume"});
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
   for (const char* file : {"sequences.jsonl", "summary.json", "lattice.jsonl"}) {
-    EXPECT_EQ(Read(dir + "/whole/" + file), Read(dir + "/cut/" + file)) << file;
+    EXPECT_EQ(testing::ReadFile(dir + "/whole/" + file), testing::ReadFile(dir + "/cut/" + file)) << file;
   }
   EXPECT_FALSE(fs::exists(journal));
-  const nlohmann::json run = nlohmann::json::parse(Read(dir + "/cut/run.json"));
-  const nlohmann::json whole = nlohmann::json::parse(Read(dir + "/whole/summary.json"));
+  const nlohmann::json run = nlohmann::json::parse(testing::ReadFile(dir + "/cut/run.json"));
+  const nlohmann::json whole = nlohmann::json::parse(testing::ReadFile(dir + "/whole/summary.json"));
   EXPECT_GE(run["resumed_subassemblies"].get<int>(), journalled);
   EXPECT_EQ(run["settled_this_run"].get<int>() + run["resumed_subassemblies"].get<int>(),
             whole["subassemblies_settled"].get<int>());
@@ -221,7 +214,7 @@ TEST(ValidateCommandTest, BadInputIsRefusedWithThePlace) {
   // A scene without a trace: the bridge's file with its trace line dropped and its robot
   // file named from where the copy is.
   fs::copy(Bridge(), dir + "/bridge", fs::copy_options::recursive);
-  std::string scene = Read(dir + "/bridge/scene.yaml");
+  std::string scene = testing::ReadFile(dir + "/bridge/scene.yaml");
   const size_t trace = scene.find("trace: trace.yaml\n");
   ASSERT_NE(trace, std::string::npos);
   scene.erase(trace, std::string("trace: trace.yaml\n").size());

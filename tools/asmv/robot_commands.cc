@@ -6,6 +6,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "tools/base/constants.h"
 #include "tools/base/error.h"
 #include "robots/kinematics.h"
 #include "robots/robot_model.h"
@@ -244,9 +245,7 @@ void RunIk(const RobotOptions& o) {
                 " m of the base");
   }
   Eigen::Quaterniond quaternion(pose[3], pose[4], pose[5], pose[6]);
-  // As in scene files: a quaternion written with a few digits is unit to about 1e-4.
-  constexpr double kQuaternionNormTolerance = 1e-3;
-  if (std::isfinite(quaternion.norm()) && std::abs(quaternion.norm() - 1) > kQuaternionNormTolerance) {
+  if (std::isfinite(quaternion.norm()) && std::abs(quaternion.norm() - 1) > kUnitQuaternionTolerance) {
     throw Error("--pose: the quaternion qw,qx,qy,qz is not of unit length (norm " +
                 Shortest(quaternion.norm()) + ")");
   }

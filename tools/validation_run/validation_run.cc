@@ -3,8 +3,6 @@
 #include <filesystem>
 #include <utility>
 
-#include "planner/assembly_tree.h"
-#include "planner/sequence_count.h"
 #include "tools/base/atomic_file.h"
 #include "tools/base/constants.h"
 #include "tools/base/error.h"
@@ -70,12 +68,11 @@ const char* SelectionName(SequenceSelection::Kind kind) {
 }
 
 std::vector<SelectedSequence> SelectSequences(const SequenceSelection& selection,
-                                              const planner::PrecedenceGraph& graph,
+                                              const planner::SequenceIndex& index,
+                                              const planner::AssemblyTree& tree,
                                               const std::vector<std::string>& part_ids,
                                               const std::string& scene_path) {
   using Kind = SequenceSelection::Kind;
-  const planner::SequenceIndex index(graph);
-  const planner::AssemblyTree tree(graph);
   std::vector<SelectedSequence> selected;
   switch (selection.kind) {
     case Kind::kSequence:
@@ -135,7 +132,9 @@ ValidationRun::ValidationRun(ValidationRequest request) : request_(std::move(req
   plan_ = std::make_shared<const sim::PlanResult>(sim::RunPlanPipeline(plan_request));
   phases.Done("plan");
 
-  selected_ = SelectSequences(request_.selection, plan_->graph, plan_->parts, plan_->scene->path);
+  index_.emplace(plan_->graph);
+  tree_.emplace(plan_->graph);
+  selected_ = SelectSequences(request_.selection, *index_, *tree_, plan_->parts, plan_->scene->path);
   if (request_.selection.kind == SequenceSelection::Kind::kAll) {
     lattice_ = planner::SubassemblyLattice::Build(plan_->graph);
     if (!lattice_) {
@@ -231,8 +230,8 @@ ValidationOutputs ValidationRun::Finish() {
   phases.Done("judging");
 
   // summary.json: deterministic (the same bytes for any --jobs, and after --resume).
-  const planner::SequenceIndex index(plan_->graph);
-  const planner::AssemblyTree tree(plan_->graph);
+  const planner::SequenceIndex& index = *index_;
+  const planner::AssemblyTree& tree = *tree_;
   Json& summary = outputs.summary;
   summary["scene"] = plan_->scene->path;
   summary["selection"] = SelectionName(request_.selection.kind);

@@ -19,7 +19,9 @@
 #include <string>
 #include <vector>
 
+#include "planner/assembly_tree.h"
 #include "planner/first_failure.h"
+#include "planner/sequence_count.h"
 #include "planner/part_set.h"
 #include "planner/subassembly_lattice.h"
 #include "sim/plan_pipeline.h"
@@ -54,12 +56,13 @@ struct SelectedSequence {
 /// verdict stay exact either way).
 inline constexpr double kMaxListedSequences = 1e7;
 
-/// The sequences `selection` names among the feasible ones of `graph` (part ids in taught
-/// order). Throws asmv::Error naming `scene_path`, the file and line or the option for an
+/// The sequences `selection` names among the feasible ones of a precedence graph, given its
+/// `index` and `tree` (part ids in taught order). Throws asmv::Error naming `scene_path`, the file and line or the option for an
 /// unknown part, a part twice or missing, an empty candidates file, a range outside the
 /// count, too many sequences for kAll.
 std::vector<SelectedSequence> SelectSequences(const SequenceSelection& selection,
-                                              const planner::PrecedenceGraph& graph,
+                                              const planner::SequenceIndex& index,
+                                              const planner::AssemblyTree& tree,
                                               const std::vector<std::string>& part_ids,
                                               const std::string& scene_path);
 
@@ -119,6 +122,8 @@ class ValidationRun {
   ValidationRequest request_;
   std::vector<sim::PlanPhase> timings_;
   std::shared_ptr<const sim::PlanResult> plan_;
+  std::optional<planner::SequenceIndex> index_;  // of plan_->graph, made once
+  std::optional<planner::AssemblyTree> tree_;
   std::vector<SelectedSequence> selected_;
   std::optional<planner::SubassemblyLattice> lattice_;
   std::optional<SettleJournal> journal_;
