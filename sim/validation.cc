@@ -83,6 +83,22 @@ void SubassemblyBodies(const Scene& scene, const ReplayResult& replay, const Par
   for (planner::Vertex v : parts.Members()) bodies.push_back(AssembledPartBody(scene, replay, v));
 }
 
+SettledSubassembly SettleSubassembly(const Scene& scene, const ReplayResult& replay,
+                                     const PartSet& parts, const StabilityOptions& options) {
+  std::vector<StaticBodySpec> statics;
+  std::vector<DynamicBodySpec> bodies;
+  SubassemblyBodies(scene, replay, parts, statics, bodies);
+  DynamicsWorld world(options.dynamics);
+  for (const StaticBodySpec& body : statics) world.AddStaticBody(body);
+  std::vector<RigidBodyId> ids;
+  for (const DynamicBodySpec& body : bodies) ids.push_back(world.AddDynamicBody(body));
+  SettledSubassembly settled;
+  settled.result = SettleWorld(world, options);
+  settled.parts = parts.Members();
+  for (RigidBodyId id : ids) settled.X_WP_end.push_back(world.State(id).X_WP);
+  return settled;
+}
+
 SequenceValidator::SequenceValidator(std::shared_ptr<const Scene> scene,
                                      std::shared_ptr<const ReplayResult> replay,
                                      planner::PrecedenceGraph graph, ValidationOptions options)
@@ -102,10 +118,8 @@ SequenceValidator::SequenceValidator(std::shared_ptr<const Scene> scene,
 }
 
 std::shared_ptr<const StabilityResult> SequenceValidator::SettleOne(const PartSet& parts) const {
-  std::vector<StaticBodySpec> statics;
-  std::vector<DynamicBodySpec> bodies;
-  SubassemblyBodies(*scene_, *replay_, parts, statics, bodies);
-  return std::make_shared<const StabilityResult>(sim::Settle(statics, bodies, stability_));
+  return std::make_shared<const StabilityResult>(
+      SettleSubassembly(*scene_, *replay_, parts, stability_).result);
 }
 
 // Non-empty sets not settled yet, sorted by their bits, each once.

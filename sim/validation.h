@@ -107,6 +107,23 @@ void SubassemblyBodies(const Scene& scene, const ReplayResult& replay,
                        const planner::PartSet& parts, std::vector<StaticBodySpec>& statics,
                        std::vector<DynamicBodySpec>& bodies);
 
+/// A subassembly's settle and where its parts ended.
+struct SettledSubassembly {
+  StabilityResult result;
+  std::vector<planner::Vertex> parts;  ///< the subassembly's tasks, in vertex order
+  /// X_WP of each of `parts` (same order, which is also result.bodies') at the end of the
+  /// settle, m.
+  std::vector<Eigen::Isometry3d> X_WP_end;
+};
+
+/// Settles subassembly `parts` from their assembled (final, snapped) poses on the
+/// workstation, as SequenceValidator does (the same bodies, world and options, so the same
+/// result bit for bit), and reads where each part ended: the state a failing placement
+/// leaves, for pictures. Throws asmv::Error as sim::Settle does.
+SettledSubassembly SettleSubassembly(const Scene& scene, const ReplayResult& replay,
+                                     const planner::PartSet& parts,
+                                     const StabilityOptions& options);
+
 /// The verdict of one sequence.
 struct SequenceVerdict {
   Verdict verdict = Verdict::kValid;

@@ -2,6 +2,7 @@
 asmv_add_library(render
   SOURCES
     osmesa/osmesa_rasterizer.cc
+    filmstrip.cc
     png_file.cc
     render.cc
     scene_snapshot.cc

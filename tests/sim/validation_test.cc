@@ -94,6 +94,37 @@ TEST(ValidationTest, PartInTheAirIsUnstable) {
   EXPECT_NEAR(settle.bodies[0].drift_m, 0.04, kDropTolerance);
 }
 
+// The settle again, on its own: the validator's result bit for bit, and the lid's end pose
+// is where that result says it went (its centre of mass moved by drift_m), about 40 mm down.
+TEST(ValidationTest, SettleSubassemblyGivesTheValidatorsSettleAndTheEndPoses) {
+  const HandValidation v = Replayed();
+  SequenceValidator validator(v.scene, v.replay, v.graph);
+  ASSERT_EQ(validator.Judge(std::vector<planner::Vertex>{kLid, kBlock, kPin}).verdict,
+            Verdict::kUnstable);
+  planner::PartSet lid(3);
+  lid.insert(kLid);
+  const SettledSubassembly again =
+      SettleSubassembly(*v.scene, *v.replay, lid, StabilityOptionsFor(*v.scene));
+  const std::shared_ptr<const StabilityResult> first = validator.Settled(lid);
+  ASSERT_TRUE(first);
+  EXPECT_EQ(again.result.verdict, first->verdict);
+  EXPECT_EQ(again.result.steps, first->steps);
+  ASSERT_EQ(again.result.bodies.size(), 1u);
+  EXPECT_EQ(again.result.bodies[0].drift_m, first->bodies[0].drift_m);
+  EXPECT_EQ(again.result.bodies[0].tilt_deg, first->bodies[0].tilt_deg);
+  EXPECT_EQ(again.parts, (std::vector<planner::Vertex>{kLid}));
+  ASSERT_EQ(again.X_WP_end.size(), 1u);
+  const TaskReplay& task = v.replay->tasks[kLid.value()];
+  const Eigen::Vector3d p_PCm = v.scene->parts[task.scene_part].mass.p_PCm;
+  // One pose product each way, coordinates below a metre.
+  constexpr double kRounding_m = 1e-12;
+  EXPECT_NEAR((again.X_WP_end[0] * p_PCm - task.X_WP_final * p_PCm).norm(),
+              again.result.bodies[0].drift_m, kRounding_m);
+  constexpr double kDropTolerance = 5e-3;  // it may land tilted or bounce
+  EXPECT_NEAR(task.X_WP_final.translation().z() - again.X_WP_end[0].translation().z(), 0.04,
+              kDropTolerance);
+}
+
 // The pin before the block breaks a mate constraint, yet physics allows it: the 20 mm pin
 // stands on the table where the hole will be, and the block comes down around it (its
 // 22 mm hole leaves 1 mm each side). Validation checks candidates physically and names the

@@ -8,6 +8,9 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "sim/render/filmstrip.h"
 #include "sim/render/png_file.h"
 #include "tests/test_support.h"
 
@@ -90,6 +93,76 @@ TEST(RenderCommandTest, CameraOptions) {
             0);
   EXPECT_TRUE(fs::exists(dir + "/eye/step_03.png"));
   EXPECT_TRUE(fs::exists(dir + "/direction/step_03.png"));
+}
+
+// scenes/bridge/README.md, rank 4: the beam on post_a alone tips at step 1. The strip ends
+// there; its frame holds the step as placed and after settling side by side.
+TEST(RenderCommandTest, ValidateMarksWhyTheSequenceFails) {
+  const std::string out = MakeTempDir() + "/unstable";
+  const auto result = RunAsmv({"render", Bridge(), "--sequence", "post_a beam post_b tower",
+                               "--validate", "--size", "160x120", "-o", out});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_EQ(Files(out),
+            (std::vector<std::string>{"filmstrip.json", "step_00.png", "step_01.png"}));
+  EXPECT_THAT(result.out, HasSubstr("verdict: unstable at step 1 (beam)"));
+  EXPECT_EQ(render::ReadPng(out + "/step_00.png").width, 160);
+  const render::Image failing = render::ReadPng(out + "/step_01.png");
+  EXPECT_EQ(failing.width, 320);
+  EXPECT_EQ(failing.height, 120);
+  const auto json = nlohmann::json::parse(ReadFile(out + "/filmstrip.json"));
+  EXPECT_EQ(json["verdict"], "unstable");
+  EXPECT_EQ(json["step"], 1);
+  EXPECT_EQ(json["part"], "beam");
+  EXPECT_EQ(json["sequence"], nlohmann::json({"post_a", "beam", "post_b", "tower"}));
+  EXPECT_TRUE(json["assembly"].is_null());
+  ASSERT_EQ(json["frames"].size(), 2u);
+  EXPECT_EQ(json["frames"][0]["verdict"], "valid");
+  EXPECT_TRUE(json["frames"][0]["marks"].empty());
+  const auto& frame = json["frames"][1];
+  EXPECT_EQ(frame["file"], "step_01.png");
+  EXPECT_EQ(frame["views"], nlohmann::json({"as placed", "after settling"}));
+  ASSERT_EQ(frame["marks"].size(), 2u);
+  EXPECT_EQ(frame["marks"][0]["kind"], "failing");
+  EXPECT_EQ(frame["marks"][0]["colour"], "#dc0000");  // kFailingColour (220, 0, 0)
+  EXPECT_EQ(frame["marks"][1]["kind"], "moved");
+  EXPECT_EQ(frame["marks"][1]["name"], "beam");
+  EXPECT_GT(frame["marks"][1]["tilt_deg"].get<double>(), 10);  // README: about 28 degrees
+  EXPECT_THAT(frame["caption"].get<std::string>(), HasSubstr("step 1 (beam): unstable"));
+  // Some pixel of the failing frame is the failing colour at full light (a face square to
+  // the headlight) or a shade of it: red with neither green nor blue.
+  bool red = false;
+  for (int y = 0; y < failing.height && !red; ++y) {
+    for (int x = 0; x < failing.width / 2 && !red; ++x) {
+      const render::Rgb p = failing.At(x, y);
+      red = p.r > 60 && p.g == 0 && p.b == 0;
+    }
+  }
+  EXPECT_TRUE(red);
+}
+
+TEST(RenderCommandTest, ValidateOnAValidSequenceMarksNothing) {
+  const std::string out = MakeTempDir() + "/valid";
+  const auto result = RunAsmv({"render", Bridge(), "--sequence", "post_a post_b beam tower",
+                               "--validate", "--size", "160x120", "-o", out});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_EQ(Files(out), (std::vector<std::string>{"assembly.png", "filmstrip.json", "step_00.png",
+                                                  "step_01.png", "step_02.png", "step_03.png"}));
+  EXPECT_THAT(result.out, HasSubstr("verdict: valid"));
+  const auto json = nlohmann::json::parse(ReadFile(out + "/filmstrip.json"));
+  EXPECT_EQ(json["verdict"], "valid");
+  EXPECT_TRUE(json["step"].is_null());
+  EXPECT_EQ(json["assembly"], "assembly.png");
+  ASSERT_EQ(json["frames"].size(), 4u);
+  for (const auto& frame : json["frames"]) EXPECT_TRUE(frame["marks"].empty());
+}
+
+TEST(RenderCommandTest, ValidateStepPastTheFailureIsAnError) {
+  const std::string out = MakeTempDir() + "/none";
+  const auto result = RunAsmv({"render", Bridge(), "--sequence", "post_a beam post_b tower",
+                               "--validate", "--step", "2", "--size", "80x60", "-o", out});
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_THAT(result.err, HasSubstr("--step 2: the sequence fails at step 1 (beam, unstable)"));
+  EXPECT_FALSE(fs::exists(out));
 }
 
 TEST(RenderCommandTest, BadInputIsAnErrorAndWritesNothing) {

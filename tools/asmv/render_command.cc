@@ -9,10 +9,15 @@
 #include <utility>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "sim/plan_pipeline.h"
+#include "sim/render/filmstrip.h"
 #include "sim/render/png_file.h"
 #include "sim/render/render.h"
 #include "sim/render/scene_snapshot.h"
 #include "sim/scene.h"
+#include "sim/validation.h"
 #include "tools/asmv/cache_dir.h"
 #include "tools/asmv/commands.h"
 #include "tools/base/atomic_file.h"
@@ -36,6 +41,7 @@ struct RenderArguments {
   std::string camera = "auto";
   double fov_deg = 40;
   bool no_edges = false;
+  bool validate = false;
   std::string out;
 };
 
@@ -90,71 +96,226 @@ std::string StepName(int step, int steps) {
   return "step_" + std::string(width - std::min(width, number.size()), '0') + number + ".png";
 }
 
-void RunRender(const RenderArguments& args) {
-  const render::ImageSize size = ParseSize(args.size);
-  render::Renderer renderer;
-  renderer.CheckSize(size);
-  const auto scene =
-      std::make_shared<const sim::Scene>(sim::LoadScene(sim::SceneFilePath(args.scene)));
-  const std::vector<int> order = StepOrder(*scene, args.sequence);
-  const int steps = static_cast<int>(order.size());
-  if (steps == 0) throw Error(scene->path + ": the scene has no parts to render");
+// What every rendering needs: the scene, its step order (indices into Scene::parts), the
+// robot view of --q, the shading.
+struct RenderSetup {
+  render::ImageSize size;
+  std::shared_ptr<const sim::Scene> scene;
+  std::vector<int> order;
+  render::SceneView view;  // the robot at --q, when given
+  render::ShadeOptions shade;
+};
+
+RenderSetup SetUp(const RenderArguments& args, const render::Renderer& renderer,
+                  std::shared_ptr<const sim::Scene> scene) {
+  RenderSetup setup;
+  setup.size = ParseSize(args.size);
+  renderer.CheckSize(setup.size);
+  setup.scene = std::move(scene);
+  setup.order = StepOrder(*setup.scene, args.sequence);
+  const int steps = static_cast<int>(setup.order.size());
+  if (steps == 0) throw Error(setup.scene->path + ": the scene has no parts to render");
   if (args.step && (*args.step < 0 || *args.step >= steps)) {
     throw Error("--step " + std::to_string(*args.step) + ": the sequence has " +
                 std::to_string(steps) + " steps, 0 to " + std::to_string(steps - 1));
   }
-
-  render::SceneView view;
   if (!args.q.empty()) {
-    if (!scene->robot) throw Error(scene->path + ": --q places the robot, but the scene has none");
-    view.robot =
-        std::make_shared<const render::RobotGeometry>(render::MakeRobotGeometry(*scene->robot));
-    view.q = ParseNumberList(args.q, "--q");
-    view.robot->chain->CheckJointValues(view.q);
+    if (!setup.scene->robot) {
+      throw Error(setup.scene->path + ": --q places the robot, but the scene has none");
+    }
+    setup.view.robot = std::make_shared<const render::RobotGeometry>(
+        render::MakeRobotGeometry(*setup.scene->robot));
+    setup.view.q = ParseNumberList(args.q, "--q");
+    setup.view.robot->chain->CheckJointValues(setup.view.q);
   }
+  setup.shade.edges = !args.no_edges;
+  return setup;
+}
+
+// One camera for every picture: it frames the whole assembly at `X_WP` (and the robot when
+// shown).
+render::Camera CommonCamera(const RenderArguments& args, const RenderSetup& setup,
+                            const std::vector<Eigen::Isometry3d>& X_WP) {
+  render::SceneView whole = setup.view;
+  whole.workstation = false;
+  whole.X_WP.assign(X_WP.begin(), X_WP.end());
+  return CameraOf(args, render::BoundingBox(render::SceneSnapshot(*setup.scene, whole)),
+                  setup.size);
+}
+
+// The pictures are written all or nothing, once every one is drawn; then their paths are
+// printed.
+struct Output {
+  std::string dir;
+  std::vector<std::pair<std::string, std::string>> files;
+  std::vector<std::string> lines;
+
+  std::string Add(const std::string& name, std::string bytes, const std::string& what) {
+    const std::string path = (fs::path(dir) / name).string();
+    files.emplace_back(path, std::move(bytes));
+    if (!what.empty()) lines.push_back(what + ": " + path);
+    return path;
+  }
+  void Write() const {
+    fs::create_directories(dir);
+    WriteFilesAtomically(files);
+    for (const std::string& line : lines) std::cout << line << '\n';
+  }
+};
+
+void RunRender(const RenderArguments& args) {
+  render::Renderer renderer;
+  RenderSetup setup = SetUp(
+      args, renderer,
+      std::make_shared<const sim::Scene>(sim::LoadScene(sim::SceneFilePath(args.scene))));
+  const sim::Scene& scene = *setup.scene;
+  const int steps = static_cast<int>(setup.order.size());
 
   parts::DecompositionOptions decomposition;
   decomposition.cache_dir = CacheDirectory();
-  const render::AssembledPoses poses = render::FindAssembledPoses(scene, decomposition);
+  const render::AssembledPoses poses = render::FindAssembledPoses(setup.scene, decomposition);
   if (poses.from_replay) {
-    log::Info(scene->path + ": not every part has an assembled pose; using the replay's");
+    log::Info(scene.path + ": not every part has an assembled pose; using the replay's");
   }
+  const render::Camera camera = CommonCamera(args, setup, poses.X_WP);
 
-  // One camera for every picture: it frames the whole assembly (and the robot when shown).
-  render::SceneView whole = view;
-  whole.workstation = false;
-  whole.X_WP.assign(poses.X_WP.begin(), poses.X_WP.end());
-  const render::Camera camera =
-      CameraOf(args, render::BoundingBox(render::SceneSnapshot(*scene, whole)), size);
-  render::ShadeOptions shade;
-  shade.edges = !args.no_edges;
-
-  fs::create_directories(args.out);
-  // The filmstrip is written all or nothing, once every picture is drawn.
-  std::vector<std::pair<std::string, std::string>> files;
-  std::vector<std::string> lines;
+  Output output{args.out};
   const auto draw = [&](const render::SceneView& frame, const std::string& name,
                         const std::string& what) {
-    const std::string path = (fs::path(args.out) / name).string();
-    files.emplace_back(path, render::EncodePng(renderer.Render(render::SceneSnapshot(*scene, frame),
-                                                              camera, size, shade)));
-    lines.push_back(what + ": " + path);
+    output.Add(name,
+               render::EncodePng(renderer.Render(render::SceneSnapshot(scene, frame), camera,
+                                                 setup.size, setup.shade)),
+               what);
   };
   for (int k = args.step.value_or(0); k <= args.step.value_or(steps - 1); ++k) {
-    render::SceneView frame = view;
-    frame.X_WP.assign(scene->parts.size(), std::nullopt);
-    for (int s = 0; s <= k; ++s) frame.X_WP[order[s]] = poses.X_WP[order[s]];
-    frame.highlight = order[k];
+    render::SceneView frame = setup.view;
+    frame.X_WP.assign(scene.parts.size(), std::nullopt);
+    for (int s = 0; s <= k; ++s) frame.X_WP[setup.order[s]] = poses.X_WP[setup.order[s]];
+    frame.highlight = setup.order[k];
     draw(frame, StepName(k, steps),
-         "step " + std::to_string(k) + " (" + scene->parts[order[k]].id + ")");
+         "step " + std::to_string(k) + " (" + scene.parts[setup.order[k]].id + ")");
   }
   if (!args.step) {
-    render::SceneView frame = view;
-    frame.X_WP = whole.X_WP;
+    render::SceneView frame = setup.view;
+    frame.X_WP.assign(poses.X_WP.begin(), poses.X_WP.end());
     draw(frame, "assembly.png", "assembly");
   }
-  WriteFilesAtomically(files);
-  for (const std::string& line : lines) std::cout << line << '\n';
+  output.Write();
+}
+
+// "#rrggbb".
+std::string HexColour(const render::Rgb& colour) {
+  static const char* const kDigits = "0123456789abcdef";
+  std::string text = "#";
+  for (const std::uint8_t c : {colour.r, colour.g, colour.b}) {
+    text += kDigits[c >> 4];
+    text += kDigits[c & 15];
+  }
+  return text;
+}
+
+// --validate: the sequence judged as `asmv validate` judges it, its filmstrip with the
+// failure marked, and filmstrip.json with each frame's caption and marks.
+void RunValidatedRender(const RenderArguments& args) {
+  using Json = nlohmann::ordered_json;
+  render::Renderer renderer;
+  const RenderSetup setup = SetUp(
+      args, renderer,
+      std::make_shared<const sim::Scene>(sim::LoadScene(sim::SceneFilePath(args.scene))));
+  sim::PlanRequest request;
+  request.scene = setup.scene;
+  request.options.sequence_limit = 1;
+  request.options.decomposition.cache_dir = CacheDirectory();
+  const auto plan = std::make_shared<const sim::PlanResult>(sim::RunPlanPipeline(request));
+  const sim::Scene& scene = *setup.scene;
+  const int steps = static_cast<int>(setup.order.size());
+  const std::shared_ptr<const sim::ReplayResult> replay(plan, &plan->replay);
+
+  // Tasks by scene part: the sequence as the validator takes it.
+  std::vector<planner::Vertex> task_of(scene.parts.size(), planner::Vertex(0));
+  for (int t = 0; t < static_cast<int>(replay->tasks.size()); ++t) {
+    task_of[replay->tasks[t].scene_part] = planner::Vertex(t);
+  }
+  std::vector<planner::Vertex> sequence;
+  for (int part : setup.order) sequence.push_back(task_of[part]);
+  sim::SequenceValidator validator(plan->scene, replay, plan->graph);
+  const sim::SequenceVerdict verdict = validator.Judge(sequence);
+
+  std::vector<Eigen::Isometry3d> X_WP(scene.parts.size(), Eigen::Isometry3d::Identity());
+  for (const sim::TaskReplay& task : replay->tasks) X_WP[task.scene_part] = task.X_WP_final;
+  render::FilmstripOptions options;
+  options.size = setup.size;
+  options.camera = CommonCamera(args, setup, X_WP);
+  options.shade = setup.shade;
+  options.q = setup.view.q;
+  const render::Filmstrip strip =
+      render::RenderSequenceFilmstrip(renderer, scene, *replay, sequence, &verdict, options);
+  const bool fails = verdict.verdict != sim::Verdict::kValid;
+  if (args.step && *args.step >= static_cast<int>(strip.frames.size())) {
+    throw Error("--step " + std::to_string(*args.step) + ": the sequence fails at step " +
+                std::to_string(verdict.step) + " (" + replay->tasks[verdict.part].part + ", " +
+                sim::VerdictName(verdict.verdict) + "); its filmstrip ends there");
+  }
+
+  Output output{args.out};
+  Json frames = Json::array();
+  for (const render::FilmstripFrame& frame : strip.frames) {
+    if (args.step && frame.step != *args.step) continue;
+    const std::string name = StepName(frame.step, steps);
+    output.Add(name, render::EncodePng(frame.image),
+               "step " + std::to_string(frame.step) + " (" + frame.part + ")");
+    Json views = Json::array();
+    for (const render::FilmstripView& view : frame.views) views.push_back(view.label);
+    Json marks = Json::array();
+    for (const render::FilmstripMark& mark : frame.marks) {
+      Json entry = {{"kind", render::FilmstripMarkName(mark.kind)},
+                    {"name", mark.name},
+                    {"robot_link", mark.object >= render::kRobotLinkId},
+                    {"colour", HexColour(mark.colour)}};
+      if (mark.kind == render::FilmstripMark::Kind::kMoved) {
+        entry["drift_m"] = mark.drift_m;
+        entry["tilt_deg"] = mark.tilt_deg;
+      }
+      marks.push_back(std::move(entry));
+    }
+    frames.push_back({{"file", name},
+                      {"step", frame.step},
+                      {"part", frame.part},
+                      {"verdict", sim::VerdictName(frame.verdict)},
+                      {"caption", frame.caption},
+                      {"views", std::move(views)},
+                      {"marks", std::move(marks)}});
+  }
+  Json assembly;
+  if (!fails && !args.step) {
+    render::SceneView whole = setup.view;
+    whole.X_WP.assign(X_WP.begin(), X_WP.end());
+    output.Add("assembly.png",
+               render::EncodePng(renderer.Render(render::SceneSnapshot(scene, whole),
+                                                 strip.camera, setup.size, setup.shade)),
+               "assembly");
+    assembly = "assembly.png";
+  }
+  Json ids = Json::array();
+  for (int part : setup.order) ids.push_back(scene.parts[part].id);
+  const Json json = {
+      {"scene", scene.path},
+      {"sequence", std::move(ids)},
+      {"verdict", sim::VerdictName(verdict.verdict)},
+      {"step", fails ? Json(verdict.step) : Json()},
+      {"part", fails ? Json(replay->tasks[verdict.part].part) : Json()},
+      {"cause", fails && verdict.check ? Json(verdict.check->cause) : Json()},
+      {"view_size", {strip.size.width, strip.size.height}},
+      {"frames", std::move(frames)},
+      {"assembly", std::move(assembly)}};
+  output.Add("filmstrip.json", json.dump(2) + "\n", "");
+  output.Write();
+  std::cout << "verdict: " << sim::VerdictName(verdict.verdict);
+  if (fails) {
+    std::cout << " at step " << verdict.step << " (" << replay->tasks[verdict.part].part << ")";
+    if (verdict.check) std::cout << ", " << verdict.check->cause;
+  }
+  std::cout << "\ncaptions: " << (fs::path(args.out) / "filmstrip.json").string() << '\n';
 }
 
 }  // namespace
@@ -189,7 +350,12 @@ void AddRenderCommand(CLI::App& app) {
                    "Shade only, without feature and silhouette edges");
   render->add_option("-o,--out", args->out, "Folder for the PNG files (made if missing)")
       ->required();
-  render->callback([args] { RunRender(*args); });
+  render->add_flag("--validate", args->validate,
+                   "Judge the sequence by physics (as asmv validate does) and mark why it fails:\n"
+                   "the strip ends at the failing step, the failing part in red, its blocker in\n"
+                   "yellow, parts that moved in magenta beside the step as placed; captions in\n"
+                   "filmstrip.json");
+  render->callback([args] { args->validate ? RunValidatedRender(*args) : RunRender(*args); });
 }
 
 }  // namespace asmv::cli

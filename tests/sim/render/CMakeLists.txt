@@ -2,3 +2,4 @@
 asmv_add_test(render_test SOURCES render_test.cc LIBS asmv::render)
 asmv_add_test(png_file_test SOURCES png_file_test.cc LIBS asmv::render)
 asmv_add_test(scene_snapshot_test SOURCES scene_snapshot_test.cc LIBS asmv::render)
+asmv_add_test(filmstrip_test SOURCES filmstrip_test.cc LIBS asmv::render)
