@@ -1,7 +1,6 @@
 #include "sim/render/filmstrip.h"
 
 #include <algorithm>
-#include <map>
 #include <memory>
 #include <string>
 #include <utility>
@@ -21,8 +20,9 @@ constexpr const char* kFailingName = "red";
 constexpr const char* kBlockerName = "yellow";
 constexpr const char* kMovedName = "magenta";
 
-// The views side by side, left to right (all of one height).
-Image SideBySide(const std::vector<Image>& views) {
+// The views side by side, left to right (all of one height), the first column of each but
+// the first in `divider`.
+Image SideBySide(const std::vector<Image>& views, const Rgb& divider) {
   Image image;
   image.height = views.front().height;
   for (const Image& view : views) image.width += view.width;
@@ -32,6 +32,12 @@ Image SideBySide(const std::vector<Image>& views) {
     for (int y = 0; y < view.height; ++y) {
       std::copy_n(view.rgb.begin() + static_cast<size_t>(3) * y * view.width, 3 * view.width,
                   image.rgb.begin() + static_cast<size_t>(3) * (y * image.width + x0));
+    }
+    if (x0 > 0) {
+      for (int y = 0; y < image.height; ++y) {
+        std::uint8_t* pixel = &image.rgb[static_cast<size_t>(3) * (y * image.width + x0)];
+        pixel[0] = divider.r, pixel[1] = divider.g, pixel[2] = divider.b;
+      }
     }
     x0 += view.width;
   }
@@ -96,7 +102,8 @@ class FilmstripMaker {
     }
     for (const sim::TaskReplay& task : replay.tasks) assembled_[task.scene_part] = task.X_WP_final;
     if (options.q.size() > 0 && !scene.robot) {
-      throw Error(scene.path + ": the filmstrip draws the robot at given joint values, but the "
+      throw Error(scene.path +
+                  ": the filmstrip draws the robot at given joint values, but the "
                   "scene has none");
     }
     camera_ = options.camera ? *options.camera : DefaultCamera();
@@ -129,7 +136,7 @@ class FilmstripMaker {
       for (const FilmstripView& view : frame.views) {
         images.push_back(renderer_.Render(view.scene, camera_, options_.size, options_.shade));
       }
-      frame.image = SideBySide(images);
+      frame.image = SideBySide(images, options_.shade.edge_colour);
       strip.frames.push_back(std::move(frame));
     }
     return strip;
@@ -172,14 +179,15 @@ class FilmstripMaker {
     SceneView view = View(PlacedThrough(frame.step));
     view.highlight = frame.scene_part;
     frame.views.push_back({"as placed", SceneSnapshot(scene_, view)});
-    frame.caption = "step " + std::to_string(frame.step) + " (" + frame.part + "): " +
-                    (judged ? "valid, " : "") + "the step's part in orange";
+    frame.caption = "step " + std::to_string(frame.step) + " (" + frame.part +
+                    "): " + (judged ? "valid, " : "") + "the step's part in orange";
   }
 
   void FailingFrame(const sim::SequenceVerdict& verdict, FilmstripFrame& frame) {
-    frame.caption = "step " + std::to_string(frame.step) + " (" + frame.part + "): " +
-                    sim::VerdictName(verdict.verdict);
-    if (verdict.check && !verdict.check->cause.empty()) frame.caption += ", " + verdict.check->cause;
+    frame.caption = "step " + std::to_string(frame.step) + " (" + frame.part +
+                    "): " + sim::VerdictName(verdict.verdict);
+    if (verdict.check && !verdict.check->cause.empty())
+      frame.caption += ", " + verdict.check->cause;
     frame.marks.push_back(
         {FilmstripMark::Kind::kFailing, frame.scene_part, frame.part, kFailingColour});
     if (verdict.verdict == sim::Verdict::kBlocked && verdict.check && verdict.check->contact) {
@@ -196,8 +204,8 @@ class FilmstripMaker {
 
   void BlockedFrame(const sim::BlockingContact& contact, FilmstripFrame& frame) {
     const sim::TaskReplay& task = Task(frame.step);
-    const int path = std::clamp(contact.sample - task.first_sample, 0,
-                                static_cast<int>(task.X_WP.size()) - 1);
+    const int path =
+        std::clamp(contact.sample - task.first_sample, 0, static_cast<int>(task.X_WP.size()) - 1);
     Poses X_WP = PlacedThrough(frame.step);
     X_WP[frame.scene_part] = task.X_WP[path];
     SceneView view = View(std::move(X_WP));
@@ -223,9 +231,9 @@ class FilmstripMaker {
     }
     ColourMarks(snapshot, frame.marks);
     frame.views.push_back({"at the contact", std::move(snapshot)});
-    frame.caption += "; at the contact (trace sample " + std::to_string(contact.sample) + "): " +
-                     Names(failing) + " in " + kFailingName + ", " + contact.obstacle + " in " +
-                     kBlockerName;
+    frame.caption += "; at the contact (trace sample " + std::to_string(contact.sample) +
+                     "): " + Names(failing) + " in " + kFailingName + ", " + contact.obstacle +
+                     " in " + kBlockerName;
   }
 
   void UnstableFrame(FilmstripFrame& frame) {
@@ -281,9 +289,12 @@ class FilmstripMaker {
 
 const char* FilmstripMarkName(FilmstripMark::Kind kind) {
   switch (kind) {
-    case FilmstripMark::Kind::kFailing: return "failing";
-    case FilmstripMark::Kind::kBlocker: return "blocker";
-    case FilmstripMark::Kind::kMoved: return "moved";
+    case FilmstripMark::Kind::kFailing:
+      return "failing";
+    case FilmstripMark::Kind::kBlocker:
+      return "blocker";
+    case FilmstripMark::Kind::kMoved:
+      return "moved";
   }
   return "?";
 }

@@ -30,7 +30,7 @@ namespace asmv::render {
 inline constexpr Rgb kFailingColour{220, 0, 0};
 inline constexpr Rgb kBlockerColour{255, 200, 0};
 inline constexpr Rgb kMovedColour{200, 0, 200};
-inline constexpr Rgb kContextColour{190, 190, 190};
+inline constexpr Rgb kContextColour{176, 186, 204};
 
 /// How a filmstrip is drawn.
 struct FilmstripOptions {
@@ -87,13 +87,14 @@ struct FilmstripFrame {
   /// One view; two for an unstable step (as placed, then after settling).
   std::vector<FilmstripView> views;
   std::vector<FilmstripMark> marks;  ///< empty but on the failing step
-  /// The views side by side, left to right, each `Filmstrip::size`.
+  /// The views side by side, left to right, each `Filmstrip::size`; the first pixel column of
+  /// each view after the first is a divider in ShadeOptions::edge_colour.
   Image image;
 };
 
 /// A sequence's filmstrip.
 struct Filmstrip {
-  Camera camera;  ///< of every view
+  Camera camera;   ///< of every view
   ImageSize size;  ///< of one view
   std::vector<FilmstripFrame> frames;
 };

@@ -3,13 +3,12 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <regex>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "sim/plan_pipeline.h"
 #include "sim/render/filmstrip.h"
@@ -20,8 +19,8 @@
 #include "sim/validation.h"
 #include "tools/asmv/cache_dir.h"
 #include "tools/asmv/commands.h"
-#include "tools/base/atomic_file.h"
 #include "tools/asmv/number_list.h"
+#include "tools/base/atomic_file.h"
 #include "tools/base/error.h"
 #include "tools/base/log.h"
 #include "tools/base/number_format.h"
@@ -165,9 +164,9 @@ struct Output {
 
 void RunRender(const RenderArguments& args) {
   render::Renderer renderer;
-  RenderSetup setup = SetUp(
-      args, renderer,
-      std::make_shared<const sim::Scene>(sim::LoadScene(sim::SceneFilePath(args.scene))));
+  RenderSetup setup =
+      SetUp(args, renderer,
+            std::make_shared<const sim::Scene>(sim::LoadScene(sim::SceneFilePath(args.scene))));
   const sim::Scene& scene = *setup.scene;
   const int steps = static_cast<int>(setup.order.size());
 
@@ -219,9 +218,9 @@ std::string HexColour(const render::Rgb& colour) {
 void RunValidatedRender(const RenderArguments& args) {
   using Json = nlohmann::ordered_json;
   render::Renderer renderer;
-  const RenderSetup setup = SetUp(
-      args, renderer,
-      std::make_shared<const sim::Scene>(sim::LoadScene(sim::SceneFilePath(args.scene))));
+  const RenderSetup setup =
+      SetUp(args, renderer,
+            std::make_shared<const sim::Scene>(sim::LoadScene(sim::SceneFilePath(args.scene))));
   sim::PlanRequest request;
   request.scene = setup.scene;
   request.options.sequence_limit = 1;
@@ -291,23 +290,22 @@ void RunValidatedRender(const RenderArguments& args) {
     render::SceneView whole = setup.view;
     whole.X_WP.assign(X_WP.begin(), X_WP.end());
     output.Add("assembly.png",
-               render::EncodePng(renderer.Render(render::SceneSnapshot(scene, whole),
-                                                 strip.camera, setup.size, setup.shade)),
+               render::EncodePng(renderer.Render(render::SceneSnapshot(scene, whole), strip.camera,
+                                                 setup.size, setup.shade)),
                "assembly");
     assembly = "assembly.png";
   }
   Json ids = Json::array();
   for (int part : setup.order) ids.push_back(scene.parts[part].id);
-  const Json json = {
-      {"scene", scene.path},
-      {"sequence", std::move(ids)},
-      {"verdict", sim::VerdictName(verdict.verdict)},
-      {"step", fails ? Json(verdict.step) : Json()},
-      {"part", fails ? Json(replay->tasks[verdict.part].part) : Json()},
-      {"cause", fails && verdict.check ? Json(verdict.check->cause) : Json()},
-      {"view_size", {strip.size.width, strip.size.height}},
-      {"frames", std::move(frames)},
-      {"assembly", std::move(assembly)}};
+  const Json json = {{"scene", scene.path},
+                     {"sequence", std::move(ids)},
+                     {"verdict", sim::VerdictName(verdict.verdict)},
+                     {"step", fails ? Json(verdict.step) : Json()},
+                     {"part", fails ? Json(replay->tasks[verdict.part].part) : Json()},
+                     {"cause", fails && verdict.check ? Json(verdict.check->cause) : Json()},
+                     {"view_size", {strip.size.width, strip.size.height}},
+                     {"frames", std::move(frames)},
+                     {"assembly", std::move(assembly)}};
   output.Add("filmstrip.json", json.dump(2) + "\n", "");
   output.Write();
   std::cout << "verdict: " << sim::VerdictName(verdict.verdict);

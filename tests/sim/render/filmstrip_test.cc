@@ -41,7 +41,8 @@ constexpr ImageSize kSize{240, 180};
 bool IsShadeOf(const Rgb& pixel, const Rgb& colour) {
   const double p[3] = {double(pixel.r), double(pixel.g), double(pixel.b)};
   const double c[3] = {double(colour.r), double(colour.g), double(colour.b)};
-  const double t = (p[0] * c[0] + p[1] * c[1] + p[2] * c[2]) / (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+  const double t =
+      (p[0] * c[0] + p[1] * c[1] + p[2] * c[2]) / (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
   if (t < kMinShade - 0.02 || t > 1.02) return false;
   for (int k = 0; k < 3; ++k) {
     if (std::abs(p[k] - t * c[k]) > kShadeRounding) return false;
@@ -256,8 +257,8 @@ TEST_F(FilmstripTest, BlockedStepShowsThePartTheRobotAndTheBlocker) {
   for (const FilmstripMark& mark : frame.marks) {
     marks.push_back(std::string(FilmstripMarkName(mark.kind)) + " " + mark.name);
   }
-  EXPECT_EQ(marks, (std::vector<std::string>{"failing post_b", "failing gripper_base",
-                                             "blocker tower"}));
+  EXPECT_EQ(marks,
+            (std::vector<std::string>{"failing post_b", "failing gripper_base", "blocker tower"}));
   const RenderScene& scene = frame.views[0].scene;
   EXPECT_EQ(ObjectOf(scene, tower).colour, kBlockerColour);
   EXPECT_EQ(ObjectOf(scene, post_b).colour, kFailingColour);
