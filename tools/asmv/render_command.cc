@@ -178,7 +178,8 @@ void RunRender(const RenderArguments& args) {
   }
   const render::Camera camera = CommonCamera(args, setup, poses.X_WP);
 
-  Output output{args.out};
+  Output output;
+  output.dir = args.out;
   const auto draw = [&](const render::SceneView& frame, const std::string& name,
                         const std::string& what) {
     output.Add(name,
@@ -256,7 +257,8 @@ void RunValidatedRender(const RenderArguments& args) {
                 sim::VerdictName(verdict.verdict) + "); its filmstrip ends there");
   }
 
-  Output output{args.out};
+  Output output;
+  output.dir = args.out;
   Json frames = Json::array();
   for (const render::FilmstripFrame& frame : strip.frames) {
     if (args.step && frame.step != *args.step) continue;
