@@ -58,6 +58,17 @@ bool SharedDataRequired() {
   return value != nullptr && std::string(value) != "0" && std::string(value) != "";
 }
 
+std::string FindProgram(const std::string& name) {
+  const char* path = std::getenv("PATH");
+  std::istringstream dirs(path ? path : "");
+  for (std::string dir; std::getline(dirs, dir, ':');) {
+    if (dir.empty()) continue;
+    const fs::path candidate = fs::path(dir) / name;
+    if (access(candidate.c_str(), X_OK) == 0 && fs::is_regular_file(candidate)) return candidate.string();
+  }
+  return "";
+}
+
 std::string MakeTempDir() {
   std::string pattern = (fs::temp_directory_path() / "asmv-test-XXXXXX").string();
   if (mkdtemp(pattern.data()) == nullptr) std::abort();
@@ -78,20 +89,13 @@ std::string CommandCacheDir() {
   return dir;
 }
 
-CommandResult RunAsmv(const std::vector<std::string>& args, const CommandEnvironment& environment) {
+CommandResult RunProgram(const std::string& program, const std::vector<std::string>& args,
+                         const CommandEnvironment& environment) {
   const std::string dir = MakeTempDir();
-  bool names_cache = false;
   std::string command = "env";
-  for (const std::string& name : environment.unset) {
-    command += " -u " + ShellQuote(name);
-    names_cache |= name == "ASMV_CACHE_DIR";
-  }
-  for (const auto& [name, value] : environment.set) {
-    command += " " + ShellQuote(name + "=" + value);
-    names_cache |= name == "ASMV_CACHE_DIR";
-  }
-  if (!names_cache) command += " " + ShellQuote("ASMV_CACHE_DIR=" + CommandCacheDir());
-  command += " " + ShellQuote(ASMV_BINARY);
+  for (const std::string& name : environment.unset) command += " -u " + ShellQuote(name);
+  for (const auto& [name, value] : environment.set) command += " " + ShellQuote(name + "=" + value);
+  command += " " + ShellQuote(program);
   for (const auto& a : args) command += " " + ShellQuote(a);
   command += " >" + ShellQuote(dir + "/out") + " 2>" + ShellQuote(dir + "/err") + " </dev/null";
   const int status = std::system(command.c_str());
@@ -100,6 +104,15 @@ CommandResult RunAsmv(const std::vector<std::string>& args, const CommandEnviron
   result.out = ReadAll(dir + "/out");
   result.err = ReadAll(dir + "/err");
   return result;
+}
+
+CommandResult RunAsmv(const std::vector<std::string>& args, const CommandEnvironment& environment) {
+  bool names_cache = false;
+  for (const std::string& name : environment.unset) names_cache |= name == "ASMV_CACHE_DIR";
+  for (const auto& [name, value] : environment.set) names_cache |= name == "ASMV_CACHE_DIR";
+  CommandEnvironment with_cache = environment;
+  if (!names_cache) with_cache.set.emplace_back("ASMV_CACHE_DIR", CommandCacheDir());
+  return RunProgram(ASMV_BINARY, args, with_cache);
 }
 
 int StartAsmv(const std::vector<std::string>& args) {

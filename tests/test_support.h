@@ -51,12 +51,19 @@ std::string CommandCacheDir();
 CommandResult RunAsmv(const std::vector<std::string>& args,
                       const CommandEnvironment& environment = {});
 
+/// Runs `program` (a path, or a name looked up on PATH) with `args` and `environment`.
+CommandResult RunProgram(const std::string& program, const std::vector<std::string>& args,
+                         const CommandEnvironment& environment = {});
+
 /// Starts the built `asmv` binary with `args` in the background, with the cache of RunAsmv
 /// and standard output and error discarded, and returns its process id (for waitpid).
 int StartAsmv(const std::vector<std::string>& args);
 
 /// True when missing shared data must fail (CI sets ASMV_REQUIRE_SHARED_DATA=1).
 bool SharedDataRequired();
+
+/// The path of program `name` on PATH, or "" when it is not there.
+std::string FindProgram(const std::string& name);
 
 /// Expects `body` to throw asmv::Error whose message contains every one of `parts`.
 template <typename Body>
@@ -81,4 +88,19 @@ void ExpectError(Body body, const std::vector<std::string>& parts) {
       }                                                                            \
       GTEST_SKIP() << "../shared/data not found next to the repository: skipping"; \
     }                                                                              \
+  } while (false)
+
+/// Skips the test (visibly) when `program` is not on PATH; fails it instead under
+/// ASMV_REQUIRE_SHARED_DATA (CI, where tools/test.sh installs what tests need). Sets the
+/// std::string `path_var` to the program's path.
+#define ASMV_REQUIRE_PROGRAM(path_var, program)                                           \
+  const std::string path_var = ::asmv::testing::FindProgram(program);                    \
+  do {                                                                                   \
+    if (path_var.empty()) {                                                              \
+      if (::asmv::testing::SharedDataRequired()) {                                       \
+        FAIL() << program << " is not on PATH and ASMV_REQUIRE_SHARED_DATA is set";      \
+      }                                                                                  \
+      GTEST_SKIP() << program << " not found on PATH (bash tools/test.sh installs it): " \
+                   << "skipping";                                                        \
+    }                                                                                    \
   } while (false)

@@ -1,5 +1,6 @@
 add_subdirectory(report)
 add_subdirectory(validation_run)
+add_subdirectory(run_report)
 
 # The asmv command line. Each command family lives in its own file; main.cc only wires them.
 add_executable(asmv
@@ -13,11 +14,12 @@ add_executable(asmv
   asmv/validate_command.cc
   asmv/replay_command.cc
   asmv/render_command.cc
+  asmv/run_command.cc
   asmv/number_list.cc
 )
 target_compile_options(asmv PRIVATE ${ASMV_COMPILE_OPTIONS})
 target_link_libraries(asmv PRIVATE
-  asmv::validation_run asmv::report asmv::render asmv::sim asmv::robots asmv::parts asmv::planner asmv::base
+  asmv::run_report asmv::validation_run asmv::report asmv::render asmv::sim asmv::robots asmv::parts asmv::planner asmv::base
   CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(asmv PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 

@@ -15,8 +15,8 @@ packages=(
   # geometry, physics, robots
   libeigen3-dev libbullet-dev libassimp-dev
   liburdfdom-dev liburdfdom-headers-dev libconsole-bridge-dev
-  # rendering: offscreen OpenGL, PNG files
-  libosmesa6-dev libpng-dev
+  # rendering: offscreen OpenGL, PNG files; the report's precedence graph (dot)
+  libosmesa6-dev libpng-dev graphviz
 )
 
 if [[ ! -r /etc/debian_version ]] || ! command -v dpkg-query >/dev/null; then

@@ -5,6 +5,7 @@ asmv_add_library(report
   SOURCES
     plan_report.cc
     dynamic_replay_report.cc
+    html_report.cc
     planner_report.cc
     sequence_file.cc
     validation_json.cc

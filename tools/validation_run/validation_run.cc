@@ -119,21 +119,30 @@ std::vector<SelectedSequence> SelectSequences(const SequenceSelection& selection
   return selected;
 }
 
+sim::PlanRequest ValidationPlanRequest(const ValidationRequest& request) {
+  sim::PlanRequest plan_request;
+  plan_request.scene_path = request.scene_path;
+  plan_request.options.threads = request.jobs;
+  plan_request.options.sequence_limit = 1;
+  plan_request.options.decomposition.cache_dir = request.cache_dir;
+  return plan_request;
+}
+
 ValidationRun::ValidationRun(ValidationRequest request) : request_(std::move(request)) {
   if (request_.resume && request_.out_dir.empty()) {
     throw Error("--resume needs --out DIR (where the interrupted run wrote)");
   }
   sim::PhaseClock phases(timings_);
-  sim::PlanRequest plan_request;
-  plan_request.scene_path = request_.scene_path;
-  plan_request.options.threads = request_.jobs;
-  plan_request.options.sequence_limit = 1;
-  plan_request.options.decomposition.cache_dir = request_.cache_dir;
-  plan_ = std::make_shared<const sim::PlanResult>(sim::RunPlanPipeline(plan_request));
+  plan_ = std::make_shared<const sim::PlanResult>(sim::RunPlanPipeline(ValidationPlanRequest(request_)));
   phases.Done("plan");
 
   index_.emplace(plan_->graph);
   tree_.emplace(plan_->graph);
+  if (request_.selection.kind == SequenceSelection::Kind::kAll && request_.sample_above > 0 &&
+      index_->total() > request_.sample_above) {
+    request_.selection.kind = SequenceSelection::Kind::kSample;
+    request_.selection.sample = static_cast<int>(request_.sample_above);
+  }
   selected_ = SelectSequences(request_.selection, *index_, *tree_, plan_->parts, plan_->scene->path);
   if (request_.selection.kind == SequenceSelection::Kind::kAll) {
     lattice_ = planner::SubassemblyLattice::Build(plan_->graph);

@@ -80,7 +80,14 @@ struct ValidationRequest {
   std::string cache_dir;
   /// Progress of the local settles (done, total), from the thread that settles.
   std::function<void(size_t done, size_t total)> progress;
+  /// With SequenceSelection::Kind::kAll: past this many feasible sequences, check a sample
+  /// of this many instead, drawn with `selection.seed` (0: never).
+  size_t sample_above = 0;
 };
+
+/// The plan a run makes of its scene (the pipeline's options from `request`), for whoever
+/// needs the same plan again.
+sim::PlanRequest ValidationPlanRequest(const ValidationRequest& request);
 
 /// What a run produced: the contents of its result files, and the figures people read.
 struct ValidationOutputs {
