@@ -34,21 +34,39 @@ HtmlReportInput HostileInput() {
     "inferred": 1, "constraints": []})");
   in.plan["parts"] = {kHostile, kQuotes};
   in.plan["constraints"] = Json::array();
-  in.plan["constraints"].push_back({{"before", "workstation"}, {"after", kHostile}, {"kind", "direct"},
-                                    {"reason", "workstation"}, {"evidence", Json::object()}});
-  in.plan["constraints"].push_back({{"before", "workstation"}, {"after", kQuotes}, {"kind", "implied"},
-                                    {"reason", "transitive"}, {"via", kHostile}});
-  in.plan["constraints"].push_back({{"before", kHostile}, {"after", kQuotes}, {"kind", "direct"},
-                                    {"reason", "mate"}, {"evidence", {{"detail", std::string(kQuotes) + ".seat -> x"}}}});
+  in.plan["constraints"].push_back({{"before", "workstation"},
+                                    {"after", kHostile},
+                                    {"kind", "direct"},
+                                    {"reason", "workstation"},
+                                    {"evidence", Json::object()}});
+  in.plan["constraints"].push_back({{"before", "workstation"},
+                                    {"after", kQuotes},
+                                    {"kind", "implied"},
+                                    {"reason", "transitive"},
+                                    {"via", kHostile}});
+  in.plan["constraints"].push_back(
+      {{"before", kHostile},
+       {"after", kQuotes},
+       {"kind", "direct"},
+       {"reason", "mate"},
+       {"evidence", {{"detail", std::string(kQuotes) + ".seat -> x"}}}});
   in.summary = Json::parse(R"({"selection": "all", "sequences_checked": 2,
     "counts": {"valid": "1", "blocked": "1"}, "feasible_sequences": "1",
     "subassemblies_settled": 2, "physics_steps": 100})");
   in.summary["scene"] = std::string("/scenes/") + kHostile;
   in.summary["taught"] = {{"verdict", "valid"}};
-  in.rows.push_back({{"rank", "0"}, {"sequence", {kHostile, kQuotes}}, {"verdict", "valid"},
-                     {"step", nullptr}, {"part", nullptr}, {"cause", nullptr}});
-  in.rows.push_back({{"rank", nullptr}, {"sequence", {kQuotes, kHostile}}, {"verdict", "blocked"},
-                     {"step", 1}, {"part", kHostile}, {"cause", std::string("blocked by ") + kQuotes}});
+  in.rows.push_back({{"rank", "0"},
+                     {"sequence", {kHostile, kQuotes}},
+                     {"verdict", "valid"},
+                     {"step", nullptr},
+                     {"part", nullptr},
+                     {"cause", nullptr}});
+  in.rows.push_back({{"rank", nullptr},
+                     {"sequence", {kQuotes, kHostile}},
+                     {"verdict", "blocked"},
+                     {"step", 1},
+                     {"part", kHostile},
+                     {"cause", std::string("blocked by ") + kQuotes}});
   in.run = Json::parse(R"({"timings_s": {"plan": 1.25}, "jobs": 1})");
   in.precedence_svg = "precedence.svg";
   in.filmstrips.push_back({1, {"images/a.png", "images/b.png"}});
@@ -65,7 +83,9 @@ TEST(HtmlReport, NoNameFromTheSceneReachesThePageUnescaped) {
   EXPECT_THAT(page, HasSubstr("a&amp;b&quot;c&#39;d"));
   // The page's own scripts: the error recorder in the head, sorting and paging at the end.
   const std::regex script("<script>");
-  EXPECT_EQ(std::distance(std::sregex_iterator(page.begin(), page.end(), script), std::sregex_iterator()), 2);
+  EXPECT_EQ(
+      std::distance(std::sregex_iterator(page.begin(), page.end(), script), std::sregex_iterator()),
+      2);
 }
 
 TEST(HtmlReport, MatrixInThePapersLayoutAndOneRowPerSequence) {
@@ -76,7 +96,9 @@ TEST(HtmlReport, MatrixInThePapersLayoutAndOneRowPerSequence) {
   EXPECT_THAT(page, HasSubstr("<td data-i=\"1\" data-j=\"1\"></td>"));
   EXPECT_THAT(page, HasSubstr("<td data-i=\"1\" data-j=\"2\" class=\"direct\">1</td>"));
   const std::regex row("<tr class=\"sequence\">");
-  EXPECT_EQ(std::distance(std::sregex_iterator(page.begin(), page.end(), row), std::sregex_iterator()), 2);
+  EXPECT_EQ(
+      std::distance(std::sregex_iterator(page.begin(), page.end(), row), std::sregex_iterator()),
+      2);
   // The failing step of the filmstrip is marked.
   EXPECT_THAT(page, HasSubstr("<figure class=\"fail\"><img src=\"images/b.png\""));
 }
@@ -89,7 +111,8 @@ TEST(HtmlReport, OnlyTheRunSectionDependsOnRunJson) {
   const std::string page_b = HtmlReport(b);
   EXPECT_NE(page_a, page_b);
   const std::regex run_section("<!-- run.json -->[\\s\\S]*<!-- /run.json -->");
-  EXPECT_EQ(std::regex_replace(page_a, run_section, ""), std::regex_replace(page_b, run_section, ""));
+  EXPECT_EQ(std::regex_replace(page_a, run_section, ""),
+            std::regex_replace(page_b, run_section, ""));
   EXPECT_EQ(HtmlReport(a), page_a);
 }
 

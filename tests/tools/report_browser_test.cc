@@ -36,9 +36,10 @@ TEST(ReportBrowser, DieSetReportLoadsWithTable1EveryImageAndNoScriptError) {
   const CommandResult made = RunAsmv({"run", SourceDir() + "/scenes/die-set", "-o", run});
   ASSERT_EQ(made.exit_code, 0) << made.err;
   const std::string url = "file://" + run + "/index.html";
-  const std::vector<std::string> common = {"--headless", "--no-sandbox", "--disable-gpu",
-                                           "--enable-logging=stderr", "--v=0",
-                                           std::string("--virtual-time-budget=") + kVirtualTimeBudgetMs};
+  const std::vector<std::string> common = {
+      "--headless",    "--no-sandbox",
+      "--disable-gpu", "--enable-logging=stderr",
+      "--v=0",         std::string("--virtual-time-budget=") + kVirtualTimeBudgetMs};
 
   std::vector<std::string> args = common;
   args.insert(args.end(), {"--dump-dom", url});
@@ -46,7 +47,7 @@ TEST(ReportBrowser, DieSetReportLoadsWithTable1EveryImageAndNoScriptError) {
   ASSERT_EQ(dom.exit_code, 0) << dom.err;
   const std::string& page = dom.out;
   EXPECT_THAT(page, HasSubstr("data-loaded=\"yes\"")) << "the page's load handler did not run";
-  EXPECT_THAT(page, Not(HasSubstr("data-errors"))) << "script errors recorded by the page";
+  EXPECT_THAT(page, Not(HasSubstr("data-errors=\""))) << "script errors recorded by the page";
   EXPECT_THAT(dom.err, Not(HasSubstr("Uncaught")));
   EXPECT_THAT(dom.err, Not(HasSubstr("ERROR:CONSOLE")));
 
@@ -56,8 +57,9 @@ TEST(ReportBrowser, DieSetReportLoadsWithTable1EveryImageAndNoScriptError) {
   for (size_t i = 0; i < table.cells.size(); ++i) {
     for (size_t j = 1; j <= table.cells[i].size(); ++j) {
       const int v = table.cells[i][j - 1];
-      const std::regex cell("<td data-i=\"" + std::to_string(i) + "\" data-j=\"" + std::to_string(j) +
-                            "\"[^>]*>" + (v == planner::kUnset ? "" : std::to_string(v)) + "</td>");
+      const std::regex cell("<td data-i=\"" + std::to_string(i) + "\" data-j=\"" +
+                            std::to_string(j) + "\"[^>]*>" +
+                            (v == planner::kUnset ? "" : std::to_string(v)) + "</td>");
       EXPECT_EQ(Count(page, cell), 1) << "m(" << i << ", " << j << ") should read " << v;
     }
   }
@@ -67,11 +69,13 @@ TEST(ReportBrowser, DieSetReportLoadsWithTable1EveryImageAndNoScriptError) {
   // a sweep (guidepost_b's path through the punch holder) and 3 filmstrips of 6 steps.
   const int images = Count(page, std::regex("<img "));
   EXPECT_EQ(images, 1 + 1 + 3 * 6);
-  EXPECT_EQ(Count(page, std::regex("<img [^>]*data-natural-size=\"[1-9][0-9]*x[1-9][0-9]*\"")), images);
+  EXPECT_EQ(Count(page, std::regex("<img [^>]*data-natural-size=\"[1-9][0-9]*x[1-9][0-9]*\"")),
+            images);
 
   const std::string screenshot = (artifacts / "report.png").string();
   args = common;
-  args.insert(args.end(), {"--window-size=1280,900", "--hide-scrollbars", "--screenshot=" + screenshot, url});
+  args.insert(args.end(),
+              {"--window-size=1280,900", "--hide-scrollbars", "--screenshot=" + screenshot, url});
   const CommandResult shot = RunProgram(chromium, args);
   ASSERT_EQ(shot.exit_code, 0) << shot.err;
   EXPECT_GT(fs::file_size(screenshot), 0u);

@@ -22,7 +22,8 @@ std::string DieSet() { return SourceDir() + "/scenes/die-set"; }
 std::map<std::string, std::string> FolderFiles(const std::string& dir) {
   std::map<std::string, std::string> files;
   for (const auto& entry : fs::recursive_directory_iterator(dir)) {
-    if (entry.is_regular_file()) files[fs::relative(entry.path(), dir).string()] = ReadFile(entry.path());
+    if (entry.is_regular_file())
+      files[fs::relative(entry.path(), dir).string()] = ReadFile(entry.path());
   }
   return files;
 }
@@ -108,8 +109,9 @@ TEST(ReportCommand, MissingOrBrokenRunFolderIsAClearError) {
   EXPECT_THAT(result.err, HasSubstr("plan.json: missing"));
   EXPECT_THAT(result.err, HasSubstr("not the folder of a finished `asmv run`"));
 
-  WriteFile(empty + "/plan.json",
-            R"({"parts": [], "matrix": [], "constraints": [], "geometric_checks": 0, "inferred": 0})");
+  WriteFile(
+      empty + "/plan.json",
+      R"({"parts": [], "matrix": [], "constraints": [], "geometric_checks": 0, "inferred": 0})");
   WriteFile(empty + "/validation/summary.json", "{\"scene\": ");
   result = RunAsmv({"report", empty});
   EXPECT_EQ(result.exit_code, 1);

@@ -75,13 +75,16 @@ void RunRun(const RunArguments& args) {
   const auto start = std::chrono::steady_clock::now();
   run_report::WriteReport(validation.plan(), data, args.out, ReportOptionsForTerminal());
   std::cerr << "asmv: report written in "
-            << Trimmed(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 2)
+            << Trimmed(
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+                   2)
             << " s\n";
 
   const report::Json& summary = outputs.summary;
   std::cout << "scene " << summary["scene"].get<std::string>() << ": "
             << summary["feasible_sequences"].get<std::string>() << " feasible sequences, "
-            << outputs.rows.size() << " checked (" << summary["selection"].get<std::string>() << "):";
+            << outputs.rows.size() << " checked (" << summary["selection"].get<std::string>()
+            << "):";
   for (const auto& [verdict, count] : summary["counts"].items()) {
     if (count != "0") std::cout << " " << count.get<std::string>() << " " << verdict;
   }
@@ -119,7 +122,9 @@ void AddRunCommands(CLI::App& app) {
       "run",
       "The main job: replay the teaching, extract the precedence, validate every sequence by\n"
       "physics (a seeded sample past 10000) and write the report (DIR/index.html)");
-  run->add_option("SCENE", args->scene, "Scene folder or scene.yaml")->required()->check(CLI::ExistingPath);
+  run->add_option("SCENE", args->scene, "Scene folder or scene.yaml")
+      ->required()
+      ->check(CLI::ExistingPath);
   run->add_option("-o,--out", args->out, "The run folder (made if missing)")->required();
   run->add_option("--jobs", args->jobs, "Worker threads; results do not depend on it")
       ->capture_default_str()
@@ -127,7 +132,9 @@ void AddRunCommands(CLI::App& app) {
   run->add_option("--sample", args->sample,
                   "Check N sequences drawn uniformly at random instead of all of them")
       ->check(Positive());
-  run->add_option("--seed", args->seed, "Seed of the sample")->capture_default_str()->check(NonNegative());
+  run->add_option("--seed", args->seed, "Seed of the sample")
+      ->capture_default_str()
+      ->check(NonNegative());
   run->callback([args] { RunRun(*args); });
 
   auto run_dir = std::make_shared<std::string>();

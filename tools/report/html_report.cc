@@ -1,8 +1,8 @@
 #include "tools/report/html_report.h"
 
 #include <map>
-#include <utility>
 #include <sstream>
+#include <utility>
 
 #include "planner/deduction.h"
 #include "tools/base/constants.h"
@@ -19,8 +19,11 @@ struct ReasonStyle {
 };
 constexpr ReasonStyle kReasonStyles[] = {
     {"mate", "#1f77b4", "mate: the later part is placed onto a frame of the earlier one"},
-    {"part-sweep", "#d62728", "part-sweep: the later part's path passes through the earlier one"},
-    {"robot-sweep", "#9467bd", "robot-sweep: the arm or gripper passes through the earlier part"},
+    {"part-sweep", "#d62728",
+     "part-sweep: the earlier part's path passes through where the later one stands"},
+    {"robot-sweep", "#9467bd",
+     "robot-sweep: placing the earlier part, the arm or gripper passes through where the later one "
+     "stands"},
     {"given", "#2ca02c", "given: stated in a precedence file"},
     {"workstation", "#7f7f7f", "workstation: the first part stands on it"},
 };
@@ -77,25 +80,28 @@ std::string EvidenceWords(const Json& constraint) {
     const auto& p = evidence["point_m"];
     out += "; " + evidence["moving_body"].get<std::string>() + " at sample " +
            Text(evidence["sample"]) + " (t = " + Trimmed(evidence["time_s"].get<double>(), 3) +
-           " s), depth " + Trimmed(evidence["depth_m"].get<double>() * kMmPerM, 3) +
-           " mm at (" + Trimmed(p[0].get<double>() * kMmPerM, 1) + ", " +
+           " s), depth " + Trimmed(evidence["depth_m"].get<double>() * kMmPerM, 3) + " mm at (" +
+           Trimmed(p[0].get<double>() * kMmPerM, 1) + ", " +
            Trimmed(p[1].get<double>() * kMmPerM, 1) + ", " +
            Trimmed(p[2].get<double>() * kMmPerM, 1) + ") mm";
   }
   return out;
 }
 
-constexpr std::pair<const char*, const char*> kSections[] = {
-    {"summary", "summary"},         {"matrix", "deduction matrix"},
-    {"precedence", "precedence graph"}, {"constraints", "constraints"},
-    {"sequences-heading", "sequences"}, {"filmstrips", "filmstrips"},
-    {"files", "files"}};
+constexpr std::pair<const char*, const char*> kSections[] = {{"summary", "summary"},
+                                                             {"matrix", "deduction matrix"},
+                                                             {"precedence", "precedence graph"},
+                                                             {"constraints", "constraints"},
+                                                             {"sequences-heading", "sequences"},
+                                                             {"filmstrips", "filmstrips"},
+                                                             {"files", "files"}};
 
 // The scene's folder name ("die-set" for .../die-set/scene.yaml), else its file name.
 std::string SceneName(const std::string& path) {
   std::string rest = path;
   const std::string file = "/scene.yaml";
-  if (rest.size() > file.size() && rest.compare(rest.size() - file.size(), file.size(), file) == 0) {
+  if (rest.size() > file.size() &&
+      rest.compare(rest.size() - file.size(), file.size(), file) == 0) {
     rest.resize(rest.size() - file.size());
   }
   return rest.substr(rest.find_last_of('/') + 1);
@@ -173,7 +179,8 @@ void Summary(const HtmlReportInput& in, std::ostream& out) {
   line("taught sequence", taught["verdict"] == "valid"
                               ? std::string("valid")
                               : Escaped(taught["verdict"]) + " at step " + Escaped(taught["step"]) +
-                                    " (" + Escaped(taught["part"]) + "): " + Escaped(taught["cause"]));
+                                    " (" + Escaped(taught["part"]) +
+                                    "): " + Escaped(taught["cause"]));
   line("geometric checks", Escaped(in.plan["geometric_checks"]) + " (" +
                                Escaped(in.plan["inferred"]) + " cells inferred)");
   line("subassemblies settled", Escaped(summary["subassemblies_settled"]) + " (" +
@@ -183,7 +190,8 @@ void Summary(const HtmlReportInput& in, std::ostream& out) {
   out << "<!-- run.json -->\n<table class=\"timings\">\n";
   std::string phases;
   for (const auto& [phase, seconds] : in.run["timings_s"].items()) {
-    phases += (phases.empty() ? "" : ", ") + HtmlEscape(phase) + " " + Trimmed(seconds.get<double>(), 2) + " s";
+    phases += (phases.empty() ? "" : ", ") + HtmlEscape(phase) + " " +
+              Trimmed(seconds.get<double>(), 2) + " s";
   }
   line("wall time", phases);
   line("jobs", Escaped(in.run["jobs"]));
@@ -193,7 +201,8 @@ void Summary(const HtmlReportInput& in, std::ostream& out) {
 void Matrix(const Json& plan, std::ostream& out) {
   const Json& matrix = plan["matrix"];
   const int n = static_cast<int>(matrix.size());
-  out << "<h2 id=\"matrix\">Deduction matrix</h2>\n<table class=\"matrix\" id=\"deduction-matrix\">\n"
+  out << "<h2 id=\"matrix\">Deduction matrix</h2>\n<table class=\"matrix\" "
+         "id=\"deduction-matrix\">\n"
          "<thead><tr><th>M</th>";
   for (int j = 1; j <= n; ++j) out << "<th>P" << j << "</th>";
   out << "</tr></thead>\n<tbody>\n";
@@ -201,14 +210,17 @@ void Matrix(const Json& plan, std::ostream& out) {
     out << "<tr><th>P" << i << "</th>";
     for (int j = 1; j <= n; ++j) {
       const int v = matrix[i][j - 1].get<int>();
-      const char* kind = v == planner::kDirect ? " class=\"direct\"" : v == planner::kImplied ? " class=\"implied\"" : "";
+      const char* kind = v == planner::kDirect    ? " class=\"direct\""
+                         : v == planner::kImplied ? " class=\"implied\""
+                                                  : "";
       out << "<td data-i=\"" << i << "\" data-j=\"" << j << "\"" << kind << ">"
           << (v == planner::kUnset ? std::string() : std::to_string(v)) << "</td>";
     }
     out << "</tr>\n";
   }
   out << "</tbody></table>\n<p>P0 = workstation";
-  for (size_t k = 0; k < plan["parts"].size(); ++k) out << ", P" << k + 1 << " = " << Escaped(plan["parts"][k]);
+  for (size_t k = 0; k < plan["parts"].size(); ++k)
+    out << ", P" << k + 1 << " = " << Escaped(plan["parts"][k]);
   out << ". 1 direct, -1 implied, 0 none.</p>\n";
 }
 
@@ -249,7 +261,8 @@ void Constraints(const HtmlReportInput& in, std::ostream& out) {
 
 void Sequences(const HtmlReportInput& in, std::ostream& out) {
   out << "<h2 id=\"sequences-heading\">Sequences</h2>\n<p><button id=\"prev\">previous</button> "
-         "<span id=\"page\"></span> <button id=\"next\">next</button> (click a heading to sort)</p>\n"
+         "<span id=\"page\"></span> <button id=\"next\">next</button> (click a heading to "
+         "sort)</p>\n"
          "<table class=\"sequences\" id=\"sequences\" data-per-page=\""
       << kHtmlRowsPerPage
       << "\">\n<thead><tr><th class=\"sort\">#</th><th class=\"sort\">rank</th><th class=\"sort\">"
@@ -276,14 +289,16 @@ void Filmstrips(const HtmlReportInput& in, std::ostream& out) {
     out << "<h3>#" << strip.row << (row["rank"].is_null() ? "" : ", rank " + Escaped(row["rank"]))
         << ": <span class=\"" << (valid ? "valid" : "failed") << "\">" << Escaped(row["verdict"])
         << "</span></h3>\n<p>" << HtmlEscape(SequenceWords(row["sequence"]));
-    if (!valid) out << "<br>step " << Escaped(row["step"]) << " (" << Escaped(row["part"]) << "): " << Escaped(row["cause"]);
+    if (!valid)
+      out << "<br>step " << Escaped(row["step"]) << " (" << Escaped(row["part"])
+          << "): " << Escaped(row["cause"]);
     out << "</p>\n<div class=\"strip\">\n";
     for (size_t s = 0; s < strip.images.size(); ++s) {
       const bool fails = !valid && row["step"] == s;
       out << "<figure" << (fails ? " class=\"fail\"" : "") << "><img src=\""
-          << HtmlEscape(strip.images[s]) << "\" width=\"240\" alt=\"step " << s << "\"><figcaption>step "
-          << s << ": " << Escaped(row["sequence"][s]) << (fails ? " (fails)" : "")
-          << "</figcaption></figure>\n";
+          << HtmlEscape(strip.images[s]) << "\" width=\"240\" alt=\"step " << s
+          << "\"><figcaption>step " << s << ": " << Escaped(row["sequence"][s])
+          << (fails ? " (fails)" : "") << "</figcaption></figure>\n";
     }
     out << "</div>\n";
   }
@@ -296,12 +311,23 @@ std::string HtmlEscape(std::string_view text) {
   out.reserve(text.size());
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -310,11 +336,14 @@ std::string HtmlEscape(std::string_view text) {
 std::string PrecedenceDot(const Json& plan) {
   std::ostringstream out;
   out << "digraph precedence {\n  rankdir=LR;\n"
-         "  node [shape=box, style=\"rounded,filled\", fillcolor=\"#f4f4f4\", fontname=\"Helvetica\"];\n"
+         "  node [shape=box, style=\"rounded,filled\", fillcolor=\"#f4f4f4\", "
+         "fontname=\"Helvetica\"];\n"
          "  edge [penwidth=2];\n  p0 [label=\"P0 workstation\"];\n";
   const Json& parts = plan["parts"];
   for (size_t k = 0; k < parts.size(); ++k) {
-    out << "  p" << k + 1 << " [label=" << DotQuoted("P" + std::to_string(k + 1) + " " + parts[k].get<std::string>()) << "];\n";
+    out << "  p" << k + 1
+        << " [label=" << DotQuoted("P" + std::to_string(k + 1) + " " + parts[k].get<std::string>())
+        << "];\n";
   }
   for (const Json& c : plan["constraints"]) {
     out << "  p" << PartIndexOf(plan, c["before"].get<std::string>()) << " -> p"
@@ -336,10 +365,13 @@ std::string HtmlReport(const HtmlReportInput& in) {
   out << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
          // Script errors recorded where a test (or a person) can read them.
          "<script>window.onerror=function(m){var h=document.documentElement;"
-         "h.setAttribute('data-errors',(h.getAttribute('data-errors')||'')+String(m)+'\\n');};</script>\n"
-      << "<title>asmv report: " << scene << "</title>\n" << kStyle << "</head>\n<body>\n"
+         "h.setAttribute('data-errors',(h.getAttribute('data-errors')||'')+String(m)+'\\n');};</"
+         "script>\n"
+      << "<title>asmv report: " << scene << "</title>\n"
+      << kStyle << "</head>\n<body>\n"
       << "<h1>asmv report: " << scene << "</h1>\n<p>";
-  for (const auto& [anchor, words] : kSections) out << "<a href=\"#" << anchor << "\">" << words << "</a> ";
+  for (const auto& [anchor, words] : kSections)
+    out << "<a href=\"#" << anchor << "\">" << words << "</a> ";
   out << "</p>\n";
   Summary(in, out);
   Matrix(in.plan, out);

@@ -25,10 +25,10 @@ struct HtmlFilmstrip {
 
 /// What the page shows.
 struct HtmlReportInput {
-  Json plan;              ///< plan.json (PlanJson)
-  Json summary;           ///< validation/summary.json
-  std::vector<Json> rows; ///< validation/sequences.jsonl
-  Json run;               ///< validation/run.json: the only part of the page that varies per run
+  Json plan;               ///< plan.json (PlanJson)
+  Json summary;            ///< validation/summary.json
+  std::vector<Json> rows;  ///< validation/sequences.jsonl
+  Json run;                ///< validation/run.json: the only part of the page that varies per run
   /// The precedence graph (SVG) relative to the page; empty: none drawn.
   std::string precedence_svg;
   /// Per entry of plan["constraints"], a picture of the colliding pair relative to the page,

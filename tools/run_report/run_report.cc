@@ -48,7 +48,8 @@ Json ParseJson(const std::string& text, const std::string& where) {
 }
 
 // `json` is an object with every one of `keys`.
-void RequireKeys(const Json& json, std::initializer_list<const char*> keys, const std::string& where) {
+void RequireKeys(const Json& json, std::initializer_list<const char*> keys,
+                 const std::string& where) {
   if (!json.is_object()) throw Error(where + ": expected a JSON object");
   for (const char* key : keys) {
     if (!json.contains(key)) throw Error(where + ": no \"" + key + "\"");
@@ -64,7 +65,8 @@ class Pictures {
     renderer_.CheckSize(size_);
     X_WP_.assign(scene_.parts.size(), std::nullopt);
     for (const sim::TaskReplay& task : plan_.replay.tasks) X_WP_[task.scene_part] = task.X_WP_final;
-    for (size_t k = 0; k < scene_.parts.size(); ++k) index_[scene_.parts[k].id] = static_cast<int>(k);
+    for (size_t k = 0; k < scene_.parts.size(); ++k)
+      index_[scene_.parts[k].id] = static_cast<int>(k);
     render::SceneView whole;
     whole.workstation = false;
     whole.X_WP = X_WP_;
@@ -98,7 +100,8 @@ class Pictures {
       if (t.part == before) task = &t;
     }
     if (!task || task->X_WP.empty()) throw Error(scene_.path + ": no task moves '" + before + "'");
-    const size_t s = std::clamp<long>(sample - task->first_sample, 0, static_cast<long>(task->X_WP.size()) - 1);
+    const size_t s =
+        std::clamp<long>(sample - task->first_sample, 0, static_cast<long>(task->X_WP.size()) - 1);
     render::SceneView frame;
     frame.X_WP.assign(scene_.parts.size(), std::nullopt);
     frame.X_WP[task->scene_part] = task->X_WP[s];
@@ -108,7 +111,9 @@ class Pictures {
     frame.workstation = false;
     const render::Camera camera = Frame(frame);
     if (moving_body != before && scene_.robot && s < task->q.size()) {
-      if (!robot_) robot_ = std::make_shared<const render::RobotGeometry>(render::MakeRobotGeometry(*scene_.robot));
+      if (!robot_)
+        robot_ =
+            std::make_shared<const render::RobotGeometry>(render::MakeRobotGeometry(*scene_.robot));
       frame.robot = robot_;
       frame.q = task->q[s];
     }
@@ -118,7 +123,8 @@ class Pictures {
  private:
   int Index(const Json& id) const {
     const auto found = index_.find(id.get<std::string>());
-    if (found == index_.end()) throw Error(scene_.path + ": no part '" + id.get<std::string>() + "' in the scene");
+    if (found == index_.end())
+      throw Error(scene_.path + ": no part '" + id.get<std::string>() + "' in the scene");
     return found->second;
   }
   render::Camera Frame(const render::SceneView& view) const {
@@ -126,7 +132,8 @@ class Pictures {
                             render::kDefaultViewDirection_W, size_);
   }
   std::string Draw(const render::SceneView& view, const render::Camera& camera) {
-    return render::EncodePng(renderer_.Render(render::SceneSnapshot(scene_, view), camera, size_, {}));
+    return render::EncodePng(
+        renderer_.Render(render::SceneSnapshot(scene_, view), camera, size_, {}));
   }
 
   const sim::PlanResult& plan_;
@@ -157,7 +164,8 @@ bool RunDot(const std::string& dot, const fs::path& dot_path, const fs::path& sv
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     fs::remove(temporary);
     if (WIFEXITED(status) && WEXITSTATUS(status) == 127) return false;
-    throw Error(dot + " -Tsvg " + dot_path.string() + ": failed (status " + std::to_string(status) + ")");
+    throw Error(dot + " -Tsvg " + dot_path.string() + ": failed (status " + std::to_string(status) +
+                ")");
   }
   fs::rename(temporary, svg_path);
   return true;
@@ -180,10 +188,12 @@ RunData ReadRunData(const std::string& run_dir) {
   RunData data;
   const fs::path plan = dir / kPlanFile;
   data.plan = ParseJson(ReadText(plan, run_dir), plan.string());
-  RequireKeys(data.plan, {"parts", "matrix", "constraints", "geometric_checks", "inferred"}, plan.string());
+  RequireKeys(data.plan, {"parts", "matrix", "constraints", "geometric_checks", "inferred"},
+              plan.string());
   const fs::path summary = validation / "summary.json";
   data.summary = ParseJson(ReadText(summary, run_dir), summary.string());
-  RequireKeys(data.summary, {"scene", "selection", "counts", "taught", "feasible_sequences"}, summary.string());
+  RequireKeys(data.summary, {"scene", "selection", "counts", "taught", "feasible_sequences"},
+              summary.string());
   const fs::path run = validation / "run.json";
   data.run = ParseJson(ReadText(run, run_dir), run.string());
   RequireKeys(data.run, {"timings_s", "jobs"}, run.string());
@@ -226,7 +236,8 @@ void WriteReport(const sim::PlanResult& plan, const RunData& data, const std::st
     input.constraint_images[k] =
         add(std::string(kImagesDir) + "/constraint_" + std::to_string(k) + ".png",
             pictures.Collision(c["before"].get<std::string>(), c["after"].get<std::string>(),
-                               evidence["sample"].get<int>(), evidence["moving_body"].get<std::string>()));
+                               evidence["sample"].get<int>(),
+                               evidence["moving_body"].get<std::string>()));
   }
 
   // Filmstrips of the first failed sequences and of the first valid ones, in row order.
@@ -255,12 +266,17 @@ void WriteReport(const sim::PlanResult& plan, const RunData& data, const std::st
   if (RunDot(options.dot, dir / kPrecedenceDot, dir / kPrecedenceSvg)) {
     input.precedence_svg = kPrecedenceSvg;
   } else {
-    log::Warning("Graphviz '" + options.dot + "' not found: the report has no precedence graph "
-                 "(install the Debian package graphviz); " + (dir / kPrecedenceDot).string() +
-                 " holds it in DOT");
+    log::Warning("Graphviz '" + options.dot +
+                 "' not found: the report has no precedence graph "
+                 "(install the Debian package graphviz); " +
+                 (dir / kPrecedenceDot).string() + " holds it in DOT");
   }
-  input.data_files = {kPlanFile, "validation/summary.json", "validation/sequences.jsonl",
-                      "validation/lattice.jsonl", "validation/run.json", kPrecedenceDot};
+  input.data_files = {kPlanFile,
+                      "validation/summary.json",
+                      "validation/sequences.jsonl",
+                      "validation/lattice.jsonl",
+                      "validation/run.json",
+                      kPrecedenceDot};
   WriteFileAtomically((dir / kIndexFile).string(), report::HtmlReport(input));
 }
 
