@@ -16,3 +16,4 @@ asmv_add_test(render_command_test SOURCES render_command_test.cc LIBS asmv::rend
 asmv_add_test(html_report_test SOURCES html_report_test.cc LIBS asmv::report)
 asmv_add_test(run_command_test SOURCES run_command_test.cc)
 asmv_add_test(report_browser_test SOURCES report_browser_test.cc LIBS asmv::planner)
+asmv_add_test(validation_run_test SOURCES validation_run_test.cc LIBS asmv::validation_run)
