@@ -62,6 +62,9 @@ int StartAsmv(const std::vector<std::string>& args);
 /// True when missing shared data must fail (CI sets ASMV_REQUIRE_SHARED_DATA=1).
 bool SharedDataRequired();
 
+/// How many times the ECMAScript regular expression `pattern` matches in `text`.
+int CountMatches(const std::string& text, const std::string& pattern);
+
 /// The path of program `name` on PATH, or "" when it is not there.
 std::string FindProgram(const std::string& name);
 
@@ -93,7 +96,7 @@ void ExpectError(Body body, const std::vector<std::string>& parts) {
 /// Skips the test (visibly) when `program` is not on PATH; fails it instead under
 /// ASMV_REQUIRE_SHARED_DATA (CI, where tools/test.sh installs what tests need). Sets the
 /// std::string `path_var` to the program's path.
-#define ASMV_REQUIRE_PROGRAM(path_var, program)                                           \
+#define ASMV_REQUIRE_PROGRAM(path_var, program)                                          \
   const std::string path_var = ::asmv::testing::FindProgram(program);                    \
   do {                                                                                   \
     if (path_var.empty()) {                                                              \

@@ -8,6 +8,8 @@
 #include <regex>
 #include <string>
 
+#include "tests/test_support.h"
+
 namespace asmv::report {
 namespace {
 
@@ -82,10 +84,7 @@ TEST(HtmlReport, NoNameFromTheSceneReachesThePageUnescaped) {
   EXPECT_THAT(page, HasSubstr("&lt;script&gt;alert(&quot;x&quot;)&lt;/script&gt;"));
   EXPECT_THAT(page, HasSubstr("a&amp;b&quot;c&#39;d"));
   // The page's own scripts: the error recorder in the head, sorting and paging at the end.
-  const std::regex script("<script>");
-  EXPECT_EQ(
-      std::distance(std::sregex_iterator(page.begin(), page.end(), script), std::sregex_iterator()),
-      2);
+  EXPECT_EQ(testing::CountMatches(page, "<script>"), 2);
 }
 
 TEST(HtmlReport, MatrixInThePapersLayoutAndOneRowPerSequence) {
@@ -95,10 +94,7 @@ TEST(HtmlReport, MatrixInThePapersLayoutAndOneRowPerSequence) {
   EXPECT_THAT(page, HasSubstr("<td data-i=\"0\" data-j=\"2\" class=\"implied\">-1</td>"));
   EXPECT_THAT(page, HasSubstr("<td data-i=\"1\" data-j=\"1\"></td>"));
   EXPECT_THAT(page, HasSubstr("<td data-i=\"1\" data-j=\"2\" class=\"direct\">1</td>"));
-  const std::regex row("<tr class=\"sequence\">");
-  EXPECT_EQ(
-      std::distance(std::sregex_iterator(page.begin(), page.end(), row), std::sregex_iterator()),
-      2);
+  EXPECT_EQ(testing::CountMatches(page, "<tr class=\"sequence\">"), 2);
   // The failing step of the filmstrip is marked.
   EXPECT_THAT(page, HasSubstr("<figure class=\"fail\"><img src=\"images/b.png\""));
 }

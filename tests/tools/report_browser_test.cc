@@ -6,7 +6,6 @@
 
 #include <filesystem>
 #include <iostream>
-#include <regex>
 #include <string>
 
 #include "tests/sim/paper_tables.h"
@@ -21,11 +20,6 @@ using ::testing::Not;
 
 // Chromium runs the page's timers and loads for this much virtual time before it dumps.
 constexpr const char* kVirtualTimeBudgetMs = "5000";
-
-int Count(const std::string& text, const std::regex& pattern) {
-  return static_cast<int>(std::distance(std::sregex_iterator(text.begin(), text.end(), pattern),
-                                        std::sregex_iterator()));
-}
 
 TEST(ReportBrowser, DieSetReportLoadsWithTable1EveryImageAndNoScriptError) {
   ASMV_REQUIRE_PROGRAM(chromium, "chromium");
@@ -57,20 +51,19 @@ TEST(ReportBrowser, DieSetReportLoadsWithTable1EveryImageAndNoScriptError) {
   for (size_t i = 0; i < table.cells.size(); ++i) {
     for (size_t j = 1; j <= table.cells[i].size(); ++j) {
       const int v = table.cells[i][j - 1];
-      const std::regex cell("<td data-i=\"" + std::to_string(i) + "\" data-j=\"" +
-                            std::to_string(j) + "\"[^>]*>" +
-                            (v == planner::kUnset ? "" : std::to_string(v)) + "</td>");
-      EXPECT_EQ(Count(page, cell), 1) << "m(" << i << ", " << j << ") should read " << v;
+      const std::string cell("<td data-i=\"" + std::to_string(i) + "\" data-j=\"" +
+                             std::to_string(j) + "\"[^>]*>" +
+                             (v == planner::kUnset ? "" : std::to_string(v)) + "</td>");
+      EXPECT_EQ(CountMatches(page, cell), 1) << "m(" << i << ", " << j << ") should read " << v;
     }
   }
   // One table row per feasible sequence.
-  EXPECT_EQ(Count(page, std::regex("<tr class=\"sequence\"")), static_cast<int>(table.sequences));
+  EXPECT_EQ(CountMatches(page, "<tr class=\"sequence\""), static_cast<int>(table.sequences));
   // Every image loaded, with a non-zero natural size: the graph, the one constraint found by
   // a sweep (guidepost_b's path through the punch holder) and 3 filmstrips of 6 steps.
-  const int images = Count(page, std::regex("<img "));
+  const int images = CountMatches(page, "<img ");
   EXPECT_EQ(images, 1 + 1 + 3 * 6);
-  EXPECT_EQ(Count(page, std::regex("<img [^>]*data-natural-size=\"[1-9][0-9]*x[1-9][0-9]*\"")),
-            images);
+  EXPECT_EQ(CountMatches(page, "<img [^>]*data-natural-size=\"[1-9][0-9]*x[1-9][0-9]*\""), images);
 
   const std::string screenshot = (artifacts / "report.png").string();
   args = common;
