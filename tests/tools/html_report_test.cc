@@ -71,7 +71,7 @@ HtmlReportInput HostileInput() {
                      {"cause", std::string("blocked by ") + kQuotes}});
   in.run = Json::parse(R"({"timings_s": {"plan": 1.25}, "jobs": 1})");
   in.precedence_svg = "precedence.svg";
-  in.filmstrips.push_back({1, {"images/a.png", "images/b.png"}});
+  in.filmstrips.push_back({1, {"images/a.png", "images/b.png"}, {"", "step 1: the beam tips"}});
   in.data_files = {"plan.json"};
   return in;
 }

@@ -116,7 +116,8 @@ table.matrix td.direct{background:#dbe9f6}table.matrix td.implied{background:#f4
 th.sort{cursor:pointer}.valid{color:#1a7f37}.failed{color:#c62828;font-weight:bold}
 .swatch{display:inline-block;width:2.5em;height:0;border-top:3px solid;vertical-align:middle;margin-right:.5em}
 .strip{display:flex;flex-wrap:wrap;gap:6px}.strip figure{margin:0}.strip figcaption{font-size:.85em}
-.strip figure.fail img{outline:3px solid #c62828}img{max-width:100%}
+.strip figure.fail img{outline:3px solid #c62828}img{max-width:100%}.strip img{max-width:none}
+.strip p.caption{max-width:480px;font-size:.8em;margin:2px 0}
 </style>
 )";
 
@@ -295,10 +296,15 @@ void Filmstrips(const HtmlReportInput& in, std::ostream& out) {
     out << "</p>\n<div class=\"strip\">\n";
     for (size_t s = 0; s < strip.images.size(); ++s) {
       const bool fails = !valid && row["step"] == s;
+      const std::string caption = s < strip.captions.size() ? strip.captions[s] : "";
+      // A fixed height: the frame of an unstable step holds two views side by side.
       out << "<figure" << (fails ? " class=\"fail\"" : "") << "><img src=\""
-          << HtmlEscape(strip.images[s]) << "\" width=\"240\" alt=\"step " << s
-          << "\"><figcaption>step " << s << ": " << Escaped(row["sequence"][s])
-          << (fails ? " (fails)" : "") << "</figcaption></figure>\n";
+          << HtmlEscape(strip.images[s]) << "\" height=\"180\" alt=\"step " << s << "\""
+          << (caption.empty() ? "" : " title=\"" + HtmlEscape(caption) + "\"")
+          << "><figcaption>step " << s << ": " << Escaped(row["sequence"][s])
+          << (fails ? " (fails)" : "") << "</figcaption>"
+          << (fails && !caption.empty() ? "<p class=\"caption\">" + HtmlEscape(caption) + "</p>" : "")
+          << "</figure>\n";
     }
     out << "</div>\n";
   }

@@ -21,6 +21,8 @@ struct HtmlFilmstrip {
   size_t row = 0;  ///< index into HtmlReportInput::rows
   /// One PNG per step shown, steps 0, 1, ..., relative to the page.
   std::vector<std::string> images;
+  /// Per image, one sentence on what it shows and what each colour marks (may be empty).
+  std::vector<std::string> captions;
 };
 
 /// What the page shows.

@@ -144,6 +144,36 @@ Json EvidenceJson(const sim::PlacementCheck& check) {
   return evidence;
 }
 
+sim::PlacementCheck FailingCheckFromRow(const Json& row, const std::string& where) {
+  sim::PlacementCheck check;
+  const std::string verdict = Get<std::string>(row, "verdict", where);
+  bool known = false;
+  for (sim::Verdict v : {sim::Verdict::kUnreachable, sim::Verdict::kBlocked, sim::Verdict::kUnstable,
+                         sim::Verdict::kDiverged}) {
+    if (verdict == sim::VerdictName(v)) {
+      check.verdict = v;
+      known = true;
+    }
+  }
+  if (!known) throw Error(where + ": '" + verdict + "' is not the verdict of a failing placement");
+  check.cause = Get<std::string>(row, "cause", where);
+  const Json evidence = Get<Json>(row, "evidence", where);
+  if (evidence.is_object() && evidence.contains("obstacle")) {
+    sim::BlockingContact c;
+    c.moving = Get<std::string>(evidence, "moving", where);
+    c.obstacle = Get<std::string>(evidence, "obstacle", where);
+    c.robot = Get<std::string>(evidence, "by", where) == "robot";
+    c.sample = Get<int>(evidence, "sample", where);
+    c.time_s = Get<double>(evidence, "time_s", where);
+    const auto point = Get<std::vector<double>>(evidence, "point_m", where);
+    if (point.size() != 3) throw Error(where + ": 'point_m' is not three numbers");
+    c.point_W = Eigen::Vector3d(point[0], point[1], point[2]);
+    c.depth_m = Get<double>(evidence, "depth_m", where);
+    check.contact = std::move(c);
+  }
+  return check;
+}
+
 Json SequenceRowJson(const std::optional<std::string>& rank, const std::vector<planner::Vertex>& sequence,
                      const sim::SequenceVerdict& verdict, const std::vector<std::string>& part_ids,
                      const std::optional<std::vector<std::string>>& violates) {

@@ -24,6 +24,10 @@ sim::StabilityResult StabilityFromJson(const Json& json, const std::string& wher
 /// The evidence of a failing placement: the colliding pair (blocked), the unreachable
 /// samples, or the moved parts (unstable, diverged).
 Json EvidenceJson(const sim::PlacementCheck& check);
+/// The failing placement of a SequenceRowJson row, read back: its verdict, cause and
+/// colliding pair (the settle and the unreachable samples are not carried back). Throws
+/// asmv::Error naming `where` when the row is not one or is valid.
+sim::PlacementCheck FailingCheckFromRow(const Json& row, const std::string& where);
 
 /// One row of sequences.jsonl. `rank` is a decimal string, or nullopt for a candidate that
 /// is not in the assembly tree; `part_ids` the scene's parts in taught order; `violates` the

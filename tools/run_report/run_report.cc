@@ -13,12 +13,14 @@
 #include <sstream>
 #include <utility>
 
+#include "sim/render/filmstrip.h"
 #include "sim/render/png_file.h"
 #include "sim/render/scene_snapshot.h"
 #include "tools/base/atomic_file.h"
 #include "tools/base/error.h"
 #include "tools/base/log.h"
 #include "tools/report/plan_report.h"
+#include "tools/report/validation_json.h"
 
 extern char** environ;
 
@@ -73,22 +75,34 @@ class Pictures {
     camera_ = Frame(whole);
   }
 
-  /// PNGs of a sequence's steps (a validation row): step k shows the parts of steps 0..k at
-  /// their assembled poses, step k's part highlighted; a failed sequence up to its failing
-  /// step.
-  std::vector<std::string> SequenceFilmstrip(const Json& row) {
-    const Json& sequence = row["sequence"];
-    const size_t steps = row["step"].is_null() ? sequence.size() : row["step"].get<size_t>() + 1;
-    std::vector<std::string> pngs;
-    render::SceneView frame;
-    frame.X_WP.assign(scene_.parts.size(), std::nullopt);
-    for (size_t s = 0; s < steps && s < sequence.size(); ++s) {
-      const int part = Index(sequence[s]);
-      frame.X_WP[part] = X_WP_[part];
-      frame.highlight = part;
-      pngs.push_back(Draw(frame, camera_));
+  /// The filmstrip of a validation row: step k shows the parts of steps 0..k at their
+  /// assembled poses, step k's part highlighted; a failed sequence ends at its failing step,
+  /// drawn with what fails marked (render::RenderSequenceFilmstrip). PNGs and captions.
+  std::pair<std::vector<std::string>, std::vector<std::string>> SequenceFilmstrip(
+      const Json& row, const std::string& where) {
+    std::vector<planner::Vertex> sequence;
+    for (const Json& id : row["sequence"]) sequence.push_back(Task(id));
+    sim::SequenceVerdict verdict;
+    sim::PlacementCheck check;
+    if (row["verdict"] != "valid") {
+      check = report::FailingCheckFromRow(row, where);
+      verdict.verdict = check.verdict;
+      verdict.step = row["step"].get<int>();
+      verdict.part = Task(row["part"]).value();
+      verdict.check = &check;
     }
-    return pngs;
+    render::FilmstripOptions options;
+    options.size = size_;
+    options.camera = camera_;
+    const render::Filmstrip strip =
+        render::RenderSequenceFilmstrip(renderer_, scene_, plan_.replay, sequence, &verdict, options);
+    std::vector<std::string> pngs;
+    std::vector<std::string> captions;
+    for (const render::FilmstripFrame& frame : strip.frames) {
+      pngs.push_back(render::EncodePng(frame.image));
+      captions.push_back(frame.caption);
+    }
+    return {std::move(pngs), std::move(captions)};
   }
 
   /// The pair of a sweep constraint: the moving part (highlighted) where its task was at
@@ -126,6 +140,14 @@ class Pictures {
     if (found == index_.end())
       throw Error(scene_.path + ": no part '" + id.get<std::string>() + "' in the scene");
     return found->second;
+  }
+  // The replay task (vertex) placing part `id`.
+  planner::Vertex Task(const Json& id) const {
+    const int part = Index(id);
+    for (size_t k = 0; k < plan_.replay.tasks.size(); ++k) {
+      if (plan_.replay.tasks[k].scene_part == part) return planner::Vertex(static_cast<int>(k));
+    }
+    throw Error(scene_.path + ": no task places '" + id.get<std::string>() + "'");
   }
   render::Camera Frame(const render::SceneView& view) const {
     return render::FrameBox(render::BoundingBox(render::SceneSnapshot(scene_, view)),
@@ -249,9 +271,11 @@ void WriteReport(const sim::PlanResult& plan, const RunData& data, const std::st
     if (drawn >= (is_valid ? options.valid_filmstrips : options.failed_filmstrips)) continue;
     ++drawn;
     Progress(options, "drawing sequence #" + std::to_string(row));
-    report::HtmlFilmstrip strip{row, {}};
-    // The one place a sequence's pictures are made.
-    const std::vector<std::string> pngs = pictures.SequenceFilmstrip(data.rows[row]);
+    report::HtmlFilmstrip strip{row, {}, {}};
+    const std::string where = (dir / kValidationDir / "sequences.jsonl").string() + ":" +
+                              std::to_string(row + 1);
+    auto [pngs, captions] = pictures.SequenceFilmstrip(data.rows[row], where);
+    strip.captions = std::move(captions);
     for (size_t s = 0; s < pngs.size(); ++s) {
       strip.images.push_back(add(std::string(kImagesDir) + "/sequence_" + std::to_string(row) +
                                      "_step_" + std::to_string(s) + ".png",
