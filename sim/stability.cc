@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tools/base/constants.h"
@@ -38,6 +39,68 @@ Eigen::AlignedBox3d DefaultWorkspace(const DynamicsWorld& world, const Stability
 }
 
 std::string Quoted(const std::string& name) { return "'" + name + "'"; }
+
+// How fast a body may seem to move over a rest window of `window_s` and still be at rest:
+// a body at rest at the window's start that accelerates uniformly at a shows a mean speed
+// of a window_s / 2 between the window's halves, and in the `remaining_s` from the window's
+// start to the end of the settle it moves a remaining_s^2 / 2 and reaches a remaining_s.
+// The largest a keeping both within `budget` (of the threshold not yet used) and
+// `rest_speed`; zero when the budget is spent.
+double AtRestSpeed(double budget, double rest_speed, double remaining_s, double window_s) {
+  if (!(budget > 0)) return 0;
+  const double a = std::min(2 * budget / (remaining_s * remaining_s), rest_speed / remaining_s);
+  return 0.5 * a * window_s;
+}
+
+// The speeds of a body between the mean pose of the older half of its last states `ring`
+// and the mean pose of the newer half (the state after n steps at n % ring.size(), n =
+// `steps` >= ring.size() - 1): {m/s, rad/s}. Rotations are averaged as rotation vectors from
+// the window's first pose (all small while it rests).
+std::pair<double, double> HalfWindowSpeeds(const std::vector<RigidBodyState>& ring, size_t steps,
+                                           double dt) {
+  const size_t count = ring.size();
+  const size_t half = count / 2;
+  const auto at = [&](size_t j) -> const RigidBodyState& {
+    return ring[(steps + 1 + j) % count];  // j = 0: the oldest
+  };
+  const Eigen::Matrix3d R_first_inv = at(0).X_WP.linear().transpose();
+  Eigen::Vector3d p_old = Eigen::Vector3d::Zero(), p_new = Eigen::Vector3d::Zero();
+  Eigen::Vector3d r_old = Eigen::Vector3d::Zero(), r_new = Eigen::Vector3d::Zero();
+  for (size_t j = 0; j < half; ++j) {
+    for (const bool newer : {false, true}) {
+      const RigidBodyState& s = at(newer ? count - half + j : j);
+      const Eigen::AngleAxisd turn(R_first_inv * s.X_WP.linear());
+      (newer ? p_new : p_old) += s.p_WCm;
+      (newer ? r_new : r_old) += turn.angle() * turn.axis();
+    }
+  }
+  // Sums of `half` states each, the halves' centres count - half steps apart.
+  const double span_s = static_cast<double>(count - half) * dt * static_cast<double>(half);
+  return {(p_new - p_old).norm() / span_s, (r_new - r_old).norm() / span_s};
+}
+
+// True when body `b`, whose last states are `ring` (as for HalfWindowSpeeds), sleeps or
+// rests (StabilityOptions::stop_when_at_rest) with `remaining_s` from the window's start to
+// the end of the settle.
+bool RestsOverWindow(const std::vector<RigidBodyState>& ring, size_t steps, double dt,
+                     const BodyDrift& b, double remaining_s, const StabilityOptions& options) {
+  const RigidBodyState& now = ring[steps % ring.size()];
+  if (now.sleeping) return true;
+  // Slow on average over the window as the verdict measures it (so that it finds the motion
+  // died out) ...
+  const RigidBodyState& first = ring[(steps + 1) % ring.size()];
+  const double window_s = static_cast<double>(ring.size() - 1) * dt;
+  if ((now.p_WCm - first.p_WCm).norm() > options.rest_speed_m_s * window_s ||
+      TiltDeg(first.X_WP, now.X_WP) * kRadPerDeg > options.rest_angular_speed_rad_s * window_s) {
+    return false;
+  }
+  // ... and between the window's halves too slow to reach a threshold by the end.
+  const auto [speed, angular_speed] = HalfWindowSpeeds(ring, steps, dt);
+  return speed <= AtRestSpeed(options.max_drift_m - b.max_drift_m, options.rest_speed_m_s,
+                              remaining_s, window_s) &&
+         angular_speed <= AtRestSpeed((options.max_tilt_deg - b.max_tilt_deg) * kRadPerDeg,
+                                      options.rest_angular_speed_rad_s, remaining_s, window_s);
+}
 
 }  // namespace
 
@@ -110,6 +173,7 @@ StabilityResult SettleWorld(DynamicsWorld& world, const StabilityOptions& option
   // n % (window_steps + 1) (the start at every place before they are written).
   const auto window_steps =
       static_cast<size_t>(std::max<std::int64_t>(1, std::llround(options.rest_window_s / dt)));
+  const double full_window_s = static_cast<double>(window_steps) * dt;
   std::vector<std::vector<RigidBodyState>> window(result.bodies.size());
   for (size_t i = 0; i < result.bodies.size(); ++i) window[i].assign(window_steps + 1, start[i]);
   for (std::int64_t k = 0; k < steps; ++k) {
@@ -134,6 +198,17 @@ StabilityResult SettleWorld(DynamicsWorld& world, const StabilityOptions& option
       }
     }
     if (options.stop_when_asleep && world.AllAsleep()) break;
+    // Not before two rest windows: a body that falls asleep (after a rest window below the
+    // sleeping thresholds) has done so by then, and a settle that ends asleep ends so.
+    if (options.stop_when_at_rest && static_cast<size_t>(result.steps) >= 2 * window_steps) {
+      const double remaining_s = options.settle_time_s - (world.time_s() - t0) + full_window_s;
+      bool resting = true;
+      for (size_t i = 0; i < result.bodies.size() && resting; ++i) {
+        resting = RestsOverWindow(window[i], static_cast<size_t>(result.steps), dt,
+                                  result.bodies[i], remaining_s, options);
+      }
+      if (resting) break;
+    }
   }
   result.simulated_time_s = world.time_s() - t0;
   result.all_asleep = world.AllAsleep();

@@ -35,6 +35,17 @@ struct StabilityOptions {
   double settle_time_s = 1.0;
   /// Stop as soon as every dynamic body sleeps (nothing can move any more).
   bool stop_when_asleep = true;
+  /// Stop as soon as every dynamic body rests, once two rest windows have passed (a body
+  /// that falls asleep has done so by then): it sleeps, or its mean pose over the newer half
+  /// of the last `rest_window_s` is so close to its mean pose over the older half that even
+  /// a body starting from rest at the window's start with the constant acceleration this
+  /// shows would stay within the drift and tilt thresholds (what it has left of them) and
+  /// under the rest speeds until `settle_time_s` is over, and it is slow on average over
+  /// the window as the verdict measures it. Stopping then gives the verdict the whole
+  /// settle time would. The means take out the step-to-step tremble of a part hanging below
+  /// its support (a pendulum on its pin never sleeps), which moves it nowhere
+  /// (docs/physics.md).
+  bool stop_when_at_rest = true;
   /// A body moved when its centre of mass drifted more than this from the start, m.
   double max_drift_m = 1e-3;
   /// A body moved when it turned more than this from the start, deg.
@@ -107,7 +118,8 @@ struct StabilityResult {
 
 /// Settles the dynamic bodies of `world` from their present poses (taken as the start):
 /// steps until `options.settle_time_s` has been simulated, until everything sleeps (with
-/// stop_when_asleep), or until the simulation diverges. Kinematic bodies are not moved.
+/// stop_when_asleep) or rests (with stop_when_at_rest), or until the simulation diverges.
+/// Kinematic bodies are not moved.
 /// Throws asmv::Error for a non-positive settle time or threshold.
 StabilityResult SettleWorld(DynamicsWorld& world, const StabilityOptions& options = {});
 
