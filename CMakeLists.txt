@@ -11,10 +11,29 @@ endif()
 
 option(ASMV_BUILD_TESTS "Build the tests" ON)
 option(ASMV_BUILD_BENCHMARKS "Build the benchmarks" ON)
+# libFuzzer targets of the parsers (tests/fuzz, tools/fuzz.sh): needs clang; everything is
+# built with -fsanitize=fuzzer-no-link,address,undefined.
+option(ASMV_FUZZ "Build the fuzzing targets (clang)" OFF)
+# AddressSanitizer and UBSan on every target, any undefined behaviour fatal (.ci/run).
+option(ASMV_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 
 # Results must be bit-identical across runs and thread counts: no fused multiply-add
 # contraction, no fast-math anywhere.
 set(ASMV_COMPILE_OPTIONS -Wall -Wextra -Wpedantic -ffp-contract=off)
+
+if(ASMV_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ASMV_FUZZ needs clang (CXX=clang++): libFuzzer is part of clang")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(ASMV_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(PkgConfig REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -50,4 +69,6 @@ add_subdirectory(tools)
 if(ASMV_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+elseif(ASMV_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -104,7 +104,10 @@ std::vector<TJunction> FindTJunctions(const TriangleMesh& mesh, double tolerance
 
   std::vector<TJunction> junctions;
   for (const BoundaryEdge& e : boundary) {
-    const auto [ia, ib] = endpoints(e);
+    // Named copies, not a structured binding: the lambda below captures them (clang 14
+    // cannot capture bindings).
+    const auto ends = endpoints(e);
+    const int ia = ends.first, ib = ends.second;
     const Eigen::Vector3d a = mesh.vertices[ia], d = mesh.vertices[ib] - a;
     const double length_squared = d.squaredNorm();
     if (!(length_squared > 0.0) || !std::isfinite(length_squared)) continue;

@@ -23,7 +23,10 @@ constexpr double kSamePoseM = 1e-6;
 constexpr double kSamePoseRad = 1e-6;
 
 // Collision shapes of a robot link in its frame, from its URDF collision elements.
-std::vector<parts::CollisionShape> LinkShapes(const robots::Link& link) {
+// Throws asmv::Error naming the URDF, the link and the mesh when a collision mesh cannot be
+// read or its hull spans no volume (physics refuses a flat piece).
+std::vector<parts::CollisionShape> LinkShapes(const robots::RobotModel& model,
+                                              const robots::Link& link) {
   std::vector<parts::CollisionShape> shapes;
   for (const robots::Shape& shape : link.collision) {
     std::visit(
@@ -37,9 +40,19 @@ std::vector<parts::CollisionShape> LinkShapes(const robots::Link& link) {
             shapes.push_back(parts::SphereShape{g.radius_m, shape.X_LS});
           } else {
             // A mesh link is swept as the convex hull of its vertices: conservative.
-            const parts::TriangleMesh mesh = robots::LoadMesh(g);
+            const std::string where =
+                model.source() + ": link '" + link.name + "': collision mesh '" + g.uri + "'";
+            parts::TriangleMesh mesh;
+            try {
+              mesh = robots::LoadMesh(g);
+            } catch (const Error& e) {
+              throw Error(where + ": " + e.what());
+            }
             parts::ConvexPiece piece;
             for (const Eigen::Vector3d& v : mesh.vertices) piece.points_P.push_back(shape.X_LS * v);
+            if (parts::ComputeConvexHull(piece.points_P).vertices.empty()) {
+              throw Error(where + ": its convex hull is flat (the vertices span no volume)");
+            }
             shapes.push_back(std::move(piece));
           }
         },
@@ -271,7 +284,7 @@ ReplayRobot MakeReplayRobot(const SceneRobot& scene_robot) {
   robot.X_WR = scene_robot.X_WR;
   for (int l = 0; l < static_cast<int>(model.links().size()); ++l) {
     if (!LinkMoves(model, l)) continue;
-    std::vector<parts::CollisionShape> shapes = LinkShapes(model.links()[l]);
+    std::vector<parts::CollisionShape> shapes = LinkShapes(model, model.links()[l]);
     if (shapes.empty()) continue;
     robot.links.push_back({l, model.links()[l].name, std::move(shapes)});
   }

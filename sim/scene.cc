@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <map>
 
+#include "parts/convex_hull.h"
 #include "parts/mesh_import.h"
 #include "planner/part_index.h"
 #include "parts/shapes.h"
@@ -287,6 +288,10 @@ class SceneReader {
       }
       parts::ConvexPiece convex;
       for (const YAML::Node& point : piece) convex.points_P.push_back(Triple(point, "a point") * length_scale_);
+      // Physics refuses a piece without volume (GJK depths on it mean nothing).
+      if (parts::ComputeConvexHull(convex.points_P).vertices.empty()) {
+        file_.Fail(piece, "convex piece is flat (its points span no volume)");
+      }
       shapes.push_back(std::move(convex));
     }
     return shapes;

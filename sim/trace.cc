@@ -1,8 +1,10 @@
 #include "sim/trace.h"
 
 #include <charconv>
-#include <string_view>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <string_view>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -17,9 +19,31 @@ namespace {
 
 constexpr const char* kCsvHeader = "t,x,y,z,qw,qx,qy,qz";
 
-std::vector<TraceSample> ReadCsv(const std::string& path, double quaternion_tolerance) {
+// 64-bit FNV-1a of `bytes`, as 16 lowercase hex digits: the fingerprint a trace records of
+// each CSV (it detects a CSV of another run, not a forgery).
+std::string Fingerprint(std::string_view bytes) {
+  std::uint64_t hash = 0xcbf29ce484222325ull;
+  for (const char c : bytes) {
+    hash ^= static_cast<unsigned char>(c);
+    hash *= 0x100000001b3ull;
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(hash));
+  return hex;
+}
+
+std::string ReadBytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path + ": cannot open trace samples file");
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  if (in.bad()) throw Error(path + ": cannot read trace samples file");
+  return bytes.str();
+}
+
+std::vector<TraceSample> ReadCsv(const std::string& path, const std::string& bytes,
+                                 double quaternion_tolerance) {
+  std::istringstream in(bytes);
   std::vector<TraceSample> samples;
   std::string line;
   int line_number = 0;
@@ -95,7 +119,8 @@ Trace LoadTrace(const std::string& path, const TraceLoadOptions& options) {
   trace.path = path;
   std::set<std::string> seen;
   for (const YAML::Node& node : tasks) {
-    file.RejectUnknownKeys(node, {"part", "samples", "grasp_sample", "release_sample"});
+    file.RejectUnknownKeys(node, {"part", "samples", "samples_bytes", "samples_fnv1a",
+                                  "grasp_sample", "release_sample"});
     TraceTask task;
     const YAML::Node part = file.Required(node, "part");
     task.part = file.As<std::string>(part, "a part id");
@@ -111,7 +136,27 @@ Trace LoadTrace(const std::string& path, const TraceLoadOptions& options) {
     if (!seen.insert(task.part).second) file.Fail(part, "part '" + task.part + "' is taught twice");
     const YAML::Node samples = file.Required(node, "samples");
     task.samples_file = file.As<std::string>(samples, "a CSV file name");
-    task.samples = ReadCsv((folder / task.samples_file).string(), options.quaternion_norm_tolerance);
+    const std::string csv_path = (folder / task.samples_file).string();
+    const std::string csv = ReadBytes(csv_path);
+    // The record of the CSV the trace was written with: a CSV of another run (a write cut
+    // short between files) or changed since is refused before it is read.
+    if (const YAML::Node size = node["samples_bytes"]) {
+      const auto recorded = file.As<std::uint64_t>(size, "a size in bytes");
+      if (recorded != csv.size()) {
+        file.Fail(size, task.samples_file + " has " + std::to_string(csv.size()) +
+                            " bytes, the trace records " + std::to_string(recorded) +
+                            ": it is not the CSV this trace was written with");
+      }
+    }
+    if (const YAML::Node hash = node["samples_fnv1a"]) {
+      const std::string recorded = file.As<std::string>(hash, "16 hex digits");
+      if (recorded != Fingerprint(csv)) {
+        file.Fail(hash, task.samples_file + " has FNV-1a fingerprint " + Fingerprint(csv) +
+                            ", the trace records " + recorded +
+                            ": it is not the CSV this trace was written with");
+      }
+    }
+    task.samples = ReadCsv(csv_path, csv, options.quaternion_norm_tolerance);
     const YAML::Node grasp = file.Required(node, "grasp_sample");
     const YAML::Node release = file.Required(node, "release_sample");
     task.grasp_sample = file.As<int>(grasp, "a sample index");
@@ -150,8 +195,11 @@ std::string FormatTraceYaml(const Trace& trace) {
   out << "# Teaching trace: TCP poses in the world (metres, seconds), one CSV per task.\n";
   out << "version: 1\ntasks:\n";
   for (const TraceTask& task : trace.tasks) {
+    const std::string csv = FormatTraceCsv(task);
     out << "  - part: " << task.part << "\n"
         << "    samples: " << task.samples_file << "\n"
+        << "    samples_bytes: " << csv.size() << "\n"
+        << "    samples_fnv1a: \"" << Fingerprint(csv) << "\"\n"
         << "    grasp_sample: " << task.grasp_sample << "\n"
         << "    release_sample: " << task.release_sample << "\n";
   }

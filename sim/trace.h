@@ -45,13 +45,16 @@ struct TraceLoadOptions {
 /// naming the file and line (YAML line:column, CSV line) for: unknown keys or parts, a
 /// missing or unreadable CSV, a wrong header, a row without 8 numbers, a NaN or infinite
 /// value, time not strictly increasing, a quaternion far from unit length, grasp or
-/// release sample out of range or in the wrong order, a part taught twice.
+/// release sample out of range or in the wrong order, a part taught twice, a CSV whose size
+/// or fingerprint differs from the one the trace records (`samples_bytes`, `samples_fnv1a`,
+/// checked when present: a CSV of another run or changed since).
 Trace LoadTrace(const std::string& path, const TraceLoadOptions& options = {});
 
 /// The text of the CSV of `task`: header `t,x,y,z,qw,qx,qy,qz`, one sample per line, every
 /// number in the shortest form that reads back to the same double.
 std::string FormatTraceCsv(const TraceTask& task);
-/// The text of trace.yaml for `trace` (CSV names from each task's samples_file).
+/// The text of trace.yaml for `trace` (CSV names from each task's samples_file), recording
+/// the size and FNV-1a fingerprint of each CSV as FormatTraceCsv writes it.
 std::string FormatTraceYaml(const Trace& trace);
 
 }  // namespace asmv::sim

@@ -22,6 +22,7 @@ add_subdirectory(parts)
 add_subdirectory(robots)
 add_subdirectory(sim)
 add_subdirectory(tools)
+add_subdirectory(fuzz)
 
 if(ASMV_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

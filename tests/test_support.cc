@@ -102,7 +102,7 @@ CommandResult RunAsmv(const std::vector<std::string>& args, const CommandEnviron
   return result;
 }
 
-int StartAsmv(const std::vector<std::string>& args) {
+int StartAsmv(const std::vector<std::string>& args, const CommandEnvironment& environment) {
   const std::string cache = CommandCacheDir();
   std::vector<std::string> argv_text = {ASMV_BINARY};
   argv_text.insert(argv_text.end(), args.begin(), args.end());
@@ -112,6 +112,8 @@ int StartAsmv(const std::vector<std::string>& args) {
   const pid_t pid = fork();
   if (pid == 0) {
     setenv("ASMV_CACHE_DIR", cache.c_str(), 1);
+    for (const std::string& name : environment.unset) unsetenv(name.c_str());
+    for (const auto& [name, value] : environment.set) setenv(name.c_str(), value.c_str(), 1);
     const int null = open("/dev/null", O_RDWR);
     dup2(null, STDIN_FILENO);
     dup2(null, STDOUT_FILENO);

@@ -51,9 +51,10 @@ std::string CommandCacheDir();
 CommandResult RunAsmv(const std::vector<std::string>& args,
                       const CommandEnvironment& environment = {});
 
-/// Starts the built `asmv` binary with `args` in the background, with the cache of RunAsmv
-/// and standard output and error discarded, and returns its process id (for waitpid).
-int StartAsmv(const std::vector<std::string>& args);
+/// Starts the built `asmv` binary with `args` and `environment` in the background, with the
+/// cache of RunAsmv (unless `environment` sets or unsets ASMV_CACHE_DIR) and standard output
+/// and error discarded, and returns its process id (for waitpid).
+int StartAsmv(const std::vector<std::string>& args, const CommandEnvironment& environment = {});
 
 /// True when missing shared data must fail (CI sets ASMV_REQUIRE_SHARED_DATA=1).
 bool SharedDataRequired();

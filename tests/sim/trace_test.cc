@@ -12,6 +12,7 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::ThrowsMessage;
 using testing::MakeTempDir;
+using testing::ExpectError;
 using testing::WriteFile;
 
 // A rotation read back from its 17-digit quaternion differs from the original by rounding.
@@ -73,6 +74,38 @@ TEST(TraceTest, FormatsAndReadsBackTheSameSamples) {
     EXPECT_TRUE(back.tasks[0].samples[k].X_WG.linear().isApprox(task.samples[k].X_WG.linear(), kRotationRoundTrip));
   }
   EXPECT_EQ(back.tasks[0].release_sample, 4);
+}
+
+// The YAML records each CSV's size and FNV-1a hash; a CSV of another run is refused naming
+// the record's place, and a trace without the records is read unchecked.
+TEST(TraceTest, RefusesACsvItWasNotWrittenWith) {
+  TraceTask task;
+  task.part = "peg";
+  task.samples_file = "peg.csv";
+  task.samples.resize(2);
+  task.samples[1].t_s = 1;
+  task.release_sample = 1;
+  Trace trace;
+  trace.tasks = {task};
+  const std::string yaml = FormatTraceYaml(trace);
+  const std::string csv = FormatTraceCsv(task);
+  // "t,x,y,z,qw,qx,qy,qz\n0,0,0,0,1,0,0,0\n1,0,0,0,1,0,0,0\n": 20 + 16 + 16 bytes.
+  EXPECT_THAT(yaml, HasSubstr("    samples_bytes: 52\n"));
+  EXPECT_EQ(LoadTrace(WriteTrace(csv, yaml)).tasks[0].samples.size(), 2u);
+
+  // Another run's CSV of the same size (one digit changed): the hash tells them apart.
+  std::string other = csv;
+  other[other.size() - 2] = '1';  // the last sample's qz
+  other[other.size() - 8] = '0';  // and qw: still a unit quaternion
+  ASSERT_EQ(other.size(), csv.size());
+  ExpectError([&] { LoadTrace(WriteTrace(other, yaml)); },
+              {"trace.yaml:7:20: peg.csv has FNV-1a fingerprint", "the trace records",
+               "it is not the CSV this trace was written with"});
+  // A longer one: the size says so first.
+  ExpectError([&] { LoadTrace(WriteTrace(csv + "2,0,0,0,1,0,0,0\n", yaml)); },
+              {"trace.yaml:6:20: peg.csv has 68 bytes, the trace records 52"});
+  // Without the records the same CSV is read.
+  EXPECT_EQ(LoadTrace(WriteTrace(other, TraceYaml("peg", 0, 1))).tasks[0].samples.size(), 2u);
 }
 
 TEST(TraceTest, UnknownPartIsNamed) {

@@ -171,6 +171,80 @@ TEST(SceneCheckTest, UnusableSceneExitsNonZeroNamingThePlace) {
   EXPECT_THAT(run.err, HasSubstr("absent.yaml"));
 }
 
+// A one-joint arm whose moving link collides as the mesh `mesh` (beside the URDF).
+std::string OneJointUrdf(const std::string& dir, const std::string& mesh) {
+  return testing::WriteFile(dir + "/arm.urdf", R"(<robot name="arm">
+  <link name="base"/>
+  <joint name="shoulder" type="revolute">
+    <parent link="base"/><child link="upper"/><axis xyz="0 0 1"/>
+    <limit lower="-3" upper="3" effort="1" velocity="1"/>
+  </joint>
+  <link name="upper">
+    <collision><geometry><mesh filename=")" + mesh + R"("/></geometry></collision>
+  </link>
+  <joint name="flange" type="fixed"><parent link="upper"/><child link="tcp"/></joint>
+  <link name="tcp"/>
+</robot>
+)");
+}
+
+// scene check reads what plan reads, so a scene it calls usable is not then refused by plan
+// (docs/cli.md): both stop at the same problem with the same file and place.
+void ExpectCheckAndPlanRefuse(const std::string& scene, const std::vector<std::string>& parts) {
+  const auto check = RunAsmv({"scene", "check", scene});
+  EXPECT_EQ(check.exit_code, 1) << check.out;
+  EXPECT_THAT(check.out, HasSubstr("usable: no"));
+  const auto plan = RunAsmv({"plan", scene});
+  EXPECT_EQ(plan.exit_code, 1) << plan.out;
+  for (const std::string& part : parts) {
+    EXPECT_THAT(check.err, HasSubstr(part));
+    EXPECT_THAT(plan.err, HasSubstr(part));
+  }
+}
+
+// A taught trace of the cube alone: two samples, grasped at the first, released at the last.
+void WriteCubeTrace(const std::string& dir) {
+  testing::WriteFile(dir + "/trace.yaml",
+                     "version: 1\ntasks:\n  - part: cube\n    samples: cube.csv\n"
+                     "    grasp_sample: 0\n    release_sample: 1\n");
+  testing::WriteFile(dir + "/cube.csv",
+                     "t,x,y,z,qw,qx,qy,qz\n0,0.4,0,0.3,0,1,0,0\n1,0.4,0,0.2,0,1,0,0\n");
+}
+
+// A scene of the cube, taught, and the one-joint arm whose moving link is `mesh_text` as STL:
+// scene check and plan both refuse it naming the URDF, the link, the mesh and `problem`.
+void ExpectRobotMeshRefused(const std::string& mesh_text, const std::string& problem) {
+  const std::string dir = testing::MakeTempDir();
+  testing::WriteFile(dir + "/upper.stl", mesh_text);
+  const std::string urdf = OneJointUrdf(dir, "upper.stl");
+  WriteCubeTrace(dir);
+  const std::string scene = CubeScene(dir, "robot:\n  urdf: arm.urdf\ntrace: trace.yaml\n");
+  ExpectCheckAndPlanRefuse(scene, {urdf + ": link 'upper': collision mesh 'upper.stl'", problem});
+}
+
+TEST(SceneCheckTest, GarbageRobotCollisionMeshIsNotUsable) {
+  ExpectRobotMeshRefused("solid nothing\nthis is not an STL file\n", "upper.stl");
+}
+
+TEST(SceneCheckTest, FlatRobotCollisionMeshIsNotUsable) {
+  // A single triangle: readable, but its hull spans no volume.
+  ExpectRobotMeshRefused(
+      "solid flat\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 0.1 0 0\n"
+      "vertex 0 0.1 0\nendloop\nendfacet\nendsolid flat\n",
+      "convex hull is flat");
+}
+
+TEST(SceneCheckTest, FlatConvexPieceIsNotUsable) {
+  // Four points in the plane z = 0 (mm would not matter: they span no volume in any unit).
+  const std::string dir = testing::MakeTempDir();
+  WriteCubeTrace(dir);
+  const std::string scene = CubeScene(
+      dir, "    collision:\n      pieces:\n        - [[0, 0, 0], [0.02, 0, 0], [0, 0.02, 0], [0.02, 0.02, 0]]\n"
+           "trace: trace.yaml\n");
+  // Line 10 is the piece, column 11 where its list starts (the part's keys are at column 5).
+  ExpectCheckAndPlanRefuse(scene, {scene + ":10:11: convex piece is flat"});
+}
+
 // The number of decomposition cache files anywhere under `root` (0 when it is absent).
 int CacheFilesUnder(const fs::path& root) {
   int count = 0;

@@ -8,11 +8,14 @@
 #include <set>
 
 #include "parts/convex_decomposition.h"
+#include "parts/convex_hull.h"
 #include "parts/mass_properties.h"
 #include "parts/mesh_check.h"
 #include "parts/mesh_import.h"
+#include "sim/replay.h"
 #include "sim/scene.h"
 #include "sim/scene_writer.h"
+#include "sim/trace.h"
 #include "tools/asmv/cache_dir.h"
 #include "tools/asmv/commands.h"
 #include "tools/base/atomic_file.h"
@@ -217,7 +220,7 @@ std::string Cell(const std::string& text, size_t width) {
   return text.size() >= width ? text + " " : text + std::string(width - text.size(), ' ');
 }
 
-void RunCheck(const CheckOptions& options) {
+void CheckScene(const CheckOptions& options) {
   const sim::Scene scene = sim::LoadScene(options.scene);
   std::cout << "scene " << scene.path << ": " << scene.parts.size() << " parts, units "
             << sim::LengthUnitName(scene.units) << "\n";
@@ -236,6 +239,13 @@ void RunCheck(const CheckOptions& options) {
       decomposition.cache_dir = CacheDirectory();
       const parts::Decomposition result = parts::Decompose(part.mesh_P, decomposition);
       pieces = std::to_string(result.pieces.size());
+      // As the replay does (sim::PartCollisionShapes): a piece without volume is left out.
+      const auto flat = std::count_if(result.pieces.begin(), result.pieces.end(), [](const auto& p) {
+        return parts::ComputeConvexHull(p.points_P).vertices.empty();
+      });
+      if (flat > 0) {
+        warnings.push_back(std::to_string(flat) + " flat convex piece(s) of the decomposition left out");
+      }
       if (!result.fidelity.threshold_met) {
         warnings.push_back("decomposition did not reach its concavity threshold (volume error " +
                            Significant(100 * result.fidelity.volume_error, 6) + "%)");
@@ -250,14 +260,32 @@ void RunCheck(const CheckOptions& options) {
     warning_count += static_cast<int>(warnings.size());
   }
   if (scene.robot) {
-    std::cout << "robot " << scene.robot->urdf_path << " (tcp " << scene.robot->tcp_link << ")\n";
+    // The robot as plan moves it: every moving link's collision geometry read and checked.
+    const sim::ReplayRobot robot = sim::MakeReplayRobot(*scene.robot);
+    std::cout << "robot " << scene.robot->urdf_path << " (tcp " << scene.robot->tcp_link << ", "
+              << robot.links.size() << " moving links with collision geometry)\n";
   }
   if (!scene.keyframes_path.empty()) std::cout << "keyframes " << scene.keyframes_path << "\n";
   if (!scene.trace_path.empty()) {
-    std::cout << "trace " << scene.trace_path
-              << (fs::exists(scene.trace_path) ? "" : " (not there yet: make it with `asmv trace synth`)") << "\n";
+    if (fs::exists(scene.trace_path)) {
+      sim::TraceLoadOptions trace_options;
+      for (const sim::ScenePart& part : scene.parts) trace_options.known_parts.push_back(part.id);
+      const sim::Trace trace = sim::LoadTrace(scene.trace_path, trace_options);
+      std::cout << "trace " << scene.trace_path << " (" << trace.tasks.size() << " tasks)\n";
+    } else {
+      std::cout << "trace " << scene.trace_path << " (not there yet: make it with `asmv trace synth`)\n";
+    }
   }
   std::cout << "usable: yes (" << warning_count << " warnings)\n";
+}
+
+void RunCheck(const CheckOptions& options) {
+  try {
+    CheckScene(options);
+  } catch (const Error&) {
+    std::cout << "usable: no\n";  // the message, with file and place, goes to stderr
+    throw;
+  }
 }
 
 }  // namespace
