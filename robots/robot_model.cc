@@ -12,6 +12,7 @@
 #include <map>
 #include <mutex>
 #include <sstream>
+#include <string_view>
 
 #include "parts/mesh_import.h"
 #include "tools/base/error.h"
@@ -22,6 +23,9 @@ namespace {
 
 namespace fs = std::filesystem;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// Deepest nesting of XML elements in a URDF (docs/cli.md, "Limits"): the XML reader recurses
+// once per level, so deeper text could exhaust the stack.
+constexpr int kMaxUrdfXmlDepth = 100;
 
 // urdfdom reports problems through console_bridge, a process-wide logger that prints to the
 // console by default. Parsing swaps in a handler that collects the messages instead, so that
@@ -37,6 +41,47 @@ class CollectingHandler : public console_bridge::OutputHandler {
   }
   std::string messages;
 };
+
+// The deepest nesting of XML elements in `text`, counted up to `limit` + 1 (then it stops):
+// a scan of tags that skips comments, CDATA, processing instructions, declarations and
+// quoted attribute values. The XML reader recurses once per level, so the depth is bounded
+// before the text reaches it.
+int XmlElementDepth(std::string_view text, int limit) {
+  int depth = 0, deepest = 0;
+  size_t i = 0;
+  const auto skip_past = [&](std::string_view end) {
+    const size_t at = text.find(end, i);
+    i = at == std::string_view::npos ? text.size() : at + end.size();
+  };
+  while (deepest <= limit && (i = text.find('<', i)) != std::string_view::npos) {
+    const std::string_view rest = text.substr(i);
+    if (rest.starts_with("<!--")) {
+      skip_past("-->");
+    } else if (rest.starts_with("<![CDATA[")) {
+      skip_past("]]>");
+    } else if (rest.starts_with("<?")) {
+      skip_past("?>");
+    } else if (rest.starts_with("<!") || rest.starts_with("</")) {
+      if (rest.starts_with("</")) --depth;
+      skip_past(">");
+    } else {
+      ++i;
+      char quote = 0;
+      char last = 0;
+      for (; i < text.size() && (quote != 0 || text[i] != '>'); ++i) {
+        if (quote == 0 && (text[i] == '"' || text[i] == '\'')) {
+          quote = text[i];
+        } else if (text[i] == quote) {
+          quote = 0;
+        }
+        if (text[i] != ' ' && text[i] != '\t' && text[i] != '\n' && text[i] != '\r') last = text[i];
+      }
+      ++i;
+      if (last != '/') deepest = std::max(deepest, ++depth);
+    }
+  }
+  return deepest;
+}
 
 urdf::ModelInterfaceSharedPtr ParseUrdf(const std::string& text, std::string* messages) {
   static std::mutex mutex;
@@ -242,6 +287,10 @@ RobotModel RobotModel::FromString(const std::string& urdf_text, const std::strin
                                   const std::string& base_dir, const RobotLoadOptions& options) {
   const std::string where = source_name + ": ";
   RequireUtf8(urdf_text, source_name);  // link and joint names end up in JSON
+  if (XmlElementDepth(urdf_text, kMaxUrdfXmlDepth) > kMaxUrdfXmlDepth) {
+    throw Error(where + "XML elements nested more than " + std::to_string(kMaxUrdfXmlDepth) +
+                " deep (a URDF nests a handful: robot, link, collision, geometry, mesh)");
+  }
   {
     // urdfdom's own message for text that is not XML at all is terse: say it first.
     TiXmlDocument document;

@@ -52,6 +52,8 @@ seeds() {
   return 0
 }
 
+# Leaks inside urdfdom and assimp (their error paths) are theirs: tests/fuzz/lsan.supp.
+export LSAN_OPTIONS="suppressions=$PWD/tests/fuzz/lsan.supp:print_suppressions=0"
 status=0
 printf '%-12s %8s %12s %10s  %s\n' target seconds executions 'exec/s' found
 for target in "${targets[@]}"; do

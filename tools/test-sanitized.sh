@@ -2,6 +2,8 @@
 # The parser and planner tests and the fuzz regression inputs (tests/data/fuzz) under
 # AddressSanitizer and UBSan (ASMV_SANITIZE=ON, gcc): builds only those test executables in
 # build-asan/ and runs each; any memory error, leak or undefined behaviour fails the run.
+# The scene, trace, keyframe and candidate readers are reached through the fuzz regression
+# test, which is linked with them alone, so the Bullet-backed rest of sim is not built.
 # Called by .ci/run after the normal suite. docs/testing.md, "Sanitizers".
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -10,10 +12,6 @@ tests=(
   tests/planner/planner_test
   tests/parts/parts_test
   tests/robots/robots_robot_model_test
-  tests/sim/scene_test
-  tests/sim/trace_test
-  tests/sim/trace_synth_test
-  tests/tools/sequence_file_test
   tests/fuzz/fuzz_regression_test
 )
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DASMV_SANITIZE=ON \

@@ -4,6 +4,8 @@
 
 #include <filesystem>
 #include <string>
+#include <tuple>
+#include <vector>
 
 #include "tests/fuzz/fuzz_entries.h"
 #include "tests/test_support.h"
@@ -30,6 +32,60 @@ TEST_P(FuzzRegressionTest, EveryInputParsesOrIsRefused) {
       // A refusal with a message is a normal answer.
     } catch (const std::exception& e) {
       ADD_FAILURE() << "unexpected exception: " << e.what();
+    }
+  }
+}
+
+// The files of `dir` (under the repository) whose names start with `prefix` and end with
+// `suffix`, in every shipped scene when `dir` starts with "scenes/*".
+std::vector<fs::path> Shipped(const std::string& dir, const std::string& prefix,
+                              const std::string& suffix) {
+  std::vector<fs::path> folders;
+  const fs::path root = testing::SourceDir();
+  if (dir.starts_with("scenes/*")) {
+    for (const auto& scene : fs::directory_iterator(root / "scenes")) {
+      if (scene.is_directory()) folders.push_back(scene.path() / dir.substr(8 + (dir.size() > 8)));
+    }
+  } else {
+    folders.push_back(root / dir);
+  }
+  std::vector<fs::path> files;
+  for (const fs::path& folder : folders) {
+    for (const auto& file : fs::directory_iterator(folder)) {
+      const std::string name = file.path().filename().string();
+      if (name.starts_with(prefix) && name.ends_with(suffix)) files.push_back(file.path());
+    }
+  }
+  return files;
+}
+
+// The shipped files (the seeds of the fuzzing corpora) all parse through the same entry
+// points, so that a sanitizer build walks the readers' paths for good input too.
+TEST(FuzzEntriesTest, ShippedFilesParse) {
+  const std::vector<std::tuple<const char*, std::string, std::string, std::string>> seeds = {
+      {"scene", "scenes/*", "scene", ".yaml"},
+      {"keyframes", "scenes/*", "keyframes", ".yaml"},
+      {"trace_yaml", "scenes/*", "trace", ".yaml"},
+      {"trace_csv", "scenes/*", "trace_", ".csv"},
+      {"precedence", "tests/data/precedence", "", ".yaml"},
+      {"urdf", "robots/ur5e", "", ".urdf"},
+      {"stl_binary", "scenes/*/meshes", "", ".stl"},
+      {"stl_ascii", "tests/fuzz/seeds/stl_ascii", "", ".stl"},
+      {"obj", "tests/fuzz/seeds/obj", "", ".obj"},
+      {"candidates", "tests/fuzz/seeds/candidates", "", ".txt"},
+  };
+  for (const auto& [target, dir, prefix, suffix] : seeds) {
+    const FuzzEntry* entry = FindFuzzEntry(target);
+    ASSERT_NE(entry, nullptr) << target;
+    const std::vector<fs::path> files = Shipped(dir, prefix, suffix);
+    EXPECT_FALSE(files.empty()) << target;
+    for (const fs::path& file : files) {
+      SCOPED_TRACE(file.string());
+      try {
+        entry->run(testing::ReadFile(file.string()));
+      } catch (const std::exception& e) {
+        ADD_FAILURE() << target << ": " << e.what();
+      }
     }
   }
 }

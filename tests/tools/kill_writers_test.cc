@@ -161,14 +161,23 @@ TEST(KillWritersTest, TraceSynth) {
   EXPECT_GT(loaded, 0);  // kills before the first rename leave the earlier trace, whole
 }
 
+// A scene of three die-set meshes, each decomposed (scene init's default), at `path`.
+void MakeDecomposedScene(const std::string& path) {
+  std::vector<std::string> args = {"scene", "init"};
+  for (const char* mesh : {"guidepost_a", "punch", "metal_strip"}) {
+    args.push_back(DieSet() + "/meshes/" + mesh + ".stl");
+  }
+  args.insert(args.end(), {"-o", path, "--units", "mm"});
+  const auto run = RunAsmv(args);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+}
+
 TEST(KillWritersTest, DecompositionCache) {
-  // A scene of the die-set meshes with every part decomposed (scene init's default), checked
-  // with a fresh cache each time: the cache files it leaves are whole or absent, and the next
+  // A scene whose parts are decomposed, checked with a fresh cache each time: the cache files it leaves are whole or absent, and the next
   // run with that cache answers as an uninterrupted one does.
   const std::string dir = testing::MakeTempDir();
   const std::string scene = dir + "/scene/scene.yaml";
-  ASSERT_EQ(RunAsmv({"scene", "init", DieSet() + "/meshes", "-o", scene, "--units", "mm"}).exit_code,
-            0);
+  MakeDecomposedScene(scene);
   const std::vector<std::string> args = {"scene", "check", scene};
   const auto with_cache = [](const std::string& cache) {
     return testing::CommandEnvironment{{{"ASMV_CACHE_DIR", cache}}, {}};
@@ -196,8 +205,7 @@ TEST(KillWritersTest, TruncatedCacheEntryIsRecomputed) {
   // half of each entry. Each is ignored with a line on stderr and written again whole.
   const std::string dir = testing::MakeTempDir();
   const std::string scene = dir + "/scene/scene.yaml";
-  ASSERT_EQ(RunAsmv({"scene", "init", DieSet() + "/meshes", "-o", scene, "--units", "mm"}).exit_code,
-            0);
+  MakeDecomposedScene(scene);
   const testing::CommandEnvironment environment{{{"ASMV_CACHE_DIR", dir + "/cache"}}, {}};
   const auto first = RunAsmv({"scene", "check", scene}, environment);
   ASSERT_EQ(first.exit_code, 0) << first.err;

@@ -32,7 +32,8 @@ std::vector<std::string> JsonIds(const std::string& line, const std::string& whe
   nlohmann::json object;
   try {
     object = nlohmann::json::parse(line);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
+    // parse_error, and out_of_range for a number too large for a double (1e999).
     throw Error(where + ": malformed JSON (" + std::string(e.what()) + ")");
   }
   if (!object.is_object() || !object.contains("sequence") || !object["sequence"].is_array()) {
