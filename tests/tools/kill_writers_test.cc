@@ -106,6 +106,7 @@ void ExpectOldOrNewOrAbsent(const Files& after, const Files& before, const Files
 TEST(KillWritersTest, SceneInit) {
   const std::string dir = testing::MakeTempDir();
   const std::string out = dir + "/out";
+  fs::create_directories(out);
   const std::vector<std::string> args = {"scene", "init", DieSet() + "/meshes", "-o",
                                          out + "/scene.yaml", "--units", "mm"};
   // Before: a scene of the same meshes at another density; after: the default one.
@@ -127,6 +128,7 @@ TEST(KillWritersTest, SceneInit) {
 TEST(KillWritersTest, TraceSynth) {
   const std::string dir = testing::MakeTempDir();
   const std::string out = dir + "/out";
+  fs::create_directories(out);
   // A dense trace (2 kHz: megabytes of CSV), so that the writes take a good part of the run.
   const std::vector<std::string> args = {"trace", "synth", DieSet() + "/keyframes.yaml", "-o",
                                          out + "/trace.yaml", "--rate", "2000", "--seed", "2"};
@@ -163,6 +165,7 @@ TEST(KillWritersTest, TraceSynth) {
 
 // A scene of three die-set meshes, each decomposed (scene init's default), at `path`.
 void MakeDecomposedScene(const std::string& path) {
+  fs::create_directories(fs::path(path).parent_path());
   std::vector<std::string> args = {"scene", "init"};
   for (const char* mesh : {"guidepost_a", "punch", "metal_strip"}) {
     args.push_back(DieSet() + "/meshes/" + mesh + ".stl");
