@@ -20,6 +20,8 @@ targets=()
 for test in "${tests[@]}"; do targets+=("$(basename "$test")"); done
 cmake --build "$build" -j "${ASMV_JOBS:-$(nproc)}" --target "${targets[@]}"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
+# Leaks inside urdfdom and assimp (their error paths) are theirs: docs/testing.md.
+export LSAN_OPTIONS="suppressions=$PWD/tests/fuzz/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 for test in "${tests[@]}"; do
   echo "== $test (AddressSanitizer, UBSan)"
