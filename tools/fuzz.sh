@@ -67,9 +67,13 @@ for target in "${targets[@]}"; do
   marker="$build/findings/.start-$target"
   touch "$marker"
   start=$(date +%s)
+  # The target's workspace goes under TMPDIR; libFuzzer ends without running exit handlers.
+  export TMPDIR="$PWD/$build/tmp/$target"
+  rm -rf "$TMPDIR" && mkdir -p "$TMPDIR"
   "$build/tests/fuzz/fuzz_$target" "$corpus" -max_total_time="$seconds" -timeout=10 \
     -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$findings/" >"$log" 2>&1 || true
   elapsed=$(($(date +%s) - start))
+  rm -rf "$TMPDIR"
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
   found=$(find "$findings" -maxdepth 1 -type f \( -name 'crash-*' -o -name 'timeout-*' \
