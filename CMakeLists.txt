@@ -28,6 +28,15 @@ find_package(urdfdom REQUIRED)
 # Rendering: link libOSMesa alone (never OpenGL::GL as well: frames come out black).
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(PNG REQUIRED)
+# The MPI driver of `asmv validate` (tools/mpi_run): built when Open MPI's development files
+# are found, unless -DASMV_WITH_MPI=OFF; nothing else links MPI.
+# Its C API from C++ (MPI_CXX_SKIP_MPICXX: not the deprecated C++ bindings).
+set(MPI_CXX_SKIP_MPICXX ON)
+find_package(MPI COMPONENTS CXX QUIET)
+option(ASMV_WITH_MPI "Build the MPI driver (mpirun -n N asmv validate)" ${MPI_CXX_FOUND})
+if(ASMV_WITH_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "ASMV_WITH_MPI is ON but MPI was not found (Debian: libopenmpi-dev)")
+endif()
 
 # asmv_add_library(NAME SOURCES ... [PUBLIC_LIBS ...] [PRIVATE_LIBS ...])
 # Defines asmv_NAME with the alias asmv::NAME, includes rooted at the repository.

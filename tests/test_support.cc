@@ -78,7 +78,14 @@ std::string CommandCacheDir() {
   return dir;
 }
 
+std::string AsmvBinary() { return ASMV_BINARY; }
+
 CommandResult RunAsmv(const std::vector<std::string>& args, const CommandEnvironment& environment) {
+  return RunProgram(ASMV_BINARY, args, environment);
+}
+
+CommandResult RunProgram(const std::string& program, const std::vector<std::string>& args,
+                         const CommandEnvironment& environment) {
   const std::string dir = MakeTempDir();
   bool names_cache = false;
   std::string command = "env";
@@ -91,7 +98,7 @@ CommandResult RunAsmv(const std::vector<std::string>& args, const CommandEnviron
     names_cache |= name == "ASMV_CACHE_DIR";
   }
   if (!names_cache) command += " " + ShellQuote("ASMV_CACHE_DIR=" + CommandCacheDir());
-  command += " " + ShellQuote(ASMV_BINARY);
+  command += " " + ShellQuote(program);
   for (const auto& a : args) command += " " + ShellQuote(a);
   command += " >" + ShellQuote(dir + "/out") + " 2>" + ShellQuote(dir + "/err") + " </dev/null";
   const int status = std::system(command.c_str());

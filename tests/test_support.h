@@ -51,6 +51,14 @@ std::string CommandCacheDir();
 CommandResult RunAsmv(const std::vector<std::string>& args,
                       const CommandEnvironment& environment = {});
 
+/// Runs `program` (a path) with `args` and `environment` as RunAsmv runs asmv, with the same
+/// cache directory, e.g. mpirun starting asmv.
+CommandResult RunProgram(const std::string& program, const std::vector<std::string>& args,
+                         const CommandEnvironment& environment = {});
+
+/// The path of the built `asmv` binary.
+std::string AsmvBinary();
+
 /// Starts the built `asmv` binary with `args` in the background, with the cache of RunAsmv
 /// and standard output and error discarded, and returns its process id (for waitpid).
 int StartAsmv(const std::vector<std::string>& args);

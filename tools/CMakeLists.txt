@@ -1,5 +1,8 @@
 add_subdirectory(report)
 add_subdirectory(validation_run)
+if(ASMV_WITH_MPI)
+  add_subdirectory(mpi_run)
+endif()
 
 # The asmv command line. Each command family lives in its own file; main.cc only wires them.
 add_executable(asmv
@@ -11,6 +14,7 @@ add_executable(asmv
   asmv/trace_commands.cc
   asmv/plan_command.cc
   asmv/validate_command.cc
+  asmv/scale_commands.cc
   asmv/replay_command.cc
   asmv/render_command.cc
   asmv/number_list.cc
@@ -20,6 +24,10 @@ target_link_libraries(asmv PRIVATE
   asmv::validation_run asmv::report asmv::render asmv::sim asmv::robots asmv::parts asmv::planner asmv::base
   CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(asmv PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+if(ASMV_WITH_MPI)
+  target_link_libraries(asmv PRIVATE asmv::mpi_run)
+  target_compile_definitions(asmv PRIVATE ASMV_WITH_MPI=1)
+endif()
 
 # scenegen: regenerates the shipped scenes' meshes and files (scenes/die-set, scenes/pendulum,
 # scenes/bridge).

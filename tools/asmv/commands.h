@@ -36,5 +36,6 @@ void AddPlanCommand(CLI::App& app);      // plan                    (plan_comman
 void AddValidateCommand(CLI::App& app);  // validate                (validate_command.cc)
 void AddReplayCommand(CLI::App& app);    // replay                  (replay_command.cc)
 void AddRenderCommand(CLI::App& app);    // render                  (render_command.cc)
+void AddScaleCommands(CLI::App& app);   // merge, batch            (scale_commands.cc)
 
 }  // namespace asmv::cli

@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   asmv::cli::AddValidateCommand(app);
   asmv::cli::AddReplayCommand(app);
   asmv::cli::AddRenderCommand(app);
+  asmv::cli::AddScaleCommands(app);
 
   try {
     app.parse(argc, argv);

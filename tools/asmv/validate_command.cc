@@ -2,20 +2,24 @@
 // physics: clear paths, a robot that can make each task, every intermediate subassembly
 // stable under gravity.
 
-#include <unistd.h>
-
-#include <chrono>
-#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "tools/asmv/cache_dir.h"
 #include "tools/asmv/commands.h"
+#include "tools/asmv/validation_print.h"
 #include "tools/base/error.h"
+#include "tools/base/log.h"
+#include "tools/validation_run/shards.h"
 #include "tools/validation_run/validation_run.h"
+#ifdef ASMV_WITH_MPI
+#include "tools/mpi_run/mpi_run.h"
+#endif
 
 namespace asmv::cli {
 namespace {
@@ -36,34 +40,7 @@ struct ValidateArguments {
   bool resume = false;
   bool json = false;
   int show = 20;
-};
-
-// Progress on stderr: a bar rewritten in place on a terminal, a line per tenth otherwise.
-class Progress {
- public:
-  explicit Progress(const std::string& what) : what_(what), terminal_(isatty(STDERR_FILENO)) {}
-  void operator()(size_t done, size_t total) {
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    const double rate = elapsed > 0 ? done / elapsed : 0;
-    const double eta = rate > 0 ? (total - done) / rate : 0;
-    if (terminal_) {
-      const int width = 30;
-      const int filled = static_cast<int>(width * done / std::max<size_t>(total, 1));
-      std::fprintf(stderr, "\r%s [%s%s] %zu/%zu  %.1f/s  ETA %.0f s ", what_.c_str(),
-                   std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(), done,
-                   total, rate, eta);
-      if (done == total) std::fprintf(stderr, "\n");
-    } else if (done == total || done * 10 / std::max<size_t>(total, 1) > last_tenth_) {
-      last_tenth_ = done * 10 / std::max<size_t>(total, 1);
-      std::fprintf(stderr, "asmv: %s %zu/%zu (%.1f/s, ETA %.0f s)\n", what_.c_str(), done, total, rate, eta);
-    }
-  }
-
- private:
-  std::string what_;
-  bool terminal_;
-  size_t last_tenth_ = 0;
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  std::string shard;
 };
 
 run::SequenceSelection SelectionOf(const ValidateArguments& args) {
@@ -88,8 +65,7 @@ run::SequenceSelection SelectionOf(const ValidateArguments& args) {
   return selection;
 }
 
-void RunValidate(const ValidateArguments& args) {
-  Progress progress("settling subassemblies");
+run::ValidationRequest RequestOf(const ValidateArguments& args) {
   run::ValidationRequest request;
   request.scene_path = args.scene;
   request.selection = SelectionOf(args);
@@ -97,15 +73,97 @@ void RunValidate(const ValidateArguments& args) {
   request.out_dir = args.out;
   request.resume = args.resume;
   request.cache_dir = CacheDirectory();
+  return request;
+}
+
+// --shard I/N: this shard's share of the settles, journalled in --out, then its manifest.
+void RunShard(const ValidateArguments& args) {
+  if (args.out.empty()) throw CLI::ValidationError("--shard needs --out DIR (the shard's own folder)");
+  const run::ShardSpec shard = run::ParseShard(args.shard);
+  Progress progress("settling subassemblies");
+  run::ValidationRequest request = RequestOf(args);
+  request.progress = [&progress](size_t done, size_t total) { progress(done, total); };
+  run::ValidationRun validation(request);
+  run::RemoveShardManifest(args.out);
+  const std::vector<planner::PartSet> unsettled = validation.Unsettled();
+  const std::vector<planner::PartSet> share = run::ShareOf(unsettled, shard);
+  validation.Settle(share);
+  run::WriteShardManifest(args.out, {args.scene, request.selection, shard, validation.resumed() + share.size()});
+  std::cout << "shard " << args.shard << ": settled " << share.size() << " subassemblies"
+            << (validation.resumed() ? " (" + std::to_string(validation.resumed()) + " from before)" : "")
+            << " in " << args.out << "/\njoin the shards with: asmv merge DIR... --out DIR\n";
+}
+
+#ifdef ASMV_WITH_MPI
+// Under mpirun: every rank plans; rank 0 hands out the settles, adopts the results, judges,
+// prints and writes; the other ranks write and print nothing.
+void RunValidateRanks(const ValidateArguments& args) {
+  if (!args.shard.empty()) throw CLI::ValidationError("--shard runs without mpirun (one process per shard)");
+  mpi::Session session;
+  const bool root = session.rank() == 0;
+  run::ValidationRequest request = RequestOf(args);
+  if (!root) {
+    request.out_dir.clear();
+    request.resume = false;
+    log::SetSink([](log::Level, std::string_view) {}, log::Level::kWarning);  // rank 0 reports
+  }
+  std::optional<run::ValidationRun> validation;
+  std::string error;
+  try {
+    validation.emplace(request);
+  } catch (const Error& e) {
+    error = e.what();
+  }
+  if (!session.AllTrue(error.empty())) {
+    if (root) throw Error(error.empty() ? "another rank could not plan " + args.scene : error);
+    session.Finalize();
+    std::exit(1);  // rank 0 reports
+  }
+  if (!root) {
+    mpi::ServeSettles(session, *validation);
+    return;
+  }
+  Progress progress("settling subassemblies on " + std::to_string(session.size()) + " ranks");
+  run::ValidationOutputs outputs;
+  try {
+    const mpi::DistributionStats stats = mpi::SettleAcrossRanks(
+        session, *validation, validation->Unsettled(), {},
+        [&progress](size_t done, size_t total) { progress(done, total); });
+    outputs = validation->Finish();
+    outputs.run["distribution"] = mpi::DistributionJson(stats);
+  } catch (const std::exception& e) {
+    // The other ranks wait for chunks: end the job rather than leave them waiting.
+    const bool input = dynamic_cast<const Error*>(&e) != nullptr;
+    std::cerr << (input ? "asmv: error: " : "asmv: internal error: ") << e.what() << '\n';
+    session.Abort(input ? 1 : 3);
+  }
+  if (!args.out.empty()) run::WriteValidationOutputs(args.out, outputs);
+  PrintValidation(outputs, {args.json, args.show, args.out});
+}
+#endif
+
+void RunValidate(const ValidateArguments& args) {
+#ifdef ASMV_WITH_MPI
+  if (mpi::LaunchedAsRanks()) return RunValidateRanks(args);
+#endif
+  if (!args.shard.empty()) return RunShard(args);
+  Progress progress("settling subassemblies");
+  run::ValidationRequest request = RequestOf(args);
   request.progress = [&progress](size_t done, size_t total) { progress(done, total); };
   run::ValidationRun validation(request);
   validation.Settle(validation.Unsettled());
   const run::ValidationOutputs outputs = validation.Finish();
   if (!args.out.empty()) run::WriteValidationOutputs(args.out, outputs);
+  PrintValidation(outputs, {args.json, args.show, args.out});
+}
+
+}  // namespace
+
+void PrintValidation(const run::ValidationOutputs& outputs, const PrintOptions& options) {
   const std::vector<Json>& rows = outputs.rows;
   const Json& summary = outputs.summary;
 
-  if (args.json) {
+  if (options.json) {
     Json out = summary;
     out["sequences"] = rows;
     std::cout << out.dump(2) << '\n';
@@ -137,7 +195,7 @@ void RunValidate(const ValidateArguments& args) {
   }
   std::cout << "\n\n";
   std::cout << "rank      verdict      step part              cause\n";
-  const size_t shown = args.show == 0 ? rows.size() : std::min<size_t>(rows.size(), args.show);
+  const size_t shown = options.show == 0 ? rows.size() : std::min<size_t>(rows.size(), options.show);
   for (size_t k = 0; k < shown; ++k) {
     const Json& row = rows[k];
     std::string rank = row["rank"].is_null() ? "-" : row["rank"].get<std::string>();
@@ -152,12 +210,11 @@ void RunValidate(const ValidateArguments& args) {
     std::cout << rank << " " << verdict << " " << step << " " << part << " " << cause << '\n';
   }
   if (shown < rows.size()) {
-    std::cout << "... " << rows.size() - shown << " more" << (args.out.empty() ? " (--show 0 lists all)" : " in " + (fs::path(args.out) / "sequences.jsonl").string()) << '\n';
+    std::cout << "... " << rows.size() - shown << " more" << (options.out_dir.empty() ? " (--show 0 lists all)" : " in " + (fs::path(options.out_dir) / "sequences.jsonl").string()) << '\n';
   }
-  if (!args.out.empty()) std::cout << "\nresults in " << args.out << "/ (sequences.jsonl, summary.json, lattice.jsonl, run.json)\n";
+  if (!options.out_dir.empty()) std::cout << "\nresults in " << options.out_dir << "/ (sequences.jsonl, summary.json, lattice.jsonl, run.json)\n";
 }
 
-}  // namespace
 
 void AddValidateCommand(CLI::App& app) {
   auto args = std::make_shared<ValidateArguments>();
@@ -179,6 +236,8 @@ void AddValidateCommand(CLI::App& app) {
       ->check(Positive());
   validate->add_option("--out", args->out, "Write sequences.jsonl, summary.json, lattice.jsonl and run.json here");
   validate->add_flag("--resume", args->resume, "Carry on an interrupted run in --out, reusing every finished settle");
+  validate->add_option("--shard", args->shard,
+                       "Settle only shard I of N (I/N) into --out; asmv merge joins the shards");
   validate->add_flag("--json", args->json, "Print the summary and every row as JSON");
   validate->add_option("--show", args->show, "Rows of the terminal table (0: all)")
       ->capture_default_str()

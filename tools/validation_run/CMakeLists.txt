@@ -4,6 +4,7 @@
 asmv_add_library(validation_run
   SOURCES
     settle_journal.cc
+    shards.cc
     validation_run.cc
   PUBLIC_LIBS asmv::report asmv::sim asmv::planner asmv::base nlohmann_json::nlohmann_json
 )

@@ -150,10 +150,7 @@ ValidationRun::ValidationRun(ValidationRequest request) : request_(std::move(req
       throw Error(request_.out_dir + ": cannot create the output folder: " + error.message());
     }
     journal_.emplace((fs::path(request_.out_dir) / kSettleJournalName).string());
-    if (!request_.resume) {
-      journal_->Remove();
-      for (const char* name : kResultFiles) fs::remove(fs::path(request_.out_dir) / name, error);
-    }
+    if (!request_.resume) RemoveValidationOutputs(request_.out_dir);
   }
   sim::ValidationOptions options;
   options.jobs = request_.jobs;
@@ -196,6 +193,17 @@ void ValidationRun::Settle(const std::vector<PartSet>& sets) {
 void ValidationRun::Adopt(const PartSet& parts, sim::StabilityResult result) {
   if (journal_) journal_->Append(report::SubassemblyJson(parts, result, plan_->parts));
   validator_->Adopt(parts, std::make_shared<const sim::StabilityResult>(std::move(result)));
+}
+
+Json ValidationRun::SettleRecord(const PartSet& parts) const {
+  const std::shared_ptr<const sim::StabilityResult> result = validator_->Settled(parts);
+  if (!result) throw Error("SettleRecord: a subassembly of " + std::to_string(parts.count()) + " parts is not settled yet");
+  return report::SubassemblyJson(parts, *result, plan_->parts);
+}
+
+std::pair<PartSet, sim::StabilityResult> ValidationRun::ReadSettleRecord(const Json& record,
+                                                                        const std::string& where) const {
+  return report::SubassemblyFromJson(record, plan_->parts, where);
 }
 
 ValidationOutputs ValidationRun::Finish() {
@@ -293,6 +301,12 @@ ValidationOutputs ValidationRun::Finish() {
   run["sweeps"] = validator_->stats().sweeps;
   run["casts"] = validator_->stats().casts;
   return outputs;
+}
+
+void RemoveValidationOutputs(const std::string& out_dir) {
+  std::error_code ignored;
+  for (const char* name : kResultFiles) fs::remove(fs::path(out_dir) / name, ignored);
+  fs::remove(fs::path(out_dir) / kSettleJournalName, ignored);
 }
 
 void WriteValidationOutputs(const std::string& out_dir, const ValidationOutputs& outputs) {

@@ -113,6 +113,13 @@ class ValidationRun {
   void Settle(const std::vector<planner::PartSet>& sets);
   /// Takes `result`, computed elsewhere, as the settle of `parts`, and journals it.
   void Adopt(const planner::PartSet& parts, sim::StabilityResult result);
+  /// The settle of `parts` as one journal line (report::SubassemblyJson), for sending to
+  /// the run that adopts it. Throws asmv::Error when `parts` is not settled yet.
+  Json SettleRecord(const planner::PartSet& parts) const;
+  /// Reads a SettleRecord back (report::SubassemblyFromJson); `where` names its origin in
+  /// the message of the asmv::Error thrown for a record that is not one.
+  std::pair<planner::PartSet, sim::StabilityResult> ReadSettleRecord(const Json& record,
+                                                                     const std::string& where) const;
 
   /// Judges every selected sequence and the taught one, settling on demand whatever is still
   /// unsettled; with --all, counts every feasible sequence by first failure on the lattice.
@@ -130,6 +137,10 @@ class ValidationRun {
   std::unique_ptr<sim::SequenceValidator> validator_;
   size_t resumed_ = 0;
 };
+
+/// Removes the result files and the journal of a run from `out_dir`, if there (nothing
+/// there looks finished afterwards).
+void RemoveValidationOutputs(const std::string& out_dir);
 
 /// Writes sequences.jsonl, lattice.jsonl, run.json and summary.json into `out_dir`, all or
 /// nothing (summary.json last: a folder with it holds a finished run), then removes the
