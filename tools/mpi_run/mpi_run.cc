@@ -26,7 +26,7 @@ using run::Json;
 constexpr int kChunkTag = 1;
 // A rank to rank 0: {"seconds": wall time of the chunk, "settles": [settle records]}.
 constexpr int kResultTag = 2;
-// How long rank 0 sleeps when it has nothing to settle and no message waits: short next to
+// How long a rank sleeps when it has nothing to settle and no message waits: short next to
 // a settle, long enough that waiting costs no core.
 constexpr auto kIdlePoll = std::chrono::milliseconds(1);
 
@@ -121,6 +121,7 @@ DistributionStats SettleAcrossRanks(const Session& session, run::ValidationRun& 
                                     const std::function<void(size_t, size_t)>& progress) {
   const int ranks = session.size();
   const size_t total = sets.size();
+  const auto started = std::chrono::steady_clock::now();
   DistributionStats stats;
   stats.settled_by_rank.assign(ranks, 0);
   stats.chunks_by_rank.assign(ranks, 0);
@@ -187,7 +188,7 @@ DistributionStats SettleAcrossRanks(const Session& session, run::ValidationRun& 
       continue;
     }
     mailbox.Reap();
-    if (next < total) {
+    if (next < total && (ranks <= options.root_settles_up_to || ranks == 1)) {
       const std::vector<PartSet> chunk = take_chunk();
       const auto start = std::chrono::steady_clock::now();
       run.Settle(chunk);
@@ -199,6 +200,7 @@ DistributionStats SettleAcrossRanks(const Session& session, run::ValidationRun& 
   for (int to = 1; to < ranks; ++to) mailbox.Send("[]", to, kChunkTag);
   mailbox.Flush();
   stats.mean_settle_s = measured > 0 ? measured_s / measured : 0;
+  stats.wall_s = SecondsSince(started);
   return stats;
 }
 
@@ -207,8 +209,15 @@ void ServeSettles(const Session& session, run::ValidationRun& run) {
   const int part_count = static_cast<int>(run.plan().parts.size());
   Mailbox mailbox;
   for (int received = 0;; ++received) {
+    // Polled rather than MPI_Probe, which spins a core: a rank waiting for its next chunk
+    // leaves the core to the ranks that settle.
     MPI_Status status;
-    MPI_Probe(0, kChunkTag, MPI_COMM_WORLD, &status);
+    for (int waiting = 0;;) {
+      MPI_Iprobe(0, kChunkTag, MPI_COMM_WORLD, &waiting, &status);
+      if (waiting) break;
+      mailbox.Reap();
+      std::this_thread::sleep_for(kIdlePoll);
+    }
     const Json chunk = Json::parse(Receive(status));
     if (chunk.empty()) break;
     if (kill_rank == session.rank() && received >= kill_after) raise(SIGKILL);
@@ -235,6 +244,7 @@ Json DistributionJson(const DistributionStats& stats) {
   json["settled_by_rank"] = stats.settled_by_rank;
   json["chunks_by_rank"] = stats.chunks_by_rank;
   json["mean_settle_s"] = stats.mean_settle_s;
+  json["wall_s"] = stats.wall_s;
   return json;
 }
 

@@ -57,6 +57,9 @@ struct ChunkOptions {
   /// Chunks a rank holds at once (one settling, the others waiting), so that it does not
   /// idle while rank 0 settles a chunk of its own before answering.
   int in_flight = 2;
+  /// Rank 0 settles chunks itself only in jobs of at most this many ranks: while it settles
+  /// it answers no one, which few ranks absorb with the chunks they hold and many would not.
+  int root_settles_up_to = 4;
 };
 
 /// What the ranks did, for run.json.
@@ -64,9 +67,11 @@ struct DistributionStats {
   std::vector<size_t> settled_by_rank;  ///< subassemblies settled by each rank
   std::vector<size_t> chunks_by_rank;   ///< chunks each rank settled
   double mean_settle_s = 0;             ///< measured mean wall time of one settle (s)
+  double wall_s = 0;                    ///< wall time from the first chunk to the last result (s)
 };
 
-/// Rank 0: settles `sets` across the ranks of `session` (rank 0 included) and adopts every
+/// Rank 0: settles `sets` across the ranks of `session` (rank 0 included in small jobs,
+/// ChunkOptions::root_settles_up_to) and adopts every
 /// result into `run` (journalled there). `progress` gets (settled, total) after each chunk.
 /// Returns when every set is settled and the other ranks have been told to stop.
 /// Throws asmv::Error for a result that is not a settle record.
@@ -83,7 +88,7 @@ DistributionStats SettleAcrossRanks(const Session& session, run::ValidationRun& 
 void ServeSettles(const Session& session, run::ValidationRun& run);
 
 /// The run.json fields of `stats`: "ranks", "settled_by_rank", "chunks_by_rank",
-/// "mean_settle_s".
+/// "mean_settle_s", "wall_s".
 run::Json DistributionJson(const DistributionStats& stats);
 
 }  // namespace asmv::mpi
