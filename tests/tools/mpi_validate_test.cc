@@ -3,10 +3,10 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -30,19 +30,20 @@ const char* const kMpiexec = "";
 #endif
 
 // Skips (visibly) when asmv was built without MPI; fails instead where MPI is required (CI).
-#define ASMV_REQUIRE_MPI()                                                                 \
-  do {                                                                                     \
-    if (!kBuiltWithMpi) {                                                                  \
-      if (::asmv::testing::SharedDataRequired()) {                                         \
-        FAIL() << "asmv was built without MPI (ASMV_WITH_MPI) and ASMV_REQUIRE_SHARED_DATA " \
-                  "is set";                                                                \
-      }                                                                                    \
+#define ASMV_REQUIRE_MPI()                                                                     \
+  do {                                                                                         \
+    if (!kBuiltWithMpi) {                                                                      \
+      if (::asmv::testing::SharedDataRequired()) {                                             \
+        FAIL() << "asmv was built without MPI (ASMV_WITH_MPI) and ASMV_REQUIRE_SHARED_DATA "   \
+                  "is set";                                                                    \
+      }                                                                                        \
       GTEST_SKIP() << "asmv built without MPI (install libopenmpi-dev openmpi-bin): skipping"; \
-    }                                                                                      \
+    }                                                                                          \
   } while (false)
 
 // Open MPI refuses to start as root unless told; oversubscribing lets 3 ranks share 2 cores.
-testing::CommandEnvironment MpiEnvironment(std::vector<std::pair<std::string, std::string>> extra = {}) {
+testing::CommandEnvironment MpiEnvironment(
+    std::vector<std::pair<std::string, std::string>> extra = {}) {
   testing::CommandEnvironment environment;
   environment.set = {{"OMPI_ALLOW_RUN_AS_ROOT", "1"}, {"OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1"}};
   for (auto& entry : extra) environment.set.push_back(std::move(entry));
@@ -51,7 +52,8 @@ testing::CommandEnvironment MpiEnvironment(std::vector<std::pair<std::string, st
 
 testing::CommandResult RunRanks(int ranks, const std::vector<std::string>& args,
                                 const testing::CommandEnvironment& environment = MpiEnvironment()) {
-  std::vector<std::string> argv = {"-n", std::to_string(ranks), "--oversubscribe", testing::AsmvBinary()};
+  std::vector<std::string> argv = {"-n", std::to_string(ranks), "--oversubscribe",
+                                   testing::AsmvBinary()};
   argv.insert(argv.end(), args.begin(), args.end());
   return testing::RunProgram(kMpiexec, argv, environment);
 }
@@ -120,7 +122,8 @@ TEST(MpiValidateKillTest, LostRankResumesToTheSameFiles) {
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
   ExpectSameResults(dir + "/whole", cut);
   const nlohmann::json run = nlohmann::json::parse(testing::ReadFile(cut + "/run.json"));
-  const nlohmann::json whole = nlohmann::json::parse(testing::ReadFile(dir + "/whole/summary.json"));
+  const nlohmann::json whole =
+      nlohmann::json::parse(testing::ReadFile(dir + "/whole/summary.json"));
   EXPECT_EQ(run["resumed_subassemblies"].get<int>(), journalled);
   size_t settled = 0;
   for (const auto& count : run["distribution"]["settled_by_rank"]) settled += count.get<size_t>();
@@ -130,7 +133,8 @@ TEST(MpiValidateKillTest, LostRankResumesToTheSameFiles) {
 // A bad scene is reported once, by rank 0, and every rank stops.
 TEST(MpiValidateErrorTest, BadInputIsReportedOnce) {
   ASMV_REQUIRE_MPI();
-  const auto r = RunRanks(2, {"validate", testing::SourceDir() + "/scenes/bridge", "--range", "10:13"});
+  const auto r =
+      RunRanks(2, {"validate", testing::SourceDir() + "/scenes/bridge", "--range", "10:13"});
   EXPECT_NE(r.exit_code, 0);
   const std::string message = "goes past the 12 feasible sequences";
   EXPECT_THAT(r.err, HasSubstr(message));

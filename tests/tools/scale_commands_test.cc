@@ -4,9 +4,9 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -37,7 +37,8 @@ TEST(ShardMergeTest, ThreeShardsMergedEqualOneRun) {
   size_t settled = 0;
   for (int k = 0; k < 3; ++k) {
     const std::string shard = dir + "/shard" + std::to_string(k);
-    const auto r = RunAsmv({"validate", Scene("bridge"), "--shard", std::to_string(k) + "/3", "--out", shard});
+    const auto r =
+        RunAsmv({"validate", Scene("bridge"), "--shard", std::to_string(k) + "/3", "--out", shard});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_FALSE(fs::exists(shard + "/summary.json"));  // a shard is no finished run
     const nlohmann::json manifest = ReadJson(shard + "/shard.json");
@@ -54,7 +55,8 @@ TEST(ShardMergeTest, ThreeShardsMergedEqualOneRun) {
   const auto merged = RunAsmv(args);
   ASSERT_EQ(merged.exit_code, 0) << merged.err;
   for (const char* file : kComparedFiles) {
-    EXPECT_EQ(testing::ReadFile(dir + "/one/" + file), testing::ReadFile(dir + "/merged/" + file)) << file;
+    EXPECT_EQ(testing::ReadFile(dir + "/one/" + file), testing::ReadFile(dir + "/merged/" + file))
+        << file;
   }
   const nlohmann::json run = ReadJson(dir + "/merged/run.json");
   EXPECT_EQ(run["merged_shards"], 3);
@@ -68,9 +70,13 @@ TEST(ShardMergeTest, IncompleteOrMixedShardsAreRefused) {
   const std::string dir = testing::MakeTempDir();
   for (int k = 0; k < 2; ++k) {
     const std::string shard = dir + "/s" + std::to_string(k);
-    ASSERT_EQ(RunAsmv({"validate", Scene("die-set"), "--shard", std::to_string(k) + "/2", "--out", shard}).exit_code, 0);
+    ASSERT_EQ(
+        RunAsmv({"validate", Scene("die-set"), "--shard", std::to_string(k) + "/2", "--out", shard})
+            .exit_code,
+        0);
   }
-  ASSERT_EQ(RunAsmv({"validate", Scene("bridge"), "--shard", "1/2", "--out", dir + "/b1"}).exit_code, 0);
+  ASSERT_EQ(
+      RunAsmv({"validate", Scene("bridge"), "--shard", "1/2", "--out", dir + "/b1"}).exit_code, 0);
   fs::create_directories(dir + "/empty");
   const auto expect_error = [](const std::vector<std::string>& args, const std::string& text) {
     const auto r = RunAsmv(args);
@@ -80,16 +86,15 @@ TEST(ShardMergeTest, IncompleteOrMixedShardsAreRefused) {
   expect_error({"merge", dir + "/s0", "--out", dir + "/m"}, "shard 1/2 is missing");
   expect_error({"merge", dir + "/s0", dir + "/s0", "--out", dir + "/m"}, "shard 0 is given twice");
   expect_error({"merge", dir + "/s0", dir + "/b1", "--out", dir + "/m"}, "a shard of another run");
-  expect_error({"merge", dir + "/s0", dir + "/empty", "--out", dir + "/m"}, "empty: not a finished shard");
+  expect_error({"merge", dir + "/s0", dir + "/empty", "--out", dir + "/m"},
+               "empty: not a finished shard");
   expect_error({"merge", dir + "/s0", dir + "/s1", "--out", dir + "/s1"}, "is one of the shards");
-  // Usage errors: exit 2.
-  for (const auto& [args, text] : std::vector<std::pair<std::vector<std::string>, std::string>>{
-           {{"validate", Scene("bridge"), "--shard", "3/3", "--out", dir + "/x"}, "expected I/N with 0 <= I < N"},
-           {{"validate", Scene("bridge"), "--shard", "1/2"}, "--shard needs --out"}}) {
-    const auto r = RunAsmv(args);
-    EXPECT_NE(r.exit_code, 0) << r.err;
-    EXPECT_THAT(r.err, HasSubstr(text));
-  }
+  expect_error({"validate", Scene("bridge"), "--shard", "3/3", "--out", dir + "/x"},
+               "--shard: expected I/N with 0 <= I < N");
+  // A usage error: exit 2.
+  const auto r = RunAsmv({"validate", Scene("bridge"), "--shard", "1/2"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("--shard needs --out"));
 }
 
 // Two good scenes and a broken one (its scene.yaml is not YAML): both good scenes get the
@@ -99,7 +104,8 @@ TEST(BatchCommandTest, GoodScenesRunAndABrokenOneIsReported) {
   const std::string broken = testing::WriteFile(dir + "/broken/scene.yaml", "parts: [unclosed\n");
   const auto alone = RunAsmv({"validate", Scene("die-set"), "--out", dir + "/alone"});
   ASSERT_EQ(alone.exit_code, 0) << alone.err;
-  const auto r = RunAsmv({"batch", Scene("die-set"), dir + "/broken", Scene("bridge"), "--out", dir + "/batch", "--jobs", "2"});
+  const auto r = RunAsmv({"batch", Scene("die-set"), dir + "/broken", Scene("bridge"), "--out",
+                          dir + "/batch", "--jobs", "2"});
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_THAT(r.err, HasSubstr("1 of 3 scenes failed"));
   const nlohmann::json summary = ReadJson(dir + "/batch/summary.json");
@@ -125,12 +131,15 @@ TEST(BatchCommandTest, GoodScenesRunAndABrokenOneIsReported) {
   EXPECT_EQ(bridge["all_feasible_counts"]["unstable"], "4");
   EXPECT_EQ(bridge["all_feasible_counts"]["blocked"], "3");
   for (const char* file : kComparedFiles) {
-    EXPECT_EQ(testing::ReadFile(dir + "/alone/" + file), testing::ReadFile(dir + "/batch/die-set/" + file)) << file;
+    EXPECT_EQ(testing::ReadFile(dir + "/alone/" + file),
+              testing::ReadFile(dir + "/batch/die-set/" + file))
+        << file;
   }
   EXPECT_THAT(r.out, HasSubstr("broken"));
   EXPECT_THAT(r.out, HasSubstr("failed: "));
   // Two scenes of the same name get folders of their own.
-  const auto twice = RunAsmv({"batch", Scene("die-set"), Scene("die-set") + "/scene.yaml", "--out", dir + "/twice"});
+  const auto twice = RunAsmv(
+      {"batch", Scene("die-set"), Scene("die-set") + "/scene.yaml", "--out", dir + "/twice"});
   ASSERT_EQ(twice.exit_code, 0) << twice.err;
   EXPECT_EQ(ReadJson(dir + "/twice/summary.json")["scenes"][1]["folder"], "die-set-2");
   EXPECT_TRUE(fs::exists(dir + "/twice/die-set-2/summary.json"));

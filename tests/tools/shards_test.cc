@@ -1,5 +1,7 @@
 // Shards of a validation run: parsing I/N, and the share of each shard.
 
+#include "tools/validation_run/shards.h"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -9,7 +11,6 @@
 #include <vector>
 
 #include "tests/test_support.h"
-#include "tools/validation_run/shards.h"
 
 namespace asmv::run {
 namespace {
@@ -82,7 +83,8 @@ TEST(ShardsTest, ManifestRoundTripsAndAMissingOneIsNamed) {
   RemoveShardManifest(dir);
   testing::ExpectError([&] { ReadShardManifest(dir); }, {dir, "not a finished shard"});
   testing::WriteFile(dir + "/shard.json", "{\"scene\": 3}\n");
-  testing::ExpectError([&] { ReadShardManifest(dir); }, {dir + "/shard.json", "not a shard manifest"});
+  testing::ExpectError([&] { ReadShardManifest(dir); },
+                       {dir + "/shard.json", "not a shard manifest"});
 }
 
 }  // namespace

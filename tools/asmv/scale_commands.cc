@@ -152,7 +152,9 @@ void AddScaleCommands(CLI::App& app) {
   merge->add_option("DIR", merge_args->shards, "The shard folders, every shard of the run once")
       ->required()
       ->check(CLI::ExistingDirectory);
-  merge->add_option("--out", merge_args->out, "Write sequences.jsonl, summary.json, lattice.jsonl and run.json here")
+  merge
+      ->add_option("--out", merge_args->out,
+                   "Write sequences.jsonl, summary.json, lattice.jsonl and run.json here")
       ->required();
   merge->add_option("--jobs", merge_args->jobs, "Worker threads; results do not depend on it")
       ->capture_default_str()
@@ -169,8 +171,11 @@ void AddScaleCommands(CLI::App& app) {
       "Validate every feasible sequence of many scenes: a folder and a summary row per scene;\n"
       "a scene that fails is reported and the others still run");
   batch->add_option("SCENE", batch_args->scenes, "Scene folders or scene.yaml files")->required();
-  batch->add_option("--out", batch_args->out, "A folder per scene and summary.json go here")->required();
-  batch->add_option("--jobs", batch_args->jobs, "Worker threads per scene; results do not depend on it")
+  batch->add_option("--out", batch_args->out, "A folder per scene and summary.json go here")
+      ->required();
+  batch
+      ->add_option("--jobs", batch_args->jobs,
+                   "Worker threads per scene; results do not depend on it")
       ->capture_default_str()
       ->check(Positive());
   batch->callback([batch_args] { RunBatch(*batch_args); });

@@ -78,7 +78,8 @@ run::ValidationRequest RequestOf(const ValidateArguments& args) {
 
 // --shard I/N: this shard's share of the settles, journalled in --out, then its manifest.
 void RunShard(const ValidateArguments& args) {
-  if (args.out.empty()) throw CLI::ValidationError("--shard needs --out DIR (the shard's own folder)");
+  if (args.out.empty())
+    throw CLI::ValidationError("--shard needs --out DIR (the shard's own folder)");
   const run::ShardSpec shard = run::ParseShard(args.shard);
   Progress progress("settling subassemblies");
   run::ValidationRequest request = RequestOf(args);
@@ -88,9 +89,11 @@ void RunShard(const ValidateArguments& args) {
   const std::vector<planner::PartSet> unsettled = validation.Unsettled();
   const std::vector<planner::PartSet> share = run::ShareOf(unsettled, shard);
   validation.Settle(share);
-  run::WriteShardManifest(args.out, {args.scene, request.selection, shard, validation.resumed() + share.size()});
+  run::WriteShardManifest(
+      args.out, {args.scene, request.selection, shard, validation.resumed() + share.size()});
   std::cout << "shard " << args.shard << ": settled " << share.size() << " subassemblies"
-            << (validation.resumed() ? " (" + std::to_string(validation.resumed()) + " from before)" : "")
+            << (validation.resumed() ? " (" + std::to_string(validation.resumed()) + " from before)"
+                                     : "")
             << " in " << args.out << "/\njoin the shards with: asmv merge DIR... --out DIR\n";
 }
 
@@ -98,7 +101,8 @@ void RunShard(const ValidateArguments& args) {
 // Under mpirun: every rank plans; rank 0 hands out the settles, adopts the results, judges,
 // prints and writes; the other ranks write and print nothing.
 void RunValidateRanks(const ValidateArguments& args) {
-  if (!args.shard.empty()) throw CLI::ValidationError("--shard runs without mpirun (one process per shard)");
+  if (!args.shard.empty())
+    throw CLI::ValidationError("--shard runs without mpirun (one process per shard)");
   mpi::Session session;
   const bool root = session.rank() == 0;
   run::ValidationRequest request = RequestOf(args);
@@ -126,9 +130,9 @@ void RunValidateRanks(const ValidateArguments& args) {
   Progress progress("settling subassemblies on " + std::to_string(session.size()) + " ranks");
   run::ValidationOutputs outputs;
   try {
-    const mpi::DistributionStats stats = mpi::SettleAcrossRanks(
-        session, *validation, validation->Unsettled(), {},
-        [&progress](size_t done, size_t total) { progress(done, total); });
+    const mpi::DistributionStats stats =
+        mpi::SettleAcrossRanks(session, *validation, validation->Unsettled(), {},
+                               [&progress](size_t done, size_t total) { progress(done, total); });
     outputs = validation->Finish();
     outputs.run["distribution"] = mpi::DistributionJson(stats);
   } catch (const std::exception& e) {
@@ -195,7 +199,8 @@ void PrintValidation(const run::ValidationOutputs& outputs, const PrintOptions& 
   }
   std::cout << "\n\n";
   std::cout << "rank      verdict      step part              cause\n";
-  const size_t shown = options.show == 0 ? rows.size() : std::min<size_t>(rows.size(), options.show);
+  const size_t shown =
+      options.show == 0 ? rows.size() : std::min<size_t>(rows.size(), options.show);
   for (size_t k = 0; k < shown; ++k) {
     const Json& row = rows[k];
     std::string rank = row["rank"].is_null() ? "-" : row["rank"].get<std::string>();
@@ -210,11 +215,16 @@ void PrintValidation(const run::ValidationOutputs& outputs, const PrintOptions& 
     std::cout << rank << " " << verdict << " " << step << " " << part << " " << cause << '\n';
   }
   if (shown < rows.size()) {
-    std::cout << "... " << rows.size() - shown << " more" << (options.out_dir.empty() ? " (--show 0 lists all)" : " in " + (fs::path(options.out_dir) / "sequences.jsonl").string()) << '\n';
+    std::cout << "... " << rows.size() - shown << " more"
+              << (options.out_dir.empty()
+                      ? " (--show 0 lists all)"
+                      : " in " + (fs::path(options.out_dir) / "sequences.jsonl").string())
+              << '\n';
   }
-  if (!options.out_dir.empty()) std::cout << "\nresults in " << options.out_dir << "/ (sequences.jsonl, summary.json, lattice.jsonl, run.json)\n";
+  if (!options.out_dir.empty())
+    std::cout << "\nresults in " << options.out_dir
+              << "/ (sequences.jsonl, summary.json, lattice.jsonl, run.json)\n";
 }
-
 
 void AddValidateCommand(CLI::App& app) {
   auto args = std::make_shared<ValidateArguments>();

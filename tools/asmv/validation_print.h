@@ -18,7 +18,8 @@ class Progress {
  public:
   explicit Progress(const std::string& what) : what_(what), terminal_(isatty(STDERR_FILENO)) {}
   void operator()(size_t done, size_t total) {
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     const double rate = elapsed > 0 ? done / elapsed : 0;
     const double eta = rate > 0 ? (total - done) / rate : 0;
     if (terminal_) {
@@ -30,7 +31,8 @@ class Progress {
       if (done == total) std::fprintf(stderr, "\n");
     } else if (done == total || done * 10 / std::max<size_t>(total, 1) > last_tenth_) {
       last_tenth_ = done * 10 / std::max<size_t>(total, 1);
-      std::fprintf(stderr, "asmv: %s %zu/%zu (%.1f/s, ETA %.0f s)\n", what_.c_str(), done, total, rate, eta);
+      std::fprintf(stderr, "asmv: %s %zu/%zu (%.1f/s, ETA %.0f s)\n", what_.c_str(), done, total,
+                   rate, eta);
     }
   }
 

@@ -176,7 +176,8 @@ DistributionStats SettleAcrossRanks(const Session& session, run::ValidationRun& 
       } catch (const nlohmann::json::parse_error&) {
         throw Error(where + ": not JSON");
       }
-      if (!reply.contains("settles") || !reply["settles"].is_array() || !reply.contains("seconds")) {
+      if (!reply.contains("settles") || !reply["settles"].is_array() ||
+          !reply.contains("seconds")) {
         throw Error(where + ": expected {\"seconds\", \"settles\"}");
       }
       for (const Json& line : reply["settles"]) {

@@ -34,7 +34,9 @@ SequenceSelection::Kind KindOfName(const std::string& name, const std::string& w
   throw Error(where + ": unknown selection '" + name + "'");
 }
 
-std::string ManifestPath(const std::string& dir) { return (fs::path(dir) / kShardManifestName).string(); }
+std::string ManifestPath(const std::string& dir) {
+  return (fs::path(dir) / kShardManifestName).string();
+}
 
 }  // namespace
 
@@ -59,7 +61,8 @@ ShardSpec ParseShard(const std::string& text) {
 std::vector<PartSet> ShareOf(const std::vector<PartSet>& sets, ShardSpec shard) {
   std::vector<PartSet> share;
   for (const PartSet& parts : sets) {
-    if (Fnv1a(parts.words()) % static_cast<uint64_t>(shard.count) == static_cast<uint64_t>(shard.index)) {
+    if (Fnv1a(parts.words()) % static_cast<uint64_t>(shard.count) ==
+        static_cast<uint64_t>(shard.index)) {
       share.push_back(parts);
     }
   }
@@ -113,7 +116,8 @@ ShardManifest ReadShardManifest(const std::string& dir) {
   return manifest;
 }
 
-ValidationOutputs MergeShards(const std::vector<std::string>& shard_dirs, ValidationRequest request) {
+ValidationOutputs MergeShards(const std::vector<std::string>& shard_dirs,
+                              ValidationRequest request) {
   if (shard_dirs.empty()) throw Error("merge: no shard folders given");
   std::vector<ShardManifest> manifests;
   for (const std::string& dir : shard_dirs) manifests.push_back(ReadShardManifest(dir));
@@ -135,13 +139,14 @@ ValidationOutputs MergeShards(const std::vector<std::string>& shard_dirs, Valida
       throw Error(shard_dirs[k] + ": shard " + std::to_string(m.shard.index) + " is given twice");
     }
     if (fs::weakly_canonical(shard_dirs[k]) == out) {
-      throw Error("merge: --out " + request.out_dir + " is one of the shards; choose another folder");
+      throw Error("merge: --out " + request.out_dir +
+                  " is one of the shards; choose another folder");
     }
   }
   for (int index = 0; index < first.shard.count; ++index) {
     if (!seen.count(index)) {
-      throw Error("merge: shard " + std::to_string(index) + "/" + std::to_string(first.shard.count) +
-                  " is missing");
+      throw Error("merge: shard " + std::to_string(index) + "/" +
+                  std::to_string(first.shard.count) + " is missing");
     }
   }
   request.scene_path = first.scene;
@@ -149,7 +154,8 @@ ValidationOutputs MergeShards(const std::vector<std::string>& shard_dirs, Valida
   request.resume = false;
   ValidationRun run(request);
   for (const std::string& dir : shard_dirs) {
-    for (auto& [parts, result] : ReadSettles((fs::path(dir) / kSettleJournalName).string(), run.plan().parts)) {
+    for (auto& [parts, result] :
+         ReadSettles((fs::path(dir) / kSettleJournalName).string(), run.plan().parts)) {
       run.Adopt(parts, std::move(result));
     }
   }

@@ -53,6 +53,7 @@ ShardManifest ReadShardManifest(const std::string& dir);
 /// run.json, which also says "merged_shards". Throws asmv::Error for a folder that is not a
 /// finished shard, shards of different runs, a shard missing or given twice, an output
 /// folder that is one of the shards, and as ValidationRun does.
-ValidationOutputs MergeShards(const std::vector<std::string>& shard_dirs, ValidationRequest request);
+ValidationOutputs MergeShards(const std::vector<std::string>& shard_dirs,
+                              ValidationRequest request);
 
 }  // namespace asmv::run

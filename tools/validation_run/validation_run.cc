@@ -1,5 +1,6 @@
 #include "tools/validation_run/validation_run.h"
 
+#include <chrono>
 #include <filesystem>
 #include <utility>
 
@@ -185,9 +186,18 @@ std::vector<PartSet> ValidationRun::Unsettled() const {
 }
 
 void ValidationRun::Settle(const std::vector<PartSet>& sets) {
-  sim::PhaseClock phases(timings_);
+  const auto start = std::chrono::steady_clock::now();
   validator_->Settle(sets);
-  phases.Done("settling");
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // Several calls (the chunks of a distributed run) add up to one phase.
+  for (sim::PlanPhase& phase : timings_) {
+    if (phase.name == "settling") {
+      phase.wall_s += seconds;
+      return;
+    }
+  }
+  timings_.push_back({"settling", seconds});
 }
 
 void ValidationRun::Adopt(const PartSet& parts, sim::StabilityResult result) {
@@ -197,12 +207,14 @@ void ValidationRun::Adopt(const PartSet& parts, sim::StabilityResult result) {
 
 Json ValidationRun::SettleRecord(const PartSet& parts) const {
   const std::shared_ptr<const sim::StabilityResult> result = validator_->Settled(parts);
-  if (!result) throw Error("SettleRecord: a subassembly of " + std::to_string(parts.count()) + " parts is not settled yet");
+  if (!result)
+    throw Error("SettleRecord: a subassembly of " + std::to_string(parts.count()) +
+                " parts is not settled yet");
   return report::SubassemblyJson(parts, *result, plan_->parts);
 }
 
-std::pair<PartSet, sim::StabilityResult> ValidationRun::ReadSettleRecord(const Json& record,
-                                                                        const std::string& where) const {
+std::pair<PartSet, sim::StabilityResult> ValidationRun::ReadSettleRecord(
+    const Json& record, const std::string& where) const {
   return report::SubassemblyFromJson(record, plan_->parts, where);
 }
 

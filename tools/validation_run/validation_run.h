@@ -109,7 +109,8 @@ class ValidationRun {
   /// The subassemblies the selection (and the taught sequence) passes through that are not
   /// settled yet, in a fixed order (sorted by their bits).
   std::vector<planner::PartSet> Unsettled() const;
-  /// Settles `sets` here with `jobs` threads, journalling each as it finishes.
+  /// Settles `sets` here with `jobs` threads, journalling each as it finishes. The wall
+  /// time of every call adds up to run.json's "settling".
   void Settle(const std::vector<planner::PartSet>& sets);
   /// Takes `result`, computed elsewhere, as the settle of `parts`, and journals it.
   void Adopt(const planner::PartSet& parts, sim::StabilityResult result);
@@ -118,8 +119,8 @@ class ValidationRun {
   Json SettleRecord(const planner::PartSet& parts) const;
   /// Reads a SettleRecord back (report::SubassemblyFromJson); `where` names its origin in
   /// the message of the asmv::Error thrown for a record that is not one.
-  std::pair<planner::PartSet, sim::StabilityResult> ReadSettleRecord(const Json& record,
-                                                                     const std::string& where) const;
+  std::pair<planner::PartSet, sim::StabilityResult> ReadSettleRecord(
+      const Json& record, const std::string& where) const;
 
   /// Judges every selected sequence and the taught one, settling on demand whatever is still
   /// unsettled; with --all, counts every feasible sequence by first failure on the lattice.
