@@ -97,6 +97,8 @@ std::string CommandCacheDir() {
   return dir;
 }
 
+std::string AsmvBinary() { return ASMV_BINARY; }
+
 CommandResult RunProgram(const std::string& program, const std::vector<std::string>& args,
                          const CommandEnvironment& environment) {
   const std::string dir = MakeTempDir();

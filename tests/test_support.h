@@ -55,6 +55,9 @@ CommandResult RunAsmv(const std::vector<std::string>& args,
 CommandResult RunProgram(const std::string& program, const std::vector<std::string>& args,
                          const CommandEnvironment& environment = {});
 
+/// The path of the built `asmv` binary.
+std::string AsmvBinary();
+
 /// Starts the built `asmv` binary with `args` and `environment` in the background, with the
 /// cache of RunAsmv (unless `environment` sets or unsets ASMV_CACHE_DIR) and standard output
 /// and error discarded, and returns its process id (for waitpid).

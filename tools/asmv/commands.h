@@ -37,5 +37,6 @@ void AddValidateCommand(CLI::App& app);  // validate                (validate_co
 void AddReplayCommand(CLI::App& app);    // replay                  (replay_command.cc)
 void AddRenderCommand(CLI::App& app);    // render                  (render_command.cc)
 void AddRunCommands(CLI::App& app);      // run, report             (run_command.cc)
+void AddScaleCommands(CLI::App& app);   // merge, batch            (scale_commands.cc)
 
 }  // namespace asmv::cli

@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   asmv::cli::AddReplayCommand(app);
   asmv::cli::AddRenderCommand(app);
   asmv::cli::AddRunCommands(app);
+  asmv::cli::AddScaleCommands(app);
 
   try {
     app.parse(argc, argv);

@@ -1,5 +1,6 @@
 #include "tools/validation_run/validation_run.h"
 
+#include <chrono>
 #include <filesystem>
 #include <utility>
 
@@ -159,10 +160,7 @@ ValidationRun::ValidationRun(ValidationRequest request) : request_(std::move(req
       throw Error(request_.out_dir + ": cannot create the output folder: " + error.message());
     }
     journal_.emplace((fs::path(request_.out_dir) / kSettleJournalName).string());
-    if (!request_.resume) {
-      journal_->Remove();
-      for (const char* name : kResultFiles) fs::remove(fs::path(request_.out_dir) / name, error);
-    }
+    if (!request_.resume) RemoveValidationOutputs(request_.out_dir);
   }
   sim::ValidationOptions options;
   options.jobs = request_.jobs;
@@ -197,14 +195,36 @@ std::vector<PartSet> ValidationRun::Unsettled() const {
 }
 
 void ValidationRun::Settle(const std::vector<PartSet>& sets) {
-  sim::PhaseClock phases(timings_);
+  const auto start = std::chrono::steady_clock::now();
   validator_->Settle(sets);
-  phases.Done("settling");
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // Several calls (the chunks of a distributed run) add up to one phase.
+  for (sim::PlanPhase& phase : timings_) {
+    if (phase.name == "settling") {
+      phase.wall_s += seconds;
+      return;
+    }
+  }
+  timings_.push_back({"settling", seconds});
 }
 
 void ValidationRun::Adopt(const PartSet& parts, sim::StabilityResult result) {
   if (journal_) journal_->Append(report::SubassemblyJson(parts, result, plan_->parts));
   validator_->Adopt(parts, std::make_shared<const sim::StabilityResult>(std::move(result)));
+}
+
+Json ValidationRun::SettleRecord(const PartSet& parts) const {
+  const std::shared_ptr<const sim::StabilityResult> result = validator_->Settled(parts);
+  if (!result)
+    throw Error("SettleRecord: a subassembly of " + std::to_string(parts.count()) +
+                " parts is not settled yet");
+  return report::SubassemblyJson(parts, *result, plan_->parts);
+}
+
+std::pair<PartSet, sim::StabilityResult> ValidationRun::ReadSettleRecord(
+    const Json& record, const std::string& where) const {
+  return report::SubassemblyFromJson(record, plan_->parts, where);
 }
 
 ValidationOutputs ValidationRun::Finish() {
@@ -302,6 +322,12 @@ ValidationOutputs ValidationRun::Finish() {
   run["sweeps"] = validator_->stats().sweeps;
   run["casts"] = validator_->stats().casts;
   return outputs;
+}
+
+void RemoveValidationOutputs(const std::string& out_dir) {
+  std::error_code ignored;
+  for (const char* name : kResultFiles) fs::remove(fs::path(out_dir) / name, ignored);
+  fs::remove(fs::path(out_dir) / kSettleJournalName, ignored);
 }
 
 void WriteValidationOutputs(const std::string& out_dir, const ValidationOutputs& outputs) {
