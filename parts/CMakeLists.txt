@@ -10,6 +10,7 @@ asmv_add_library(parts
     mesh_clip.cc
     mesh_import.cc
     mesh_repair.cc
+    repair_mesh.cc
     polygon_triangulation.cc
     shapes.cc
     surface_distance.cc

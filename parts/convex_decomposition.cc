@@ -1,8 +1,12 @@
 #include "parts/convex_decomposition.h"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
+#include <atomic>
+#include <exception>
+#include <thread>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -180,7 +184,8 @@ struct ConcavityCheck {
 // Refines one triangle; returns true when a sample exceeds `threshold`.
 bool RefineTriangle(const HullPlanes& planes, const Vector3d& a, const Vector3d& b,
                     const Vector3d& c, double threshold, double resolution, int level,
-                    ConcavityCheck& check) {
+                    ConcavityCheck& check, internal::WorkBudget& budget) {
+  if (!budget.Spend()) return false;  // the caller sees the budget spent
   const double bound = planes.TriangleBound(a, b, c);
   if (bound <= threshold) {
     check.bound = std::max(check.bound, bound);
@@ -204,10 +209,10 @@ bool RefineTriangle(const HullPlanes& planes, const Vector3d& a, const Vector3d&
     return false;
   }
   const Vector3d ab = 0.5 * (a + b), bc = 0.5 * (b + c), ca = 0.5 * (c + a);
-  return RefineTriangle(planes, a, ab, ca, threshold, resolution, level + 1, check) ||
-         RefineTriangle(planes, ab, b, bc, threshold, resolution, level + 1, check) ||
-         RefineTriangle(planes, ca, bc, c, threshold, resolution, level + 1, check) ||
-         RefineTriangle(planes, ab, bc, ca, threshold, resolution, level + 1, check);
+  return RefineTriangle(planes, a, ab, ca, threshold, resolution, level + 1, check, budget) ||
+         RefineTriangle(planes, ab, b, bc, threshold, resolution, level + 1, check, budget) ||
+         RefineTriangle(planes, ca, bc, c, threshold, resolution, level + 1, check, budget) ||
+         RefineTriangle(planes, ab, bc, ca, threshold, resolution, level + 1, check, budget);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -354,6 +359,7 @@ class Decomposer {
  public:
   Decomposer(const DecompositionOptions& options, std::string name, double diagonal)
       : options_(options),
+        budget_{options.max_work, 0},
         name_(std::move(name)),
         plane_tolerance_(std::max(1e-9 * diagonal, 1e-12)),
         reflex_tolerance_(std::max(1e-9 * diagonal, 1e-12)) {}
@@ -379,21 +385,31 @@ class Decomposer {
         result.fidelity.sliver_volume_m3 += std::max(0.0, internal::MeshVolume(piece.mesh));
         continue;
       }
+      if (budget_.exhausted()) {
+        // Out of budget: accepted as it is, with the bound its hull's planes give.
+        met = false;
+        max_bound = std::max(max_bound, CoarseBound(piece.mesh, planes));
+        result.pieces.push_back({hull.vertices});
+        result.fidelity.hull_volume_m3 += ConvexHullVolume(hull);
+        continue;
+      }
       std::vector<ReflexEdge> reflex = FindReflexEdges(piece.mesh, planes, reflex_tolerance_);
       ConcavityCheck check = Check(piece.mesh, planes, reflex);
+      if (budget_.exhausted()) check.exceeded = true;
       // The other direction: how far the hull's surface lies from the piece's (a thin
       // slab with a hole passes the first test, not this one).
       double excess = 0.0;
       if (!check.exceeded) {
         const internal::TriangleTree tree(piece.mesh);
-        excess = internal::MaxDistanceFromHull(hull, tree, ExcessStep(), options_.max_concavity_m);
-        if (excess > options_.max_concavity_m) check.exceeded = true;
+        excess = internal::MaxDistanceFromHull(hull, tree, ExcessStep(), options_.max_concavity_m,
+                                               &budget_);
+        if (excess > options_.max_concavity_m || budget_.exhausted()) check.exceeded = true;
       }
       bool accept = !check.exceeded;
       std::array<TriangleMesh, 2> sides;
       if (!accept) {
         if (open_count >= options_.max_pieces || piece.level >= kMaxLevel ||
-            !Split(piece.mesh, reflex, sides)) {
+            budget_.exhausted() || !Split(piece.mesh, reflex, sides)) {
           accept = true;
           met = false;
           log::Debug(name_ +
@@ -407,9 +423,10 @@ class Decomposer {
       if (accept) {
         max_bound =
             std::max(max_bound, check.exceeded ? CoarseBound(piece.mesh, planes) : check.bound);
-        if (check.exceeded) {
+        if (check.exceeded && !budget_.exhausted()) {
           const internal::TriangleTree tree(piece.mesh);
-          excess = internal::MaxDistanceFromHull(hull, tree, ExcessStep());
+          excess = internal::MaxDistanceFromHull(hull, tree, ExcessStep(),
+                                                 std::numeric_limits<double>::infinity(), &budget_);
         }
         max_excess = std::max(max_excess, excess);
         result.pieces.push_back({hull.vertices});
@@ -432,7 +449,11 @@ class Decomposer {
     f.max_concavity_m = max_bound;
     f.max_excess_m = max_excess;
     f.excess_sample_step_m = ExcessStep();
-    f.threshold_met = met;
+    f.threshold_met = met && !budget_.exhausted();
+    f.threshold_m = options_.max_concavity_m;
+    f.resolution_m = options_.concavity_resolution_m;
+    f.work = std::min(budget_.used, budget_.limit);
+    f.work_budget_exhausted = budget_.exhausted();
     return result;
   }
 
@@ -485,9 +506,10 @@ class Decomposer {
     }
     for (const Vector3i& t : mesh.triangles) {
       if (RefineTriangle(planes, mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]],
-                         threshold, options_.concavity_resolution_m, 0, check)) {
+                         threshold, options_.concavity_resolution_m, 0, check, budget_)) {
         return check;
       }
+      if (budget_.exhausted()) return check;
     }
     return check;
   }
@@ -543,6 +565,7 @@ class Decomposer {
     std::vector<Scored> valid;
     auto evaluate = [&](std::size_t first) {
       for (std::size_t i = first; i < candidates.size(); ++i) {
+        if (!budget_.Spend(static_cast<std::int64_t>(mesh.triangles.size()))) return;
         const std::array<SideStats, 2> cut = MeasureCut(mesh, candidates[i], plane_tolerance_);
         if (cut[0].volume <= min_side || cut[1].volume <= min_side) continue;
         double excess[2];
@@ -617,6 +640,8 @@ class Decomposer {
   static constexpr double kMergeVolumeTolerance = 1e-9;
 
   const DecompositionOptions& options_;
+  // Spent by the const measurements too: the budget is bookkeeping, not state of the result.
+  mutable internal::WorkBudget budget_;
   const std::string name_;
   const double plane_tolerance_;
   const double reflex_tolerance_;
@@ -633,6 +658,10 @@ void ValidateOptions(const DecompositionOptions& options, const std::string& nam
     bad("concavity_resolution_m must be a positive length in metres");
   }
   if (options.max_pieces < 1) bad("max_pieces must be at least 1");
+  if (!(options.max_concavity_fraction >= 0.0 && options.max_concavity_fraction < 1.0)) {
+    bad("max_concavity_fraction must be at least 0 and less than 1");
+  }
+  if (options.max_work < 1) bad("max_work must be at least 1");
   if (options.reflex_edge_candidates < 1) bad("reflex_edge_candidates must be at least 1");
 }
 
@@ -650,10 +679,45 @@ Decomposition Decompose(const TriangleMesh& mesh, const DecompositionOptions& op
     }
   }
   PreparedMesh prepared = PrepareMesh(mesh, name);
-  Decomposer decomposer(options, name, Diagonal(prepared.mesh.vertices));
+  const Eigen::Isometry3d X_PC =
+      options.canonical_frame ? CanonicalFrameOf(prepared.mesh) : Eigen::Isometry3d::Identity();
+  if (options.canonical_frame) {
+    // Coordinates in C are rounded to a power-of-two grid of about 1e-9 of the part's
+    // size, so that the rounding of moving the mesh (about 1e-16 of its size) leaves them
+    // the same bits, and with them every decision of the decomposition.
+    const Eigen::Isometry3d X_CP = X_PC.inverse();
+    double reach = 0.0;
+    for (Vector3d& v : prepared.mesh.vertices) {
+      v = X_CP * v;
+      reach = std::max(reach, v.cwiseAbs().maxCoeff());
+    }
+    constexpr int kGridBits = 30;
+    const double step = std::ldexp(1.0, std::ilogb(std::max(reach, 1e-300)) - kGridBits);
+    for (Vector3d& v : prepared.mesh.vertices) {
+      for (int k = 0; k < 3; ++k) v[k] = std::round(v[k] / step) * step;
+    }
+  }
+  DecompositionOptions effective = options;
+  if (options.max_concavity_fraction > 0.0) {
+    Vector3d lo = prepared.mesh.vertices.front(), hi = lo;
+    for (const Vector3d& v : prepared.mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+    const double ratio = DecompositionOptions{}.concavity_resolution_m / DecompositionOptions{}.max_concavity_m;
+    effective.max_concavity_m = options.max_concavity_fraction * (hi - lo).maxCoeff();
+    effective.concavity_resolution_m = ratio * effective.max_concavity_m;
+  }
+  Decomposer decomposer(effective, name, Diagonal(prepared.mesh.vertices));
   Decomposition result = decomposer.Run(prepared.mesh);
+  if (options.canonical_frame) {
+    for (ConvexPiece& piece : result.pieces) {
+      for (Vector3d& p : piece.points_P) p = X_PC * p;
+    }
+  }
   result.fidelity.t_junctions_repaired = prepared.t_junctions;
   result.fidelity.degenerate_triangles_dropped = prepared.degenerate;
+  if (result.fidelity.work_budget_exhausted) {
+    log::Debug(name + ": the decomposition stopped at its work budget of " +
+               std::to_string(options.max_work) + " steps");
+  }
   if (!cache_dir.empty()) {
     try {
       internal::StoreCachedDecomposition(cache_dir, key, result);
@@ -662,6 +726,134 @@ Decomposition Decompose(const TriangleMesh& mesh, const DecompositionOptions& op
     }
   }
   return result;
+}
+
+std::vector<Decomposition> DecomposeEach(const std::vector<const TriangleMesh*>& meshes,
+                                         const std::vector<DecompositionOptions>& options,
+                                         int jobs) {
+  ASMV_CHECK(options.size() == 1 || options.size() == meshes.size());
+  const std::size_t n = meshes.size();
+  std::vector<Decomposition> results(n);
+  std::vector<std::exception_ptr> errors(n);
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t i = next++; i < n; i = next++) {
+      try {
+        results[i] = Decompose(*meshes[i], options.size() == 1 ? options[0] : options[i]);
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+    }
+  };
+  const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t threads =
+      std::min<std::size_t>(n, jobs > 0 ? static_cast<std::size_t>(jobs) : hardware);
+  std::vector<std::thread> workers;
+  for (std::size_t t = 1; t < threads; ++t) workers.emplace_back(work);
+  work();
+  for (std::thread& worker : workers) worker.join();
+  for (const std::exception_ptr& error : errors) {
+    if (error) std::rethrow_exception(error);
+  }
+  return results;
+}
+
+namespace {
+
+// Of the vertices, the first (in index order) of those whose `measure` is largest (within
+// a relative 1e-9, rounding), or -1 when every measure is zero.
+template <typename Measure>
+int FirstFarthest(const TriangleMesh& mesh, Measure measure) {
+  double largest = 0.0;
+  for (const Vector3d& v : mesh.vertices) largest = std::max(largest, measure(v));
+  if (!(largest > 0.0)) return -1;
+  constexpr double kTie = 1e-9;
+  for (int i = 0; i < static_cast<int>(mesh.vertices.size()); ++i) {
+    if (measure(mesh.vertices[i]) >= (1.0 - kTie) * largest) return i;
+  }
+  return -1;
+}
+
+}  // namespace
+
+Eigen::Isometry3d CanonicalFrameOf(const TriangleMesh& mesh) {
+  using Eigen::Matrix3d;
+  // Moments of the volume, about the mean vertex (keeps the sums small).
+  Vector3d origin = Vector3d::Zero();
+  for (const Vector3d& v : mesh.vertices) origin += v;
+  origin /= static_cast<double>(std::max<std::size_t>(1, mesh.vertices.size()));
+  double volume = 0.0;
+  Vector3d first = Vector3d::Zero();
+  Matrix3d second = Matrix3d::Zero();
+  for (const Vector3i& t : mesh.triangles) {
+    const Vector3d a = mesh.vertices[t[0]] - origin, b = mesh.vertices[t[1]] - origin,
+                   c = mesh.vertices[t[2]] - origin;
+    const double v = a.dot(b.cross(c)) / 6.0;
+    const Vector3d s = a + b + c;
+    volume += v;
+    first += v * s / 4.0;
+    // Second moment of the tetrahedron (0, a, b, c): V / 20 (a a' + b b' + c c' + s s').
+    second += v / 20.0 * (a * a.transpose() + b * b.transpose() + c * c.transpose() + s * s.transpose());
+  }
+  Eigen::Isometry3d X_PC = Eigen::Isometry3d::Identity();
+  if (!(volume > 0.0) || !std::isfinite(volume)) {
+    X_PC.translation() = origin;
+    return X_PC;
+  }
+  const Vector3d centroid = first / volume;
+  const Matrix3d spread = second - volume * centroid * centroid.transpose();
+  const Eigen::SelfAdjointEigenSolver<Matrix3d> eigen(spread);
+  const Vector3d lambda = eigen.eigenvalues();  // increasing
+  const Matrix3d& Q = eigen.eigenvectors();
+  const Vector3d p_PC = origin + centroid;
+  auto offset = [&](const Vector3d& v) { return v - p_PC; };
+  // The axis e pointing towards the first vertex farthest along +-e.
+  auto signed_axis = [&](Vector3d e) {
+    const int i = FirstFarthest(mesh, [&](const Vector3d& v) { return std::abs(e.dot(offset(v))); });
+    if (i >= 0 && e.dot(offset(mesh.vertices[i])) < 0) e = -e;
+    return e;
+  };
+  // The unit direction in the plane of u and w towards the first vertex farthest from it.
+  auto in_plane = [&](const Vector3d& u, const Vector3d& w) {
+    auto projected = [&](const Vector3d& v) {
+      return Eigen::Vector2d(u.dot(offset(v)), w.dot(offset(v)));
+    };
+    const int i = FirstFarthest(mesh, [&](const Vector3d& v) { return projected(v).norm(); });
+    if (i < 0) return u;
+    const Eigen::Vector2d d = projected(mesh.vertices[i]).normalized();
+    return Vector3d(d.x() * u + d.y() * w);
+  };
+  constexpr double kEqualSpread = 1e-6;  // relative to the largest: the axes are not defined
+  const double tolerance = kEqualSpread * std::abs(lambda[2]);
+  const bool equal01 = lambda[1] - lambda[0] <= tolerance;
+  const bool equal12 = lambda[2] - lambda[1] <= tolerance;
+  Vector3d x, y, z;
+  if (!equal01 && !equal12) {
+    x = signed_axis(Q.col(0));
+    y = signed_axis(Q.col(1));
+    z = x.cross(y);
+  } else if (equal01 && !equal12) {
+    z = signed_axis(Q.col(2));
+    x = in_plane(Q.col(0), Q.col(1));
+    y = z.cross(x);
+  } else if (!equal01 && equal12) {
+    x = signed_axis(Q.col(0));
+    y = in_plane(Q.col(1), Q.col(2));
+    z = x.cross(y);
+  } else {
+    const int i = FirstFarthest(mesh, [&](const Vector3d& v) { return offset(v).norm(); });
+    x = i >= 0 ? offset(mesh.vertices[i]).normalized() : Vector3d::UnitX();
+    const Vector3d u = x.unitOrthogonal();
+    y = in_plane(u, x.cross(u));
+    z = x.cross(y);
+  }
+  Matrix3d R;
+  R.col(0) = x.normalized();
+  R.col(1) = y.normalized();
+  R.col(2) = R.col(0).cross(R.col(1));
+  X_PC.linear() = R;
+  X_PC.translation() = p_PC;
+  return X_PC;
 }
 
 }  // namespace asmv::parts

@@ -28,6 +28,8 @@
 // file that is unreadable, of another format version or fails its checksum is ignored and
 // rewritten.
 
+#include <Eigen/Geometry>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -52,6 +54,16 @@ struct DecompositionOptions {
   int max_pieces = 2048;
   /// Reflex edges tried as cut planes per split (the deepest ones).
   int reflex_edge_candidates = 8;
+  /// When positive, the threshold relative to the part's size: max_concavity_m is replaced
+  /// by this fraction of the largest side of the mesh's bounding box in its canonical frame,
+  /// and concavity_resolution_m by the same fraction of it as they have by default (1/10).
+  /// E.g. 0.01 for 1%.
+  double max_concavity_fraction = 0.0;
+  /// Decompose in the mesh's canonical frame (see the file comment); false: in P as given.
+  bool canonical_frame = true;
+  /// Work budget per mesh in elementary steps (see the file comment). The shipped scenes'
+  /// parts take at most a few million; the default stops a runaway within tens of seconds.
+  std::int64_t max_work = 200'000'000;
   /// Directory of the cache (created when missing), read and written; empty: no cache. Not
   /// part of the cache key.
   std::string cache_dir;
@@ -90,6 +102,13 @@ struct DecompositionFidelity {
   /// piece covers; volume_error counts it as missing hull volume).
   int slivers_dropped = 0;
   double sliver_volume_m3 = 0.0;
+  /// The threshold and resolution used (max_concavity_fraction turned into lengths).
+  double threshold_m = 0.0;
+  double resolution_m = 0.0;
+  /// Work spent (DecompositionOptions::max_work), and whether the budget ran out (then
+  /// threshold_met is false and the remaining pieces were accepted unchecked).
+  std::int64_t work = 0;
+  bool work_budget_exhausted = false;
 };
 
 /// Convex pieces of a mesh and their fidelity.
@@ -106,5 +125,22 @@ struct Decomposition {
 /// open edge in millimetres), is inward-oriented or has no volume, or when the options
 /// are invalid. A cache that cannot be written is not an error (the result is returned).
 Decomposition Decompose(const TriangleMesh& mesh, const DecompositionOptions& options = {});
+
+/// Decomposes `meshes[i]` with `options[i]` (one entry for all, or one per mesh) on `jobs`
+/// threads (0: one per hardware thread), each mesh on one thread: the results, in order,
+/// are those of Decompose whatever `jobs`. Throws the error of the first mesh (in order)
+/// that fails.
+std::vector<Decomposition> DecomposeEach(const std::vector<const TriangleMesh*>& meshes,
+                                         const std::vector<DecompositionOptions>& options,
+                                         int jobs);
+
+/// The canonical frame C of a closed, outward `mesh` in its frame P, X_PC: origin at the
+/// centroid of its volume, axes along the principal axes of its volume's second moment,
+/// in increasing order of spread (x the least). Each axis points towards the
+/// first vertex (in index order) of those farthest along it; where two or three spreads
+/// are equal (within 1e-6 of the largest), the first axis of that set points towards the
+/// first vertex farthest from the others' axis. Right-handed. Placing the mesh elsewhere
+/// (moving its vertices by X_QP) gives X_QP * X_PC, up to rounding.
+Eigen::Isometry3d CanonicalFrameOf(const TriangleMesh& mesh);
 
 }  // namespace asmv::parts

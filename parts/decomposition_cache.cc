@@ -19,11 +19,12 @@ namespace asmv::parts::internal {
 namespace {
 
 constexpr char kMagic[8] = {'A', 'S', 'M', 'V', 'C', 'D', 'E', 'C'};
-constexpr std::uint32_t kFormatVersion = 2;
+constexpr std::uint32_t kFormatVersion = 3;
 // Bump when the decomposition algorithm changes its results: old files then miss.
 // 2: slivers dropped and counted, flat regions of each side merged after a cut, hulls
 //    without inverted faces.
-constexpr std::uint64_t kAlgorithmVersion = 2;
+// 3: decomposed in the canonical frame, work budget, relative threshold.
+constexpr std::uint64_t kAlgorithmVersion = 3;
 
 // FNV-1a, 64 bit.
 struct Fnv1a {
@@ -120,16 +121,19 @@ std::optional<Decomposition> Parse(const std::string& bytes, const CacheKey& key
   if (stored.primary != key.primary || stored.secondary != key.secondary) return std::nullopt;
   Decomposition d;
   DecompositionFidelity& f = d.fidelity;
-  std::uint8_t met = 0;
+  std::uint8_t met = 0, exhausted = 0;
   if (!in.Get(f.piece_count) || !in.GetFinite(f.mesh_volume_m3) ||
       !in.GetFinite(f.hull_volume_m3) || !in.GetFinite(f.volume_error) ||
       !in.GetFinite(f.max_concavity_m) || !in.GetFinite(f.max_excess_m) ||
       !in.GetFinite(f.excess_sample_step_m) || !in.Get(met) || met > 1 ||
       !in.Get(f.t_junctions_repaired) || !in.Get(f.degenerate_triangles_dropped) ||
-      !in.Get(f.slivers_dropped) || f.slivers_dropped < 0 || !in.GetFinite(f.sliver_volume_m3)) {
+      !in.Get(f.slivers_dropped) || f.slivers_dropped < 0 || !in.GetFinite(f.sliver_volume_m3) ||
+      !in.GetFinite(f.threshold_m) || !in.GetFinite(f.resolution_m) || !in.Get(f.work) ||
+      !in.Get(exhausted) || exhausted > 1) {
     return std::nullopt;
   }
   f.threshold_met = met == 1;
+  f.work_budget_exhausted = exhausted == 1;
   std::uint32_t pieces = 0;
   if (!in.Get(pieces) || static_cast<int>(pieces) != f.piece_count || f.piece_count < 0) {
     return std::nullopt;
@@ -168,6 +172,10 @@ CacheKey MakeCacheKey(const TriangleMesh& mesh, const DecompositionOptions& opti
   add(&options.concavity_resolution_m, sizeof(double));
   add(&options.max_pieces, sizeof(int));
   add(&options.reflex_edge_candidates, sizeof(int));
+  add(&options.max_concavity_fraction, sizeof(double));
+  const std::uint8_t canonical = options.canonical_frame ? 1 : 0;
+  add(&canonical, sizeof(canonical));
+  add(&options.max_work, sizeof(options.max_work));
   return {a.state, b.Value()};
 }
 
@@ -207,6 +215,10 @@ void StoreCachedDecomposition(const std::string& dir, const CacheKey& key,
   out.Put(f.degenerate_triangles_dropped);
   out.Put(f.slivers_dropped);
   out.Put(f.sliver_volume_m3);
+  out.Put(f.threshold_m);
+  out.Put(f.resolution_m);
+  out.Put(f.work);
+  out.Put(static_cast<std::uint8_t>(f.work_budget_exhausted ? 1 : 0));
   out.Put(static_cast<std::uint32_t>(decomposition.pieces.size()));
   for (const ConvexPiece& piece : decomposition.pieces) {
     out.Put(static_cast<std::uint32_t>(piece.points_P.size()));

@@ -5,7 +5,8 @@
 // (hex) of the mesh's vertex and triangle bytes, the options that change the result and
 // the algorithm version. Layout (little-endian, as written by this machine):
 //   8 bytes magic "ASMVCDEC", u32 format version, u64 key, u64 second key (a different
-//   hash of the same bytes), fidelity (i32 pieces, 6 f64, u8 threshold_met, 3 i32, f64),
+//   hash of the same bytes), fidelity (i32 pieces, 6 f64, u8 threshold_met, 3 i32, f64,
+//   threshold and resolution f64, i64 work, u8 work budget exhausted),
 //   u32 piece count, per piece u32 point count and 3 f64 per point, then a u64 checksum
 //   of everything before it.
 // A file that fails any check (size, magic, version, keys, checksum, non-finite values)

@@ -291,7 +291,7 @@ void AppendMesh(const TriangleMesh& other, TriangleMesh& mesh) {
   }
 }
 
-void WriteBinaryStl(const TriangleMesh& mesh, const std::string& path) {
+std::string BinaryStlBytes(const TriangleMesh& mesh) {
   static_assert(std::endian::native == std::endian::little, "binary STL is little-endian");
   std::string bytes(80, '\0');
   const std::string header = "binary STL, metres";
@@ -310,7 +310,11 @@ void WriteBinaryStl(const TriangleMesh& mesh, const std::string& path) {
     bytes.append(reinterpret_cast<const char*>(record), sizeof(record));
     bytes.append(2, '\0');  // attribute byte count
   }
-  WriteFileAtomically(path, bytes);
+  return bytes;
+}
+
+void WriteBinaryStl(const TriangleMesh& mesh, const std::string& path) {
+  WriteFileAtomically(path, BinaryStlBytes(mesh));
 }
 
 void WriteAsciiStl(const TriangleMesh& mesh, const std::string& path,

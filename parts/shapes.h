@@ -67,6 +67,9 @@ void AppendMesh(const TriangleMesh& other, TriangleMesh& mesh);
 /// naming `path` when it cannot be written.
 void WriteBinaryStl(const TriangleMesh& mesh, const std::string& path);
 
+/// The bytes WriteBinaryStl writes (for writing several files all or nothing).
+std::string BinaryStlBytes(const TriangleMesh& mesh);
+
 /// Same as WriteBinaryStl in ASCII STL (`solid <solid_name>`, 9 significant digits).
 void WriteAsciiStl(const TriangleMesh& mesh, const std::string& path,
                    const std::string& solid_name = "part");

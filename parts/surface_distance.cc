@@ -256,9 +256,10 @@ bool SegmentEntersTriangle(const Vector3d& p3, const Vector3d& q3, const Vector3
 
 class HullExcess {
  public:
-  HullExcess(const TriangleTree& tree, double resolution, double tolerance, double stop_above)
+  HullExcess(const TriangleTree& tree, double resolution, double tolerance, double stop_above,
+             WorkBudget* budget)
       : tree_(tree), resolution_(resolution), tolerance_(tolerance), stop_above_(stop_above),
-        regions_(tree.mesh(), tolerance) {}
+        budget_(budget), regions_(tree.mesh(), tolerance) {}
 
   Sample At(const Vector3d& p) const {
     const TriangleTree::Hit hit = tree_.Nearest(p);
@@ -284,6 +285,7 @@ class HullExcess {
   void Refine(const Sample& a, const Sample& b, const Sample& c, int level) {
     worst_ = std::max({worst_, a.d, b.d, c.d});
     if (worst_ > stop_above_) return;
+    if (budget_ && !budget_->Spend()) return;
     const double longest =
         std::max({(b.p - a.p).norm(), (c.p - b.p).norm(), (a.p - c.p).norm()});
     double bound = std::min({a.d, b.d, c.d}) + longest;
@@ -322,6 +324,7 @@ class HullExcess {
   const double resolution_;
   const double tolerance_;
   const double stop_above_;
+  WorkBudget* const budget_;
   const FlatRegions regions_;
   double worst_ = 0.0;
 };
@@ -329,16 +332,16 @@ class HullExcess {
 }  // namespace
 
 double MaxDistanceFromHull(const ConvexHull& hull, const TriangleTree& tree,
-                           double resolution_m, double stop_above_m) {
+                           double resolution_m, double stop_above_m, WorkBudget* budget) {
   // Points this close to the surface or a region's plane count as on it (rounding of
   // coordinates, far below any length that matters for collision).
   const double tolerance = 1e-3 * resolution_m;
-  HullExcess excess(tree, resolution_m, tolerance, stop_above_m);
+  HullExcess excess(tree, resolution_m, tolerance, stop_above_m, budget);
   std::vector<Sample> corners;
   for (const Vector3d& v : hull.vertices) corners.push_back(excess.At(v));
   for (const Eigen::Vector3i& t : hull.triangles) {
     excess.Refine(corners[t[0]], corners[t[1]], corners[t[2]], 0);
-    if (excess.worst() > stop_above_m) break;
+    if (excess.worst() > stop_above_m || (budget && budget->exhausted())) break;
   }
   return excess.worst();
 }

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -12,6 +13,18 @@
 #include "parts/mesh.h"
 
 namespace asmv::parts::internal {
+
+/// A budget of elementary steps shared by the parts of one decomposition.
+struct WorkBudget {
+  std::int64_t limit = std::numeric_limits<std::int64_t>::max();
+  std::int64_t used = 0;
+  /// Spends `steps`; false once the budget is spent.
+  bool Spend(std::int64_t steps = 1) {
+    used = used > limit - steps ? limit + 1 : used + steps;
+    return used <= limit;
+  }
+  bool exhausted() const { return used > limit; }
+};
 
 /// Closest point to `p` on the triangle (a, b, c) (any shape, degenerate included).
 Eigen::Vector3d ClosestPointOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
@@ -51,9 +64,10 @@ class TriangleTree {
 /// surface) exceeds the largest sampled value by more than `resolution_m`, down to
 /// triangles of that size. The result is a sampled value; the true maximum exceeds it by
 /// at most `resolution_m`. Stops early, with some value above `stop_above_m`, as soon as
-/// one is found.
+/// one is found, or when `budget` (if given; one unit per refined triangle) is spent.
 double MaxDistanceFromHull(const ConvexHull& hull, const TriangleTree& tree,
                            double resolution_m,
-                           double stop_above_m = std::numeric_limits<double>::infinity());
+                           double stop_above_m = std::numeric_limits<double>::infinity(),
+                           WorkBudget* budget = nullptr);
 
 }  // namespace asmv::parts::internal

@@ -68,9 +68,8 @@ PlanResult RunPlanPipeline(const PlanRequest& request) {
 
   ReplayOptions replay_options;
   replay_options.decomposition = request.options.decomposition;
-  for (const ScenePart& part : scene.parts) {
-    replay_options.part_shapes.push_back(PartCollisionShapes(part, replay_options.decomposition));
-  }
+  replay_options.part_shapes =
+      SceneCollisionShapes(scene, replay_options.decomposition, request.options.decomposition_jobs);
   clock.Done("collision shapes");
 
   result.replay = Replay(scene, result.trace, replay_options);

@@ -34,6 +34,9 @@ struct PlanOptions {
   /// For parts whose collision geometry is decomposed from the mesh; the caller chooses the
   /// cache (DecompositionOptions::cache_dir; empty: none).
   parts::DecompositionOptions decomposition;
+  /// Threads decomposing the parts' meshes, one mesh each (0: one per core); the result
+  /// does not depend on it.
+  int decomposition_jobs = 1;
 };
 
 /// What to plan: a scene file, or a scene already loaded.

@@ -14,6 +14,7 @@
 #include "tools/base/constants.h"
 #include "tools/base/error.h"
 #include "tools/base/log.h"
+#include "tools/base/number_format.h"
 
 namespace asmv::sim {
 namespace {
@@ -238,15 +239,15 @@ void MoveArm(const TraceTask& task, const ReplayRobot& robot, const ReplayWorld&
 
 }  // namespace
 
-std::vector<parts::CollisionShape> PartCollisionShapes(const ScenePart& part,
-                                                       const parts::DecompositionOptions& options) {
-  if (part.collision_source != CollisionSource::kDecompose) return part.collision_shapes;
-  parts::DecompositionOptions named = options;
-  named.mesh_name = part.mesh_path;
+namespace {
+
+// The pieces of a decomposition that span a volume (a sliver that spans none adds nothing
+// to the solid and cannot be swept), with a warning naming the part for those left out and
+// for a decomposition stopped by its work budget.
+std::vector<parts::CollisionShape> UsablePieces(const ScenePart& part, parts::Decomposition decomposition) {
   std::vector<parts::CollisionShape> shapes;
   int flat = 0;
-  for (parts::ConvexPiece& piece : parts::Decompose(part.mesh_P, named).pieces) {
-    // A sliver that spans no volume adds nothing to the solid and cannot be swept.
+  for (parts::ConvexPiece& piece : decomposition.pieces) {
     if (parts::ComputeConvexHull(piece.points_P).vertices.empty()) {
       ++flat;
       continue;
@@ -255,6 +256,66 @@ std::vector<parts::CollisionShape> PartCollisionShapes(const ScenePart& part,
   }
   if (flat > 0) {
     log::Warning(part.mesh_path + ": " + std::to_string(flat) + " flat convex piece(s) of the decomposition left out");
+  }
+  if (decomposition.fidelity.work_budget_exhausted) {
+    log::Warning(part.mesh_path + ": the convex decomposition stopped at its work budget (" +
+                 std::to_string(decomposition.fidelity.piece_count) + " pieces, volume error " +
+                 Significant(100 * decomposition.fidelity.volume_error, 3) + "%)");
+  }
+  return shapes;
+}
+
+}  // namespace
+
+parts::DecompositionOptions PartDecompositionOptions(const ScenePart& part,
+                                                     const parts::DecompositionOptions& options) {
+  parts::DecompositionOptions named = options;
+  named.mesh_name = part.mesh_path;
+  if (part.concavity_fraction) {
+    named.max_concavity_fraction = *part.concavity_fraction;
+  } else if (part.concavity_m) {
+    const parts::DecompositionOptions defaults;
+    named.max_concavity_fraction = 0.0;
+    named.max_concavity_m = *part.concavity_m;
+    named.concavity_resolution_m =
+        *part.concavity_m * defaults.concavity_resolution_m / defaults.max_concavity_m;
+  }
+  return named;
+}
+
+std::vector<parts::CollisionShape> PartCollisionShapes(const ScenePart& part,
+                                                       const parts::DecompositionOptions& options) {
+  if (part.collision_source != CollisionSource::kDecompose) return part.collision_shapes;
+  return UsablePieces(part, parts::Decompose(part.mesh_P, PartDecompositionOptions(part, options)));
+}
+
+std::vector<parts::Decomposition> DecomposeParts(const Scene& scene,
+                                                 const parts::DecompositionOptions& options,
+                                                 int jobs) {
+  std::vector<const parts::TriangleMesh*> meshes;
+  std::vector<parts::DecompositionOptions> each;
+  std::vector<size_t> index;
+  for (size_t i = 0; i < scene.parts.size(); ++i) {
+    if (scene.parts[i].collision_source != CollisionSource::kDecompose) continue;
+    meshes.push_back(&scene.parts[i].mesh_P);
+    each.push_back(PartDecompositionOptions(scene.parts[i], options));
+    index.push_back(i);
+  }
+  std::vector<parts::Decomposition> decomposed = parts::DecomposeEach(meshes, each, jobs);
+  std::vector<parts::Decomposition> result(scene.parts.size());
+  for (size_t k = 0; k < index.size(); ++k) result[index[k]] = std::move(decomposed[k]);
+  return result;
+}
+
+std::vector<std::vector<parts::CollisionShape>> SceneCollisionShapes(
+    const Scene& scene, const parts::DecompositionOptions& options, int jobs) {
+  std::vector<parts::Decomposition> decomposed = DecomposeParts(scene, options, jobs);
+  std::vector<std::vector<parts::CollisionShape>> shapes;
+  for (size_t i = 0; i < scene.parts.size(); ++i) {
+    const ScenePart& part = scene.parts[i];
+    shapes.push_back(part.collision_source == CollisionSource::kDecompose
+                         ? UsablePieces(part, std::move(decomposed[i]))
+                         : part.collision_shapes);
   }
   return shapes;
 }

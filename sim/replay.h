@@ -124,6 +124,22 @@ std::vector<ReplayFinding> ReplayFindings(const ReplayResult& replay);
 std::vector<parts::CollisionShape> PartCollisionShapes(const ScenePart& part,
                                                        const parts::DecompositionOptions& options);
 
+/// `options` with the part's own `concavity` (ScenePart::concavity_m or
+/// concavity_fraction) when it gives one, and the part's mesh as the mesh name.
+parts::DecompositionOptions PartDecompositionOptions(const ScenePart& part,
+                                                     const parts::DecompositionOptions& options);
+
+/// The decompositions of the scene's parts whose collision source is kDecompose (empty
+/// entries for the others), on `jobs` threads (0: one per hardware thread); the same
+/// whatever `jobs` (parts::DecomposeEach).
+std::vector<parts::Decomposition> DecomposeParts(const Scene& scene,
+                                                 const parts::DecompositionOptions& options,
+                                                 int jobs);
+
+/// PartCollisionShapes of every part, the decompositions made on `jobs` threads.
+std::vector<std::vector<parts::CollisionShape>> SceneCollisionShapes(
+    const Scene& scene, const parts::DecompositionOptions& options, int jobs);
+
 /// The trace sample index (of the task's CSV) of the task's path pose `path_sample`; the
 /// last path pose, the snap into the final pose, counts as the release sample.
 int TraceSample(const TaskReplay& task, int path_sample);

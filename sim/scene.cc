@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 
@@ -292,10 +293,26 @@ class SceneReader {
     return shapes;
   }
 
+  // `concavity`: a length in the scene's unit, or a percentage of the part's size ("1%").
+  void ReadConcavity(const YAML::Node& node, ScenePart& part) const {
+    const std::string text = node.IsScalar() ? node.Scalar() : "";
+    if (!text.empty() && text.back() == '%') {
+      char* end = nullptr;
+      const double percent = std::strtod(text.c_str(), &end);
+      if (end != text.c_str() + text.size() - 1 || !(percent > 0 && percent < 100)) {
+        file_.Fail(node, "concavity: expected a percentage of the part's size above 0% and below 100%");
+      }
+      part.concavity_fraction = percent / 100;
+      return;
+    }
+    part.concavity_m = Positive(node, "a concavity threshold (a length, or a percentage such as 1%)") *
+                       length_scale_;
+  }
+
   ScenePart ReadPart(const YAML::Node& node) const {
     if (!node.IsMap()) file_.Fail(node, "expected a part {id, mesh, ...}");
-    file_.RejectUnknownKeys(node, {"id", "mesh", "collision", "density", "mass", "friction",
-                                   "start_pose", "assembled_pose", "frames"});
+    file_.RejectUnknownKeys(node, {"id", "mesh", "collision", "concavity", "density", "mass",
+                                   "friction", "start_pose", "assembled_pose", "frames"});
     ScenePart part;
     part.id = file_.As<std::string>(file_.Required(node, "id"), "a part id");
     if (part.id.empty()) file_.Fail(node["id"], "expected a non-empty part id");
@@ -320,6 +337,7 @@ class SceneReader {
         }
       }
     }
+    if (node["concavity"]) ReadConcavity(node["concavity"], part);
     if (node["density"] && node["mass"]) file_.Fail(node, where + "give either density or mass, not both");
     if (node["density"]) part.density_kg_m3 = Positive(node["density"], "a density in kg/m^3");
     if (node["mass"]) part.mass_kg = Positive(node["mass"], "a mass in kg");
@@ -336,6 +354,15 @@ class SceneReader {
       return part;
     }
     part.mesh_P = ImportMesh(mesh, part.mesh_path, &part.import_warnings);
+    if (options_.repair) {
+      try {
+        parts::MeshRepair repaired = parts::RepairMesh(part.mesh_P, *options_.repair);
+        part.mesh_P = std::move(repaired.mesh);
+        part.repair = std::move(repaired.report);
+      } catch (const Error& e) {
+        file_.Fail(mesh, where + "mesh " + part.mesh_path + ": " + e.what());
+      }
+    }
     double reach_m = 0;  // farthest coordinate from the part's origin, metres
     for (const Eigen::Vector3d& v : part.mesh_P.vertices) reach_m = std::max(reach_m, v.cwiseAbs().maxCoeff());
     if (!(reach_m <= kLargestCell_m) && std::isfinite(reach_m)) {

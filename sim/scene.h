@@ -18,6 +18,7 @@
 #include "parts/mass_properties.h"
 #include "parts/mesh.h"
 #include "parts/mesh_check.h"
+#include "parts/mesh_repair.h"
 #include "robots/robot_model.h"
 #include "tools/base/constants.h"
 
@@ -51,6 +52,13 @@ struct ScenePart {
   parts::TriangleMesh mesh_P;  ///< in the part frame P, metres (empty when not loaded)
   parts::MeshReport mesh_report;             ///< CheckMesh of mesh_P
   std::vector<std::string> import_warnings;  ///< from ImportMesh
+  /// What SceneLoadOptions::repair did to mesh_P (all zero without it).
+  parts::MeshRepairReport repair;
+  /// The file's `concavity`: the decomposition's threshold as a length, or as a fraction
+  /// of the part's size (parts::DecompositionOptions::max_concavity_fraction); neither
+  /// when the file gives none (the caller's default).
+  std::optional<double> concavity_m;
+  std::optional<double> concavity_fraction;
   CollisionSource collision_source = CollisionSource::kDecompose;
   /// The explicit shapes (kPieces, kPrimitives), in P; empty for kDecompose.
   std::vector<parts::CollisionShape> collision_shapes;
@@ -137,6 +145,8 @@ struct SceneLoadOptions {
   /// Read every mesh, check it and compute mass properties. Without it only the file's
   /// structure and values are validated (mesh files must still exist).
   bool load_meshes = true;
+  /// Repair each part mesh (parts::RepairMesh) before checking it; none when empty.
+  std::optional<parts::MeshRepairOptions> repair;
 };
 
 /// `path` itself, or `path`/scene.yaml when `path` is a folder: how commands name scenes.

@@ -184,6 +184,8 @@ class SceneYamlWriter {
     if (part.collision_source != CollisionSource::kDecompose || options_.write_part_defaults) {
       WriteCollision(part);
     }
+    if (part.concavity_m) out_ << "    concavity: " << Shortest(*part.concavity_m / metres_per_unit_) << "\n";
+    if (part.concavity_fraction) out_ << "    concavity: " << Shortest(100 * *part.concavity_fraction) << "%\n";
     if (part.density_kg_m3) out_ << "    density: " << Number(*part.density_kg_m3) << "\n";
     if (part.mass_kg) out_ << "    mass: " << Number(*part.mass_kg) << "\n";
     if (part.friction != kDefaultFriction || options_.write_part_defaults) {

@@ -1,12 +1,16 @@
 // Convex decomposition time and piece counts: a plate with holes built here, and (when
 // ../shared/data is present) the Factory round 8 mm hole and the IndustReal gear base.
 // Counters: pieces, volume error (%), certified concavity and sampled hull excess (mm).
+// RealParts/...: every IndustReal gear and ASAP beam part at the default threshold, in the
+// part frame as given (canonical:0, the decomposition before canonical frames) and in the
+// canonical frame (canonical:1); AllParts/jobs:N: all of them through DecomposeEach.
 
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "parts/convex_decomposition.h"
 #include "parts/mesh_import.h"
@@ -94,6 +98,65 @@ int main(int argc, char** argv) {
         [mesh, concavity](benchmark::State& s) { Run(s, *mesh, concavity); })
         ->Unit(benchmark::kMillisecond)
         ->Iterations(1);
+  }
+  struct RealPart {
+    std::string name;
+    const char* path;
+    double scale;
+  };
+  const std::vector<RealPart> real = {
+      {"industreal_gear_base", "isaacgymenvs/assets/industreal/mesh/industreal_gears/industreal_gear_base.obj", 1},
+      {"industreal_gear_small", "isaacgymenvs/assets/industreal/mesh/industreal_gears/industreal_gear_small.obj", 1},
+      {"industreal_gear_medium", "isaacgymenvs/assets/industreal/mesh/industreal_gears/industreal_gear_medium.obj", 1},
+      {"industreal_gear_large", "isaacgymenvs/assets/industreal/mesh/industreal_gears/industreal_gear_large.obj", 1},
+      {"asap_beam_0", "asap/assets/beam_assembly/original/0.obj", 0.01},
+      {"asap_beam_1", "asap/assets/beam_assembly/original/1.obj", 0.01},
+      {"asap_beam_2", "asap/assets/beam_assembly/original/2.obj", 0.01},
+      {"asap_beam_3", "asap/assets/beam_assembly/original/3.obj", 0.01},
+      {"asap_beam_6", "asap/assets/beam_assembly/original/6.obj", 0.01},
+  };
+  static std::vector<TriangleMesh> real_meshes;
+  real_meshes.reserve(real.size());
+  for (const RealPart& part : real) {
+    const std::string path = SharedData(part.path);
+    if (path.empty()) continue;
+    asmv::parts::MeshImportOptions import;
+    import.scale = part.scale;
+    real_meshes.push_back(asmv::parts::ImportMesh(path, import).mesh);
+    const TriangleMesh* mesh = &real_meshes.back();
+    for (const bool canonical : {false, true}) {
+      benchmark::RegisterBenchmark(
+          ("RealParts/" + part.name + "/canonical:" + (canonical ? "1" : "0")).c_str(),
+          [mesh, canonical](benchmark::State& s) {
+            DecompositionOptions options;
+            options.canonical_frame = canonical;
+            Decomposition d;
+            for (auto _ : s) d = asmv::parts::Decompose(*mesh, options);
+            s.counters["pieces"] = d.fidelity.piece_count;
+            s.counters["volume_error_pct"] = 100.0 * d.fidelity.volume_error;
+            s.counters["threshold_met"] = d.fidelity.threshold_met ? 1 : 0;
+            s.counters["work"] = static_cast<double>(d.fidelity.work);
+          })
+          ->Unit(benchmark::kMillisecond)
+          ->Iterations(1);
+    }
+  }
+  for (const int jobs : {1, 2}) {
+    benchmark::RegisterBenchmark(("AllParts/jobs:" + std::to_string(jobs)).c_str(), [jobs](benchmark::State& s) {
+      std::vector<const TriangleMesh*> all;
+      for (const TriangleMesh& mesh : real_meshes) all.push_back(&mesh);
+      int pieces = 0;
+      for (auto _ : s) {
+        pieces = 0;
+        for (const Decomposition& d : asmv::parts::DecomposeEach(all, {DecompositionOptions{}}, jobs)) {
+          pieces += d.fidelity.piece_count;
+        }
+      }
+      s.counters["pieces"] = pieces;
+    })
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1)
+        ->UseRealTime();
   }
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();

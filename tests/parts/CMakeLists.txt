@@ -7,6 +7,7 @@ asmv_add_test(parts_test
     mesh_import_conformance_test.cc
     mesh_import_test.cc
     mesh_repair_test.cc
+    repair_mesh_test.cc
     mesh_test.cc
     shapes_test.cc
   LIBS asmv::parts nlohmann_json::nlohmann_json

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <functional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "parts/convex_hull.h"
@@ -421,6 +422,172 @@ TEST(ConvexDecompositionTest, ShippedSceneMeshesHaveNoFlatPiecesAndMeetTheVolume
       }
     }
   }
+}
+
+// A U-shaped bracket (an extrusion along z of a U outline, 40 x 30 mm with a 20 x 20 mm
+// slot, 10 mm thick): not convex, with three different principal spreads.
+TriangleMesh Bracket() {
+  const Polygon2d u = {{0, 0}, {0.04, 0}, {0.04, 0.03}, {0.03, 0.03}, {0.03, 0.01},
+                       {0.01, 0.01}, {0.01, 0.03}, {0, 0.03}};
+  return MakeExtrusion(u, {}, 0.01);
+}
+
+std::vector<Eigen::Isometry3d> Placements() {
+  std::vector<Eigen::Isometry3d> poses;
+  for (const auto& [angle, axis, position] :
+       std::vector<std::tuple<double, Vector3d, Vector3d>>{{0.0, Vector3d::UnitZ(), Vector3d::Zero()},
+                                                           {0.7, Vector3d(1, 2, 3), Vector3d(0.3, -0.2, 0.5)},
+                                                           {M_PI / 2, Vector3d::UnitX(), Vector3d(-1, 0, 0.01)},
+                                                           {2.5, Vector3d(-1, 0.5, 0.2), Vector3d(2, 3, -1)}}) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
+    X.translation() = position;
+    poses.push_back(X);
+  }
+  return poses;
+}
+
+// Rounding of coordinates moved by a pose and back, for parts of a few cm at a few m.
+constexpr double kPlacementTolerance_m = 1e-9;
+
+TEST(ConvexDecompositionTest, CanonicalFrameMovesWithTheMesh) {
+  const TriangleMesh bracket = Bracket();
+  const Eigen::Isometry3d X_PC = CanonicalFrameOf(bracket);
+  for (const Eigen::Isometry3d& X_QP : Placements()) {
+    const Eigen::Isometry3d X_QC = CanonicalFrameOf(TransformMesh(X_QP, bracket));
+    EXPECT_TRUE((X_QC.matrix() - (X_QP * X_PC).matrix()).cwiseAbs().maxCoeff() < kPlacementTolerance_m)
+        << X_QC.matrix() << "\nvs\n" << (X_QP * X_PC).matrix();
+  }
+  // A box (the three spreads differ): axes along its sides, the least spread first.
+  const Eigen::Isometry3d X_PB = CanonicalFrameOf(MakeBox(Vector3d(0.3, 0.1, 0.2)));
+  EXPECT_NEAR(X_PB.translation().norm(), 0.0, kPlacementTolerance_m);
+  EXPECT_NEAR(std::abs(X_PB.linear()(1, 0)), 1.0, kPlacementTolerance_m);  // x along P's y
+  EXPECT_NEAR(std::abs(X_PB.linear()(0, 2)), 1.0, kPlacementTolerance_m);  // z along P's x
+}
+
+// The bracket is mirror-symmetric, so cuts tied up to rounding may be taken on either side:
+// the count and the hull volume are what must not change.
+TEST(ConvexDecompositionTest, SameMeshAnywhereGivesTheSamePieceCount) {
+  const TriangleMesh bracket = Bracket();
+  const Decomposition at_origin = Decompose(bracket, NoCache());
+  ASSERT_GT(at_origin.pieces.size(), 1u);
+  constexpr double kVolumeRounding = 1e-9;  // relative: rounding of moved coordinates
+  for (const Eigen::Isometry3d& X_QP : Placements()) {
+    const Decomposition placed = Decompose(TransformMesh(X_QP, bracket), NoCache());
+    EXPECT_EQ(placed.fidelity.piece_count, at_origin.fidelity.piece_count);
+    EXPECT_NEAR(placed.fidelity.hull_volume_m3, at_origin.fidelity.hull_volume_m3,
+                kVolumeRounding * at_origin.fidelity.hull_volume_m3);
+  }
+  // Without the canonical frame the pieces follow the part frame's axes (no check of the
+  // count: it may or may not change), and the option is honoured.
+  DecompositionOptions as_given = NoCache();
+  as_given.canonical_frame = false;
+  EXPECT_GE(Decompose(TransformMesh(Placements()[1], bracket), as_given).fidelity.piece_count, 1);
+}
+
+// The IndustReal gear base (real CAD, two shafts on a plate) placed four ways.
+TEST(ConvexDecompositionTest, RealPartAnywhereGivesTheSamePieceCount) {
+  ASMV_REQUIRE_SHARED_DATA();
+  const TriangleMesh base =
+      ImportMesh(testing::SharedDataDir() +
+                 "/isaacgymenvs/assets/industreal/mesh/industreal_gears/industreal_gear_base.obj")
+          .mesh;
+  std::vector<int> counts;
+  for (const Eigen::Isometry3d& X : Placements()) {
+    counts.push_back(Decompose(TransformMesh(X, base), NoCache(0.25e-3)).fidelity.piece_count);
+  }
+  std::printf("gear base pieces at four placements: %d %d %d %d\n", counts[0], counts[1], counts[2], counts[3]);
+  EXPECT_THAT(counts, ::testing::Each(counts[0]));
+}
+
+TEST(ConvexDecompositionTest, OneOrTwoJobsGiveTheSameBits) {
+  const TriangleMesh bracket = Bracket(), tube = MakeTube(0.01, 0.015, 0.03, 64);
+  const TriangleMesh box = MakeBox(Vector3d(0.01, 0.02, 0.03));
+  const std::vector<const TriangleMesh*> meshes = {&bracket, &tube, &box};
+  const std::vector<Decomposition> one = DecomposeEach(meshes, {NoCache()}, 1);
+  const std::vector<Decomposition> two = DecomposeEach(meshes, {NoCache()}, 2);
+  ASSERT_EQ(one.size(), 3u);
+  ASSERT_EQ(two.size(), 3u);
+  for (int i = 0; i < 3; ++i) {
+    ExpectSamePieces(one[i], two[i]);
+    ExpectSamePieces(one[i], Decompose(*meshes[i], NoCache()));
+  }
+  // The first failing mesh's error, whatever the thread.
+  const TriangleMesh empty;
+  DecompositionOptions named = NoCache();
+  named.mesh_name = "empty.stl";
+  EXPECT_THROW(DecomposeEach({&bracket, &empty}, {named}, 2), Error);
+}
+
+// Ten times the bracket's size: a 1% threshold scales with it, so the pieces are the same
+// (scaled); an absolute one does not.
+TEST(ConvexDecompositionTest, RelativeThresholdFollowsThePartsSize) {
+  DecompositionOptions relative = NoCache();
+  relative.max_concavity_fraction = 0.01;
+  Eigen::Isometry3d scale = Eigen::Isometry3d::Identity();
+  scale.linear() *= 10.0;
+  const Decomposition small = Decompose(Bracket(), relative);
+  const Decomposition large = Decompose(TransformMesh(scale, Bracket()), relative);
+  EXPECT_EQ(small.fidelity.piece_count, large.fidelity.piece_count);
+  // 1% of the largest side (40 mm, 400 mm); resolution a tenth of it (the default ratio).
+  constexpr double kRounding_m = 1e-15;
+  EXPECT_NEAR(small.fidelity.threshold_m, 0.4e-3, kRounding_m);
+  EXPECT_NEAR(large.fidelity.threshold_m, 4e-3, 10 * kRounding_m);
+  EXPECT_NEAR(small.fidelity.resolution_m, 0.04e-3, kRounding_m);
+  DecompositionOptions bad = NoCache();
+  bad.max_concavity_fraction = 1.5;
+  EXPECT_THROW(Decompose(Bracket(), bad), Error);
+}
+
+// A mesh far too large for its threshold (a plate with holes in mm read as m, and the same
+// near 1e30) stops at a budget smaller than it needs (at 1000 times its size it needs
+// about 35,000 steps), with pieces covering it and the threshold not met.
+TEST(ConvexDecompositionTest, WorkBudgetStopsAMeshFarTooLargeForItsThreshold) {
+  const Polygon2d outline = MakeCirclePolygon(0.05, 48);
+  const std::vector<Polygon2d> holes = {MakeCirclePolygon(0.008, 24, Vector2d(0.02, 0)),
+                                        MakeCirclePolygon(0.008, 24, Vector2d(-0.02, 0))};
+  const TriangleMesh plate = MakeExtrusion(outline, holes, 0.01);
+  for (const double factor : {1000.0, 1e30}) {
+    Eigen::Isometry3d scale = Eigen::Isometry3d::Identity();
+    scale.linear() *= factor;
+    DecompositionOptions options = NoCache();
+    options.max_work = 5'000;
+    const Decomposition d = Decompose(TransformMesh(scale, plate), options);
+    EXPECT_TRUE(d.fidelity.work_budget_exhausted) << factor;
+    EXPECT_FALSE(d.fidelity.threshold_met) << factor;
+    EXPECT_EQ(d.fidelity.work, options.max_work) << factor;
+    EXPECT_GE(d.fidelity.piece_count, 1) << factor;
+    // The hulls cover the pieces cut from the mesh: never less volume than the mesh.
+    EXPECT_GE(d.fidelity.volume_error, -1e-9) << factor;
+  }
+  // At its own size the plate is decomposed within the default budget.
+  const Decomposition normal = Decompose(plate, NoCache());
+  EXPECT_FALSE(normal.fidelity.work_budget_exhausted);
+  EXPECT_LT(normal.fidelity.work, DecompositionOptions{}.max_work / 10);
+}
+
+TEST(ConvexDecompositionTest, CacheKeyHasEveryOptionThatChangesTheResult) {
+  DecompositionOptions options;
+  options.cache_dir = testing::MakeTempDir() + "/cache";
+  const TriangleMesh bracket = Bracket();
+  EXPECT_FALSE(Decompose(bracket, options).loaded_from_cache);
+  EXPECT_TRUE(Decompose(bracket, options).loaded_from_cache);
+  for (const std::function<void(DecompositionOptions&)>& change :
+       std::vector<std::function<void(DecompositionOptions&)>>{
+           [](DecompositionOptions& o) { o.max_concavity_fraction = 0.01; },
+           [](DecompositionOptions& o) { o.canonical_frame = false; },
+           [](DecompositionOptions& o) { o.max_work = 1000; },
+           [](DecompositionOptions& o) { o.max_pieces = 3; },
+           [](DecompositionOptions& o) { o.reflex_edge_candidates = 2; },
+           [](DecompositionOptions& o) { o.concavity_resolution_m = 0.01e-3; }}) {
+    DecompositionOptions changed = options;
+    change(changed);
+    EXPECT_FALSE(Decompose(bracket, changed).loaded_from_cache);
+  }
+  // Not part of the key: the name.
+  DecompositionOptions renamed = options;
+  renamed.mesh_name = "other.stl";
+  EXPECT_TRUE(Decompose(bracket, renamed).loaded_from_cache);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <iostream>
 
 #include "parts/shapes.h"
 #include "sim/scene.h"
@@ -115,10 +116,25 @@ TEST(SceneInitTest, BadInputFailsWithoutWritingTheScene) {
   testing::WriteFile(dir + "/cube.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
   const std::string scene = dir + "/scene.yaml";
 
-  auto run = RunAsmv({"scene", "init", dir + "/cube.stl", dir + "/open.stl", "-o", scene});
+  auto run = RunAsmv({"scene", "init", dir + "/cube.stl", dir + "/open.stl", "--repair", "none", "-o", scene});
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_THAT(run.err, HasSubstr("open.stl"));
   EXPECT_THAT(run.err, HasSubstr("cannot be used as a part"));
+
+  // A hole larger than the repair fills: today's message, and the hole's size and place.
+  parts::TriangleMesh uncapped = parts::MakeCylinder(0.01, 0.02, 64);
+  std::erase_if(uncapped.triangles, [&](const Eigen::Vector3i& t) {
+    return uncapped.vertices[t[0]].z() > 0 && uncapped.vertices[t[1]].z() > 0 && uncapped.vertices[t[2]].z() > 0;
+  });
+  parts::WriteBinaryStl(uncapped, dir + "/uncapped.stl");
+  run = RunAsmv({"scene", "init", dir + "/uncapped.stl", "--units", "m", "-o", scene});
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_THAT(run.err, HasSubstr("uncapped.stl: cannot be used as a part"));
+  EXPECT_THAT(run.err, HasSubstr("did not fill a hole of 64 edges (perimeter 62.8 mm) around (0, 0, 10) mm"));
+
+  run = RunAsmv({"scene", "init", dir + "/cube.stl", "--repair", "weld,glue", "-o", scene});
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_THAT(run.err, HasSubstr("--repair: unknown step 'glue'"));
 
   run = RunAsmv({"scene", "init", dir + "/cube.stl", dir + "/cube.obj", "-o", scene});
   EXPECT_EQ(run.exit_code, 1);
@@ -134,6 +150,98 @@ TEST(SceneInitTest, BadInputFailsWithoutWritingTheScene) {
 
   EXPECT_FALSE(fs::exists(scene));
   EXPECT_FALSE(fs::exists(scene + ".partial"));
+}
+
+// A 20 mm cube in millimetres broken three ways: one triangle removed, two duplicated, one
+// flipped. Each repair step says what it did, and the scene uses the repaired mesh.
+TEST(SceneInitTest, BrokenMeshIsRepairedStepByStep) {
+  const std::string dir = testing::MakeTempDir();
+  parts::TriangleMesh cube = parts::MakeBox(Vector3d(20, 20, 20));
+  cube.triangles.pop_back();
+  cube.triangles.push_back(cube.triangles[0]);
+  cube.triangles.push_back(cube.triangles[1]);
+  std::swap(cube.triangles[4][1], cube.triangles[4][2]);
+  parts::WriteBinaryStl(cube, dir + "/cube.stl");
+  const std::string scene = dir + "/scene.yaml";
+  const auto init = RunAsmv({"scene", "init", dir + "/cube.stl", "--units", "mm", "-o", scene});
+  ASSERT_EQ(init.exit_code, 0) << init.err;
+  const std::string file = dir + "/cube.stl";
+  EXPECT_THAT(init.out, HasSubstr("repair: " + file + ": dropped 2 duplicate triangles\n"));
+  EXPECT_THAT(init.out, HasSubstr("repair: " + file + ": flipped 1 triangles to orient the surface outward\n"));
+  EXPECT_THAT(init.out, HasSubstr("repair: " + file + ": filled 1 holes with 1 triangles\n"));
+  const sim::Scene loaded = sim::LoadScene(scene);
+  ASSERT_EQ(loaded.parts.size(), 1u);
+  EXPECT_EQ(loaded.parts[0].mesh_path, dir + "/repaired/cube.stl");
+  // (0.02 m)^3, through float32 STL.
+  EXPECT_NEAR(loaded.parts[0].mass.volume_m3, 8e-6, 1e-12);
+
+  // scene check repairs on request and says so; without it the broken file is refused.
+  const std::string broken = testing::WriteFile(
+      dir + "/broken.yaml",
+      "version: 1\nunits: mm\nworkstation:\n  table: {size: [1000, 1000, 50]}\nparts:\n"
+      "  - id: cube\n    mesh: cube.stl\n    start_pose: {position: [0, 0, 10]}\n");
+  auto check = RunAsmv({"scene", "check", broken, "--no-decompose"});
+  EXPECT_EQ(check.exit_code, 1);
+  EXPECT_THAT(check.err, HasSubstr("cannot be used for dynamics"));
+  check = RunAsmv({"scene", "check", broken, "--no-decompose", "--repair",
+                   "weld,degenerate,non-manifold,orient,t-junctions,holes"});
+  EXPECT_EQ(check.exit_code, 0) << check.err;
+  EXPECT_THAT(check.out, HasSubstr("filled 1 holes with 1 triangles"));
+  EXPECT_THAT(check.out, HasSubstr("usable: yes"));
+}
+
+TEST(SceneInitTest, UnitsAreInferredFromTheSizes) {
+  struct Case {
+    double side;  // of a cube, in the file's numbers
+    const char* unit;
+  };
+  // Largest part under 2.5 numbers: m; under 25: cm; else mm (docs/cli.md).
+  for (const Case& c : {Case{0.05, "m"}, Case{2.4, "m"}, Case{15, "cm"}, Case{40, "mm"}, Case{1117, "mm"}}) {
+    SCOPED_TRACE(c.side);
+    const std::string dir = testing::MakeTempDir();
+    parts::WriteBinaryStl(parts::MakeBox(Vector3d::Constant(c.side)), dir + "/cube.stl");
+    const auto init = RunAsmv({"scene", "init", dir + "/cube.stl", "-o", dir + "/scene.yaml"});
+    ASSERT_EQ(init.exit_code, 0) << init.err;
+    EXPECT_THAT(init.out, HasSubstr(std::string("units: ") + c.unit + " (inferred: the largest part is "));
+    const sim::Scene loaded = sim::LoadScene(dir + "/scene.yaml");
+    EXPECT_EQ(sim::LengthUnitName(loaded.units), std::string(c.unit));
+  }
+}
+
+// Every part mesh of ../shared/data, folder by folder, with the unit inferred: IndustReal
+// and Factory assets are in metres (their URDFs and asset yaml say so), the ASAP beam in
+// centimetres (SOURCES.md). Expected largest sides from the asset files: IndustReal gear
+// base 150 mm, Factory M16 nut 27.7 mm across corners, ASAP base beam 15.24 cm.
+TEST(SceneInitTest, SharedDataPartsLoadWithTheirUnitInferred) {
+  ASMV_REQUIRE_SHARED_DATA();
+  struct Case {
+    const char* folder;
+    const char* unit;
+    size_t parts;
+    double largest_m;
+  };
+  const std::string assets = testing::SharedDataDir() + "/isaacgymenvs/assets/";
+  const std::vector<Case> cases = {
+      {"industreal/mesh/industreal_gears", "m", 4, 0.15},
+      {"industreal/mesh/industreal_pegs", "m", 4, 0.05},
+      {"factory/mesh/factory_insertion", "m", 6, 0.05},
+      {"factory/mesh/factory_nut_bolt", "m", 2, 0.041},
+      {"../../asap/assets/beam_assembly/original", "cm", 5, 0.1524},
+  };
+  constexpr double kSizeTolerance_m = 1e-4;  // the assets' sizes are given to 0.1 mm
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.folder);
+    const std::string dir = testing::MakeTempDir();
+    const auto init = RunAsmv({"scene", "init", assets + c.folder, "-o", dir + "/scene.yaml"});
+    ASSERT_EQ(init.exit_code, 0) << init.err;
+    std::cout << init.out;
+    EXPECT_THAT(init.out, HasSubstr(std::string("units: ") + c.unit + " (inferred"));
+    const sim::Scene loaded = sim::LoadScene(dir + "/scene.yaml");
+    ASSERT_EQ(loaded.parts.size(), c.parts);
+    double largest = 0;
+    for (const sim::ScenePart& part : loaded.parts) largest = std::max(largest, part.mesh_report.largest_size_m);
+    EXPECT_NEAR(largest, c.largest_m, kSizeTolerance_m);
+  }
 }
 
 TEST(SceneCheckTest, ShippedScenesAreUsable) {
@@ -224,6 +332,57 @@ TEST(SceneCheckTest, DecompositionCacheGoesWhereTheEnvironmentSays) {
     EXPECT_EQ(again.exit_code, 0) << again.err;
     EXPECT_THAT(again.err, HasSubstr("ignoring an invalid convex decomposition cache file"));
     EXPECT_EQ(again.out, run.out);
+  }
+}
+
+TEST(SceneCheckTest, ImplausibleSizeIsAWarningWithTheLikelyUnit) {
+  const std::string dir = testing::MakeTempDir();
+  // A 30 mm cube written in millimetres, in a scene that says metres: 30 m across.
+  parts::WriteBinaryStl(parts::MakeBox(Vector3d(30, 30, 30)), dir + "/cube.stl");
+  const std::string scene = testing::WriteFile(
+      dir + "/scene.yaml",
+      "version: 1\nworkstation:\n  table: {size: [1, 1, 0.05]}\nparts:\n"
+      "  - id: cube\n    mesh: cube.stl\n    start_pose: {position: [0, 0, 0]}\n");
+  const auto run = RunAsmv({"scene", "check", scene, "--no-decompose"});
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("warning: cube: the part is 30 m across, more than 20 m: its mesh is probably in "
+                                 "mm (0.03 m across), not m (set the scene's units)"));
+}
+
+// Two parts that need cutting, decomposed without a cache on one and two threads.
+TEST(SceneCheckTest, OneOrTwoJobsPrintTheSame) {
+  const std::string dir = testing::MakeTempDir();
+  parts::WriteBinaryStl(parts::MakeTube(0.01, 0.015, 0.03, 48), dir + "/tube.stl");
+  const parts::Polygon2d u = {{0, 0}, {0.04, 0}, {0.04, 0.03}, {0.03, 0.03}, {0.03, 0.01},
+                              {0.01, 0.01}, {0.01, 0.03}, {0, 0.03}};
+  parts::WriteBinaryStl(parts::MakeExtrusion(u, {}, 0.01), dir + "/bracket.stl");
+  ASSERT_EQ(RunAsmv({"scene", "init", dir, "-o", dir + "/scene.yaml"}).exit_code, 0);
+  testing::CommandEnvironment no_cache;
+  no_cache.set = {{"ASMV_CACHE_DIR", ""}, {"XDG_CACHE_HOME", ""}, {"HOME", ""}};
+  const auto one = RunAsmv({"scene", "check", dir + "/scene.yaml", "--jobs", "1"}, no_cache);
+  const auto two = RunAsmv({"scene", "check", dir + "/scene.yaml", "--jobs", "2"}, no_cache);
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_EQ(one.out, two.out);
+  EXPECT_THAT(one.out, HasSubstr("usable: yes"));
+}
+
+// `concavity` of a part: a length in the scene's unit or a percentage of its size.
+TEST(SceneCheckTest, ConcavityIsALengthOrAPercentage) {
+  const std::string dir = testing::MakeTempDir();
+  for (const std::string value : {"0.2", "1%"}) {
+    const std::string scene = CubeScene(dir, "    concavity: " + value + "\n");
+    const sim::Scene loaded = sim::LoadScene(scene);
+    if (value == "1%") {
+      EXPECT_EQ(loaded.parts[0].concavity_fraction, 0.01);
+    } else {
+      EXPECT_EQ(loaded.parts[0].concavity_m, 0.2);
+    }
+    EXPECT_EQ(RunAsmv({"scene", "check", scene}).exit_code, 0);
+  }
+  for (const std::string value : {"0%", "150%", "-1", "abc%"}) {
+    const auto run = RunAsmv({"scene", "check", CubeScene(dir, "    concavity: " + value + "\n")});
+    EXPECT_EQ(run.exit_code, 1) << value;
+    EXPECT_THAT(run.err, HasSubstr(":8:")) << value;
   }
 }
 

@@ -25,6 +25,7 @@ struct PlanArguments {
   std::string export_precedence;
   bool timings = false;
   int threads = 0;
+  int jobs = 1;
 };
 
 void RunPlan(const PlanArguments& args) {
@@ -35,6 +36,7 @@ void RunPlan(const PlanArguments& args) {
   request.options.threads = args.threads;
   request.options.sequence_limit = args.limit;
   request.options.decomposition.cache_dir = CacheDirectory();
+  request.options.decomposition_jobs = args.jobs;
   const sim::PlanResult plan = sim::RunPlanPipeline(request);
   if (!args.export_precedence.empty()) {
     WriteFileAtomically(args.export_precedence,
@@ -67,6 +69,10 @@ void AddPlanCommand(CLI::App& app) {
   plan->add_option("--export-precedence", args->export_precedence, "Write the direct constraints as a precedence file");
   plan->add_flag("--timings", args->timings, "Report the wall time of each phase");
   plan->add_option("--threads", args->threads, "Sweep worker threads (0: one per core); results do not depend on it")
+      ->capture_default_str()
+      ->check(NonNegative());
+  plan->add_option("--jobs", args->jobs,
+                   "Threads decomposing the parts' meshes (0: one per core); results do not depend on it")
       ->capture_default_str()
       ->check(NonNegative());
   plan->callback([args] { RunPlan(*args); });

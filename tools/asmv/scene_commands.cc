@@ -11,11 +11,15 @@
 #include "parts/mass_properties.h"
 #include "parts/mesh_check.h"
 #include "parts/mesh_import.h"
+#include "parts/mesh_repair.h"
+#include "parts/shapes.h"
+#include "sim/replay.h"
 #include "sim/scene.h"
 #include "sim/scene_writer.h"
 #include "tools/asmv/cache_dir.h"
 #include "tools/asmv/commands.h"
 #include "tools/base/atomic_file.h"
+#include "tools/base/constants.h"
 #include "tools/base/error.h"
 #include "tools/base/number_format.h"
 
@@ -25,10 +29,82 @@ namespace {
 namespace fs = std::filesystem;
 using Eigen::Vector3d;
 
+// `--repair` and its settings, shared by init and check.
+struct RepairArguments {
+  std::string steps;
+  double weld_tolerance_mm = 0.001;
+  int max_hole_edges = parts::MeshRepairOptions{}.max_hole_edges;
+};
+
+constexpr const char* kAllRepairSteps = "weld,degenerate,non-manifold,orient,t-junctions,holes";
+
+// The repair `args` asks for, or nullopt for `none`. Throws asmv::Error for an unknown step.
+std::optional<parts::MeshRepairOptions> RepairOptions(const RepairArguments& args) {
+  if (args.steps == "none") return std::nullopt;
+  parts::MeshRepairOptions options;
+  options.weld = options.drop_degenerate = options.split_non_manifold = options.orient =
+      options.split_t_junctions = options.fill_holes = false;
+  std::string rest = args.steps + ",";
+  for (size_t comma; (comma = rest.find(',')) != std::string::npos; rest.erase(0, comma + 1)) {
+    const std::string step = rest.substr(0, comma);
+    if (step == "weld") options.weld = true;
+    else if (step == "degenerate") options.drop_degenerate = true;
+    else if (step == "non-manifold") options.split_non_manifold = true;
+    else if (step == "orient") options.orient = true;
+    else if (step == "t-junctions") options.split_t_junctions = true;
+    else if (step == "holes") options.fill_holes = true;
+    else throw Error("--repair: unknown step '" + step + "' (expected none or some of " + kAllRepairSteps + ")");
+  }
+  options.weld_tolerance_m = args.weld_tolerance_mm / kMmPerM;
+  options.max_hole_edges = args.max_hole_edges;
+  return options;
+}
+
+void AddRepairOptions(CLI::App* command, RepairArguments& args, const std::string& default_steps) {
+  args.steps = default_steps;
+  command->add_option("--repair", args.steps,
+                      std::string("Mesh repair steps, comma-separated: ") + kAllRepairSteps + ", or none")
+      ->capture_default_str();
+  command->add_option("--weld-tolerance", args.weld_tolerance_mm, "Repair: weld vertices closer than this, mm")
+      ->capture_default_str()
+      ->check(NonNegative());
+  command->add_option("--max-hole-edges", args.max_hole_edges, "Repair: fill holes of at most this many edges")
+      ->capture_default_str()
+      ->check(CLI::Range(3, 1 << 30));
+}
+
+// Part sizes (in the numbers of the files) above which a unit is not the files' unit: a
+// robot cell's product spans about 2.5 cm to 2.5 m, so a largest part of s numbers is in m
+// when s < kMetreLimit, in cm when s < kCentimetreLimit, otherwise in mm.
+constexpr double kMetreLimit = 2.5;
+constexpr double kCentimetreLimit = 25.0;
+
+struct UnitChoice {
+  sim::LengthUnit unit;
+  std::string reason;
+};
+
+// The unit of unit-less mesh files whose largest part has `largest` as its largest side, in
+// the files' numbers, and why.
+UnitChoice InferUnit(double largest) {
+  const sim::LengthUnit unit = largest < kMetreLimit        ? sim::LengthUnit::kMetre
+                               : largest < kCentimetreLimit ? sim::LengthUnit::kCentimetre
+                                                            : sim::LengthUnit::kMillimetre;
+  std::string reason = "the largest part is " + Significant(largest, 4) + " units across: ";
+  for (const sim::LengthUnit u : {sim::LengthUnit::kMetre, sim::LengthUnit::kCentimetre, sim::LengthUnit::kMillimetre}) {
+    reason += (u == sim::LengthUnit::kMetre ? "" : ", ") + Significant(largest * sim::MetresPer(u), 4) + " m in " +
+              sim::LengthUnitName(u);
+  }
+  reason += "; parts of a robot cell are " + Significant(kMetreLimit / 100, 2) + " m to " +
+            Significant(kMetreLimit, 2) + " m across";
+  return {unit, reason};
+}
+
 struct InitOptions {
   std::vector<std::string> inputs;
   std::string output;
-  std::string units = "m";
+  std::string units = "auto";
+  RepairArguments repair;
   bool assembled = false;
   double density_kg_m3 = sim::kDefaultDensity_kg_m3;
 };
@@ -96,36 +172,83 @@ struct AuthoredPart {
 };
 
 void RunInit(const InitOptions& options) {
-  const std::optional<sim::LengthUnit> unit = sim::ParseLengthUnit(options.units);
-  if (!unit) throw Error("--units: unknown unit '" + options.units + "' (expected m, cm or mm)");
-  const double metres_per_unit = sim::MetresPer(*unit);
+  std::optional<sim::LengthUnit> unit = sim::ParseLengthUnit(options.units);
+  if (!unit && options.units != "auto") {
+    throw Error("--units: unknown unit '" + options.units + "' (expected auto, m, cm or mm)");
+  }
+  const std::optional<parts::MeshRepairOptions> repair = RepairOptions(options.repair);
   if (!(options.density_kg_m3 > 0) || !std::isfinite(options.density_kg_m3)) {
     throw Error("--density: expected a positive density in kg/m^3");
   }
   const fs::path output_dir = fs::absolute(options.output).parent_path();
 
+  // Read every mesh in its file's numbers (COLLADA and glTF in metres).
+  struct Read {
+    fs::path file;
+    parts::ImportedMesh mesh;
+  };
+  std::vector<Read> read;
+  double largest_unitless = 0;
+  for (const fs::path& file : MeshFiles(options.inputs)) {
+    read.push_back({file, parts::ImportMesh(file.string())});
+    if (HasOwnUnit(file)) continue;
+    Vector3d lo = Vector3d::Constant(1e300), hi = -lo;
+    for (const Vector3d& v : read.back().mesh.mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+    largest_unitless = std::max(largest_unitless, (hi - lo).maxCoeff());
+  }
+  if (!unit) {
+    const UnitChoice choice = InferUnit(largest_unitless);
+    unit = choice.unit;
+    std::cout << "units: " << sim::LengthUnitName(*unit) << " (inferred: " << choice.reason
+              << "; give --units to choose)\n";
+  }
+  const double metres_per_unit = sim::MetresPer(*unit);
+
   std::vector<AuthoredPart> authored;
+  std::vector<std::pair<std::string, std::string>> repaired_files;  // path, bytes
   std::set<std::string> ids;
   Vector3d assembly_lo = Vector3d::Constant(1e300), assembly_hi = Vector3d::Constant(-1e300);
-  for (const fs::path& file : MeshFiles(options.inputs)) {
+  for (Read& entry : read) {
+    const fs::path& file = entry.file;
+    parts::ImportedMesh& mesh = entry.mesh;
     AuthoredPart part;
     part.id = IdFromFile(file);
     if (!ids.insert(part.id).second) {
       throw Error(file.string() + ": duplicate part id '" + part.id + "' (two files with that name)");
     }
-    parts::MeshImportOptions import;
-    import.scale = HasOwnUnit(file) ? 1.0 : metres_per_unit;
-    const parts::ImportedMesh mesh = parts::ImportMesh(file.string(), import);
+    if (!HasOwnUnit(file)) {
+      for (Vector3d& v : mesh.mesh.vertices) v *= metres_per_unit;
+    }
     for (const std::string& warning : mesh.warnings) std::cerr << "asmv: warning: " << warning << '\n';
+    part.mesh_path = fs::absolute(file).string();
+    std::vector<std::string> refused;
+    if (repair) {
+      parts::MeshRepair repaired = parts::RepairMesh(mesh.mesh, *repair);
+      for (const std::string& line : parts::DescribeRepair(repaired.report, *repair, file.string())) {
+        std::cout << "repair: " << line << '\n';
+      }
+      if (!repaired.report.refused_holes.empty()) {
+        refused = parts::DescribeRepair(parts::MeshRepairReport{.refused_holes = repaired.report.refused_holes},
+                                        *repair, file.string());
+      }
+      if (repaired.report.changed()) {
+        // The repaired mesh goes beside the scene, in the scene's unit, and the part uses it.
+        mesh.mesh = std::move(repaired.mesh);
+        part.mesh_path = (output_dir / "repaired" / (part.id + ".stl")).string();
+        parts::TriangleMesh in_units = mesh.mesh;
+        for (Vector3d& v : in_units.vertices) v /= metres_per_unit;
+        repaired_files.emplace_back(part.mesh_path, parts::BinaryStlBytes(in_units));
+      }
+    }
     part.report = parts::CheckMesh(mesh.mesh);
     if (!part.report.usable_for_dynamics()) {
       std::string message = file.string() + ": cannot be used as a part:";
       for (const std::string& problem : part.report.problems) message += " " + problem + ";";
       message.pop_back();
+      for (const std::string& line : refused) message += "; " + line.substr(file.string().size() + 2);
       throw Error(message);
     }
     part.mass = parts::ComputeMassProperties(mesh.mesh, options.density_kg_m3);
-    part.mesh_path = fs::absolute(file).string();
     assembly_lo = assembly_lo.cwiseMin(part.report.min_corner_m);
     assembly_hi = assembly_hi.cwiseMax(part.report.max_corner_m);
     authored.push_back(std::move(part));
@@ -203,7 +326,9 @@ void RunInit(const InitOptions& options) {
       }
     }
   }
-  WriteFileAtomically(options.output, sim::FormatSceneYaml(scene, write));
+  if (!repaired_files.empty()) fs::create_directories(output_dir / "repaired");
+  repaired_files.emplace_back(options.output, sim::FormatSceneYaml(scene, write));
+  WriteFilesAtomically(repaired_files);
   std::cout << "wrote " << options.output << ": " << authored.size() << " parts, table "
             << Significant(table_size.x(), 6) << " x " << Significant(table_size.y(), 6) << " m\n";
 }
@@ -211,32 +336,65 @@ void RunInit(const InitOptions& options) {
 struct CheckOptions {
   std::string scene;
   bool decompose = true;
+  int jobs = 1;
+  RepairArguments repair;
 };
+
+// A part this large or small (metres) is probably in another unit than the scene's.
+constexpr double kLargestPlausiblePart_m = 20.0;
+constexpr double kSmallestPlausiblePart_m = 0.1e-3;
 
 std::string Cell(const std::string& text, size_t width) {
   return text.size() >= width ? text + " " : text + std::string(width - text.size(), ' ');
 }
 
 void RunCheck(const CheckOptions& options) {
-  const sim::Scene scene = sim::LoadScene(options.scene);
+  sim::SceneLoadOptions load;
+  load.repair = RepairOptions(options.repair);
+  const sim::Scene scene = sim::LoadScene(options.scene, load);
   std::cout << "scene " << scene.path << ": " << scene.parts.size() << " parts, units "
             << sim::LengthUnitName(scene.units) << "\n";
   std::cout << Cell("part", 18) << Cell("triangles", 10) << Cell("volume_cm3", 12) << Cell("mass_kg", 10)
             << Cell("collision", 11) << Cell("pieces", 7) << Cell("frames", 7) << "warnings\n";
   int warning_count = 0;
-  for (const sim::ScenePart& part : scene.parts) {
+  std::vector<parts::Decomposition> decomposed(scene.parts.size());
+  if (options.decompose) {
+    parts::DecompositionOptions decomposition;
+    decomposition.cache_dir = CacheDirectory();
+    decomposed = sim::DecomposeParts(scene, decomposition, options.jobs);
+  }
+  for (size_t i = 0; i < scene.parts.size(); ++i) {
+    const sim::ScenePart& part = scene.parts[i];
+    if (load.repair) {
+      for (const std::string& line : parts::DescribeRepair(part.repair, *load.repair, part.mesh_path)) {
+        std::cout << "repair: " << line << "\n";
+      }
+    }
     std::vector<std::string> warnings = part.import_warnings;
     warnings.insert(warnings.end(), part.mesh_report.warnings.begin(), part.mesh_report.warnings.end());
+    const double size_m = part.mesh_report.largest_size_m;
+    if (size_m > kLargestPlausiblePart_m || size_m < kSmallestPlausiblePart_m) {
+      const double numbers = size_m / sim::MetresPer(scene.units);
+      const UnitChoice likely = InferUnit(numbers);
+      std::string warning = "the part is " + Significant(size_m, 4) + " m across, " +
+                            (size_m > kLargestPlausiblePart_m ? "more than 20 m" : "less than 0.1 mm");
+      if (likely.unit != scene.units) {
+        warning += ": its mesh is probably in " + std::string(sim::LengthUnitName(likely.unit)) + " (" +
+                   Significant(numbers * sim::MetresPer(likely.unit), 4) + " m across), not " +
+                   sim::LengthUnitName(scene.units) + " (set the scene's units)";
+      }
+      warnings.push_back(warning);
+    }
     std::string pieces = "-";
     if (part.collision_source != sim::CollisionSource::kDecompose) {
       pieces = std::to_string(part.collision_shapes.size());
     } else if (options.decompose) {
-      parts::DecompositionOptions decomposition;
-      decomposition.mesh_name = part.mesh_path;
-      decomposition.cache_dir = CacheDirectory();
-      const parts::Decomposition result = parts::Decompose(part.mesh_P, decomposition);
+      const parts::Decomposition& result = decomposed[i];
       pieces = std::to_string(result.pieces.size());
-      if (!result.fidelity.threshold_met) {
+      if (result.fidelity.work_budget_exhausted) {
+        warnings.push_back("decomposition stopped at its work budget (volume error " +
+                           Significant(100 * result.fidelity.volume_error, 6) + "%)");
+      } else if (!result.fidelity.threshold_met) {
         warnings.push_back("decomposition did not reach its concavity threshold (volume error " +
                            Significant(100 * result.fidelity.volume_error, 6) + "%)");
       }
@@ -270,8 +428,10 @@ void AddSceneCommands(CLI::App& app) {
   CLI::App* init = scene->add_subcommand("init", "Write a scene with one part per mesh file");
   init->add_option("MESH", init_options->inputs, "Mesh files, or one folder of them")->required();
   init->add_option("-o,--output", init_options->output, "Scene file to write")->required();
-  init->add_option("--units", init_options->units, "Unit of the mesh files and the scene: m, cm, mm")
+  init->add_option("--units", init_options->units,
+                   "Unit of the mesh files and the scene: m, cm, mm, or auto (inferred from the sizes)")
       ->capture_default_str();
+  AddRepairOptions(init, init_options->repair, kAllRepairSteps);
   init->add_flag("--assembled", init_options->assembled,
                  "The meshes are in assembly coordinates: record each part's assembled pose");
   init->add_option("--density", init_options->density_kg_m3, "Density of every part, kg/m^3 (steel)")
@@ -284,6 +444,11 @@ void AddSceneCommands(CLI::App& app) {
   check->add_option("SCENE", check_options->scene, "scene.yaml")->required();
   check->add_flag("!--no-decompose", check_options->decompose,
                   "Skip the convex decomposition of parts (faster; pieces shown as -)");
+  check->add_option("--jobs", check_options->jobs,
+                    "Threads decomposing the parts' meshes (0: one per core); results do not depend on it")
+      ->capture_default_str()
+      ->check(NonNegative());
+  AddRepairOptions(check, check_options->repair, "none");
   check->callback([check_options] { RunCheck(*check_options); });
 }
 
