@@ -59,11 +59,16 @@ struct DecompositionOptions {
   /// and concavity_resolution_m by the same fraction of it as they have by default (1/10).
   /// E.g. 0.01 for 1%.
   double max_concavity_fraction = 0.0;
-  /// Decompose in the mesh's canonical frame (see the file comment); false: in P as given.
-  bool canonical_frame = true;
-  /// Work budget per mesh in elementary steps (see the file comment). The shipped scenes'
-  /// parts take at most a few million; the default stops a runaway within tens of seconds.
-  std::int64_t max_work = 200'000'000;
+  /// Decompose in the mesh's canonical frame (see the file comment), so that the pieces do
+  /// not depend on the mesh's placement; false (the default): in P as given, where the
+  /// axis-aligned cut planes follow the part frame (on the shipped scenes' round parts the
+  /// canonical frame gives fewer, coarser pieces: the punch 17 instead of 27, 0.43% volume
+  /// error, threshold missed).
+  bool canonical_frame = false;
+  /// Work budget per mesh in elementary steps (see the file comment): about 5 million a
+  /// second on one core. The shipped scenes' parts take at most 3.2 million; the default
+  /// stops a runaway within about ten seconds.
+  std::int64_t max_work = 50'000'000;
   /// Directory of the cache (created when missing), read and written; empty: no cache. Not
   /// part of the cache key.
   std::string cache_dir;

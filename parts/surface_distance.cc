@@ -121,8 +121,10 @@ TriangleTree::Hit TriangleTree::Nearest(const Vector3d& p) const {
   stack[top++] = 0;
   while (top > 0) {
     const Node& n = nodes_[stack[--top]];
+    ++visits_;
     if (box_distance2(n) >= best2) continue;
     if (n.left < 0) {
+      visits_ += n.count;
       for (int i = n.first; i < n.first + n.count; ++i) {
         const Eigen::Vector3i& t = mesh_.triangles[order_[i]];
         const Vector3d q = ClosestPointOnTriangle(p, mesh_.vertices[t[0]], mesh_.vertices[t[1]],
@@ -285,7 +287,7 @@ class HullExcess {
   void Refine(const Sample& a, const Sample& b, const Sample& c, int level) {
     worst_ = std::max({worst_, a.d, b.d, c.d});
     if (worst_ > stop_above_) return;
-    if (budget_ && !budget_->Spend()) return;
+    if (budget_ && !budget_->Spend(1 + tree_.TakeVisits())) return;
     const double longest =
         std::max({(b.p - a.p).norm(), (c.p - b.p).norm(), (a.p - c.p).norm()});
     double bound = std::min({a.d, b.d, c.d}) + longest;

@@ -44,6 +44,13 @@ class TriangleTree {
   /// The nearest triangle to `p` and the distance to it (-1 and infinity when empty).
   Hit Nearest(const Eigen::Vector3d& p) const;
   const TriangleMesh& mesh() const { return mesh_; }
+  /// Nodes visited and triangles tested by Nearest since the last call (a measure of the
+  /// work done; a tree is used by one thread).
+  std::int64_t TakeVisits() const {
+    const std::int64_t visits = visits_;
+    visits_ = 0;
+    return visits;
+  }
 
  private:
   struct Node {
@@ -55,6 +62,7 @@ class TriangleTree {
   const TriangleMesh& mesh_;
   std::vector<int> order_;
   std::vector<Node> nodes_;
+  mutable std::int64_t visits_ = 0;
 };
 
 /// Largest distance from the surface of `hull` to the surface in `tree`, by
@@ -64,7 +72,8 @@ class TriangleTree {
 /// surface) exceeds the largest sampled value by more than `resolution_m`, down to
 /// triangles of that size. The result is a sampled value; the true maximum exceeds it by
 /// at most `resolution_m`. Stops early, with some value above `stop_above_m`, as soon as
-/// one is found, or when `budget` (if given; one unit per refined triangle) is spent.
+/// one is found, or when `budget` (if given; one unit per refined triangle, tree node
+/// visited and surface triangle tested) is spent.
 double MaxDistanceFromHull(const ConvexHull& hull, const TriangleTree& tree,
                            double resolution_m,
                            double stop_above_m = std::numeric_limits<double>::infinity(),

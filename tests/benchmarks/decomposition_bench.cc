@@ -2,8 +2,8 @@
 // ../shared/data is present) the Factory round 8 mm hole and the IndustReal gear base.
 // Counters: pieces, volume error (%), certified concavity and sampled hull excess (mm).
 // RealParts/...: every IndustReal gear and ASAP beam part at the default threshold, in the
-// part frame as given (canonical:0, the decomposition before canonical frames) and in the
-// canonical frame (canonical:1); AllParts/jobs:N: all of them through DecomposeEach.
+// part frame as given (canonical:0, the default) and in the canonical frame (canonical:1);
+// AllParts/jobs:N: all of them through DecomposeEach.
 
 #include <benchmark/benchmark.h>
 

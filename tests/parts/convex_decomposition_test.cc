@@ -469,20 +469,20 @@ TEST(ConvexDecompositionTest, CanonicalFrameMovesWithTheMesh) {
 // the count and the hull volume are what must not change.
 TEST(ConvexDecompositionTest, SameMeshAnywhereGivesTheSamePieceCount) {
   const TriangleMesh bracket = Bracket();
-  const Decomposition at_origin = Decompose(bracket, NoCache());
+  DecompositionOptions canonical = NoCache();
+  canonical.canonical_frame = true;
+  const Decomposition at_origin = Decompose(bracket, canonical);
   ASSERT_GT(at_origin.pieces.size(), 1u);
   constexpr double kVolumeRounding = 1e-9;  // relative: rounding of moved coordinates
   for (const Eigen::Isometry3d& X_QP : Placements()) {
-    const Decomposition placed = Decompose(TransformMesh(X_QP, bracket), NoCache());
+    const Decomposition placed = Decompose(TransformMesh(X_QP, bracket), canonical);
     EXPECT_EQ(placed.fidelity.piece_count, at_origin.fidelity.piece_count);
     EXPECT_NEAR(placed.fidelity.hull_volume_m3, at_origin.fidelity.hull_volume_m3,
                 kVolumeRounding * at_origin.fidelity.hull_volume_m3);
   }
   // Without the canonical frame the pieces follow the part frame's axes (no check of the
   // count: it may or may not change), and the option is honoured.
-  DecompositionOptions as_given = NoCache();
-  as_given.canonical_frame = false;
-  EXPECT_GE(Decompose(TransformMesh(Placements()[1], bracket), as_given).fidelity.piece_count, 1);
+  EXPECT_GE(Decompose(TransformMesh(Placements()[1], bracket), NoCache()).fidelity.piece_count, 1);
 }
 
 // The IndustReal gear base (real CAD, two shafts on a plate) placed four ways.
@@ -492,9 +492,11 @@ TEST(ConvexDecompositionTest, RealPartAnywhereGivesTheSamePieceCount) {
       ImportMesh(testing::SharedDataDir() +
                  "/isaacgymenvs/assets/industreal/mesh/industreal_gears/industreal_gear_base.obj")
           .mesh;
+  DecompositionOptions canonical = NoCache(0.25e-3);
+  canonical.canonical_frame = true;
   std::vector<int> counts;
   for (const Eigen::Isometry3d& X : Placements()) {
-    counts.push_back(Decompose(TransformMesh(X, base), NoCache(0.25e-3)).fidelity.piece_count);
+    counts.push_back(Decompose(TransformMesh(X, base), canonical).fidelity.piece_count);
   }
   std::printf("gear base pieces at four placements: %d %d %d %d\n", counts[0], counts[1], counts[2], counts[3]);
   EXPECT_THAT(counts, ::testing::Each(counts[0]));
@@ -575,7 +577,7 @@ TEST(ConvexDecompositionTest, CacheKeyHasEveryOptionThatChangesTheResult) {
   for (const std::function<void(DecompositionOptions&)>& change :
        std::vector<std::function<void(DecompositionOptions&)>>{
            [](DecompositionOptions& o) { o.max_concavity_fraction = 0.01; },
-           [](DecompositionOptions& o) { o.canonical_frame = false; },
+           [](DecompositionOptions& o) { o.canonical_frame = true; },
            [](DecompositionOptions& o) { o.max_work = 1000; },
            [](DecompositionOptions& o) { o.max_pieces = 3; },
            [](DecompositionOptions& o) { o.reflex_edge_candidates = 2; },
