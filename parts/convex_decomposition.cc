@@ -661,7 +661,7 @@ void ValidateOptions(const DecompositionOptions& options, const std::string& nam
   if (!(options.max_concavity_fraction >= 0.0 && options.max_concavity_fraction < 1.0)) {
     bad("max_concavity_fraction must be at least 0 and less than 1");
   }
-  if (options.max_work < 1) bad("max_work must be at least 1");
+  if (options.max_work < 0) bad("max_work must be 0 (automatic) or positive");
   if (options.reflex_edge_candidates < 1) bad("reflex_edge_candidates must be at least 1");
 }
 
@@ -698,6 +698,11 @@ Decomposition Decompose(const TriangleMesh& mesh, const DecompositionOptions& op
     }
   }
   DecompositionOptions effective = options;
+  if (effective.max_work == 0) {
+    constexpr std::int64_t kBaseWork = 50'000'000, kWorkPerTriangle = 100'000;
+    effective.max_work =
+        kBaseWork + kWorkPerTriangle * static_cast<std::int64_t>(prepared.mesh.triangles.size());
+  }
   if (options.max_concavity_fraction > 0.0) {
     Vector3d lo = prepared.mesh.vertices.front(), hi = lo;
     for (const Vector3d& v : prepared.mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
@@ -716,7 +721,7 @@ Decomposition Decompose(const TriangleMesh& mesh, const DecompositionOptions& op
   result.fidelity.degenerate_triangles_dropped = prepared.degenerate;
   if (result.fidelity.work_budget_exhausted) {
     log::Debug(name + ": the decomposition stopped at its work budget of " +
-               std::to_string(options.max_work) + " steps");
+               std::to_string(effective.max_work) + " steps");
   }
   if (!cache_dir.empty()) {
     try {

@@ -65,10 +65,11 @@ struct DecompositionOptions {
   /// canonical frame gives fewer, coarser pieces: the punch 17 instead of 27, 0.43% volume
   /// error, threshold missed).
   bool canonical_frame = false;
-  /// Work budget per mesh in elementary steps (see the file comment): about 5 million a
-  /// second on one core. The shipped scenes' parts take at most 3.2 million; the default
-  /// stops a runaway within about ten seconds.
-  std::int64_t max_work = 50'000'000;
+  /// Work budget per mesh in elementary steps (see the file comment), about 5 million a
+  /// second on one core; 0 (the default): 5e7 plus 1e5 per triangle of the mesh, which
+  /// stops a runaway of a small mesh within about ten seconds and leaves large CAD meshes
+  /// the work they need (the shipped scenes' parts take at most 3.2 million steps).
+  std::int64_t max_work = 0;
   /// Directory of the cache (created when missing), read and written; empty: no cache. Not
   /// part of the cache key.
   std::string cache_dir;

@@ -565,7 +565,7 @@ TEST(ConvexDecompositionTest, WorkBudgetStopsAMeshFarTooLargeForItsThreshold) {
   // At its own size the plate is decomposed within the default budget.
   const Decomposition normal = Decompose(plate, NoCache());
   EXPECT_FALSE(normal.fidelity.work_budget_exhausted);
-  EXPECT_LT(normal.fidelity.work, DecompositionOptions{}.max_work / 10);
+  EXPECT_LT(normal.fidelity.work, 5'000'000);  // a tenth of the smallest automatic budget
 }
 
 TEST(ConvexDecompositionTest, CacheKeyHasEveryOptionThatChangesTheResult) {
