@@ -1,8 +1,9 @@
 #pragma once
-// Repair of the one defect of CAD exports that leaves no visible gap but makes a surface
-// open: T-junctions, where a vertex of one face lies on an edge of its neighbour (a
-// subdivided wall meeting an unsubdivided face). Splitting the long edge's triangle at those
-// vertices closes the surface without moving any vertex.
+// Repair of part meshes as CAD exports them. T-junctions, where a vertex of one face lies on
+// an edge of its neighbour (a subdivided wall meeting an unsubdivided face), leave no
+// visible gap but make a surface open: splitting the long edge's triangle at those vertices
+// closes it without moving any vertex. RepairMesh adds welding, degenerate and duplicate
+// triangles, non-manifold edges, orientation and hole filling, each step optional.
 
 #include <Eigen/Core>
 #include <cstddef>
@@ -109,7 +110,7 @@ struct MeshRepair {
 };
 
 /// Repairs the defects of meshes exported from CAD, in this order: weld, drop degenerate and
-/// duplicate triangles, split non-manifold edges, orient, close T-junctions, fill holes
+/// duplicate triangles, split non-manifold edges, close T-junctions, orient, fill holes
 /// (each step as MeshRepairOptions says). Deterministic. A mesh that is closed and outward
 /// comes back with the same triangles. Throws asmv::Error when a triangle indexes a vertex
 /// that does not exist, a coordinate is not finite, or an option is out of range.

@@ -1,5 +1,5 @@
 // RepairMesh (mesh_repair.h): weld, drop degenerate and duplicate triangles, split
-// non-manifold edges, orient, close T-junctions, fill holes.
+// non-manifold edges, close T-junctions, orient, fill holes.
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -388,12 +388,13 @@ MeshRepair RepairMesh(const TriangleMesh& input, const MeshRepairOptions& option
   if (options.weld) report.vertices_welded = Weld(mesh, options.weld_tolerance_m);
   if (options.drop_degenerate) DropDegenerate(mesh, report);
   if (options.split_non_manifold) SplitNonManifold(mesh, report);
-  if (options.orient) report.triangles_flipped = Orient(mesh);
+  // T-junctions first: their open edges would cut the surface into pieces oriented apart.
   if (options.split_t_junctions) {
     TJunctionRepair split = SplitTJunctions(std::move(mesh), options.weld_tolerance_m);
     mesh = std::move(split.mesh);
     report.t_junction_triangles_split = split.split_triangles;
   }
+  if (options.orient) report.triangles_flipped = Orient(mesh);
   if (options.fill_holes) FillHoles(mesh, options, report);
   result.mesh = CompactMesh(mesh.vertices, std::move(mesh.triangles));
   return result;

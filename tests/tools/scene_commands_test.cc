@@ -130,7 +130,7 @@ TEST(SceneInitTest, BadInputFailsWithoutWritingTheScene) {
   run = RunAsmv({"scene", "init", dir + "/uncapped.stl", "--units", "m", "-o", scene});
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_THAT(run.err, HasSubstr("uncapped.stl: cannot be used as a part"));
-  EXPECT_THAT(run.err, HasSubstr("did not fill a hole of 64 edges (perimeter 62.8 mm) around (0, 0, 10) mm"));
+  EXPECT_THAT(run.err, HasSubstr("did not fill a hole of 64 edges (perimeter 62.81 mm) around (0, 0, 10) mm"));
 
   run = RunAsmv({"scene", "init", dir + "/cube.stl", "--repair", "weld,glue", "-o", scene});
   EXPECT_EQ(run.exit_code, 1);
