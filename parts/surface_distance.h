@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -12,6 +13,18 @@
 #include "parts/mesh.h"
 
 namespace asmv::parts::internal {
+
+/// A budget of elementary steps shared by the parts of one decomposition.
+struct WorkBudget {
+  std::int64_t limit = std::numeric_limits<std::int64_t>::max();
+  std::int64_t used = 0;
+  /// Spends `steps`; false once the budget is spent.
+  bool Spend(std::int64_t steps = 1) {
+    used = used > limit - steps ? limit + 1 : used + steps;
+    return used <= limit;
+  }
+  bool exhausted() const { return used > limit; }
+};
 
 /// Closest point to `p` on the triangle (a, b, c) (any shape, degenerate included).
 Eigen::Vector3d ClosestPointOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
@@ -31,6 +44,13 @@ class TriangleTree {
   /// The nearest triangle to `p` and the distance to it (-1 and infinity when empty).
   Hit Nearest(const Eigen::Vector3d& p) const;
   const TriangleMesh& mesh() const { return mesh_; }
+  /// Nodes visited and triangles tested by Nearest since the last call (a measure of the
+  /// work done; a tree is used by one thread).
+  std::int64_t TakeVisits() const {
+    const std::int64_t visits = visits_;
+    visits_ = 0;
+    return visits;
+  }
 
  private:
   struct Node {
@@ -42,6 +62,7 @@ class TriangleTree {
   const TriangleMesh& mesh_;
   std::vector<int> order_;
   std::vector<Node> nodes_;
+  mutable std::int64_t visits_ = 0;
 };
 
 /// Largest distance from the surface of `hull` to the surface in `tree`, by
@@ -51,9 +72,11 @@ class TriangleTree {
 /// surface) exceeds the largest sampled value by more than `resolution_m`, down to
 /// triangles of that size. The result is a sampled value; the true maximum exceeds it by
 /// at most `resolution_m`. Stops early, with some value above `stop_above_m`, as soon as
-/// one is found.
+/// one is found, or when `budget` (if given; one unit per refined triangle, tree node
+/// visited and surface triangle tested) is spent.
 double MaxDistanceFromHull(const ConvexHull& hull, const TriangleTree& tree,
                            double resolution_m,
-                           double stop_above_m = std::numeric_limits<double>::infinity());
+                           double stop_above_m = std::numeric_limits<double>::infinity(),
+                           WorkBudget* budget = nullptr);
 
 }  // namespace asmv::parts::internal
