@@ -5,6 +5,7 @@ asmv_add_library(parts
     convex_hull.cc
     decomposition_cache.cc
     mass_properties.cc
+    mate_inference.cc
     mesh.cc
     mesh_check.cc
     mesh_clip.cc

@@ -2,6 +2,7 @@
 asmv_add_library(sim
   SOURCES
     alignment.cc
+    assembly_mates.cc
     pair_sweeps.cc
     bullet/collision_world.cc
     bullet/dynamics_world.cc

@@ -20,3 +20,5 @@ asmv_add_test(convex_decomposition_test
     polygon_triangulation_test.cc
   LIBS asmv::parts
 )
+
+asmv_add_test(mate_inference_test SOURCES mate_inference_test.cc LIBS asmv::parts)

@@ -5,12 +5,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <set>
 
 #include "parts/convex_decomposition.h"
 #include "parts/mass_properties.h"
 #include "parts/mesh_check.h"
 #include "parts/mesh_import.h"
+#include "sim/assembly_mates.h"
 #include "sim/scene.h"
 #include "sim/scene_writer.h"
 #include "tools/asmv/cache_dir.h"
@@ -30,6 +32,8 @@ struct InitOptions {
   std::string output;
   std::string units = "m";
   bool assembled = false;
+  std::string poses;          // assembled poses file, with --assembled
+  double contact_gap = -1;    // in --units; negative: the inference's default
   double density_kg_m3 = sim::kDefaultDensity_kg_m3;
 };
 
@@ -92,6 +96,8 @@ struct AuthoredPart {
   std::string mesh_path;  // absolute
   parts::MeshReport report;
   parts::MassProperties mass;
+  parts::TriangleMesh mesh_P;
+  Eigen::Isometry3d X_AP = Eigen::Isometry3d::Identity();  // in the assembly frame A
   Vector3d start_m = Vector3d::Zero();  // X_WP translation at the start
 };
 
@@ -103,6 +109,10 @@ void RunInit(const InitOptions& options) {
     throw Error("--density: expected a positive density in kg/m^3");
   }
   const fs::path output_dir = fs::absolute(options.output).parent_path();
+  if (!options.poses.empty() && !options.assembled) throw Error("--poses: needs --assembled");
+  std::map<std::string, Eigen::Isometry3d> poses;
+  if (!options.poses.empty()) poses = sim::LoadAssembledPoses(options.poses, metres_per_unit);
+  std::set<std::string> poses_used;
 
   std::vector<AuthoredPart> authored;
   std::set<std::string> ids;
@@ -126,8 +136,24 @@ void RunInit(const InitOptions& options) {
     }
     part.mass = parts::ComputeMassProperties(mesh.mesh, options.density_kg_m3);
     part.mesh_path = fs::absolute(file).string();
-    assembly_lo = assembly_lo.cwiseMin(part.report.min_corner_m);
-    assembly_hi = assembly_hi.cwiseMax(part.report.max_corner_m);
+    part.mesh_P = mesh.mesh;
+    if (!options.poses.empty()) {
+      // By part id, by file name, or by file name without its extension.
+      for (const std::string& key : {part.id, file.filename().string(), file.stem().string()}) {
+        if (auto it = poses.find(key); it != poses.end()) {
+          part.X_AP = it->second;
+          poses_used.insert(key);
+          break;
+        }
+        if (key == file.stem().string()) {
+          throw Error(options.poses + ": no pose for part '" + part.id + "' (" + file.string() + ")");
+        }
+      }
+    }
+    for (const Vector3d& v : mesh.mesh.vertices) {
+      assembly_lo = assembly_lo.cwiseMin(part.X_AP * v);
+      assembly_hi = assembly_hi.cwiseMax(part.X_AP * v);
+    }
     authored.push_back(std::move(part));
   }
 
@@ -175,19 +201,37 @@ void RunInit(const InitOptions& options) {
   write.header_comments = {
       "Scene authored by `asmv scene init` from " + std::to_string(authored.size()) +
           " mesh files.",
-      "Part frames are the mesh files' frames. Add mate frames, a robot and a trace as needed."};
+      options.assembled ? "Part frames are the mesh files' frames. `asmv teach auto` adds a robot and keyframes."
+                        : "Part frames are the mesh files' frames. Add mate frames, a robot and a trace as needed."};
   for (const AuthoredPart& part : authored) {
     sim::ScenePart& scene_part = scene.parts.emplace_back();
     scene_part.id = part.id;
     scene_part.mesh_path = part.mesh_path;
     scene_part.density_kg_m3 = options.density_kg_m3;
     scene_part.X_WP_start = Translation(part.start_m);
-    if (options.assembled) scene_part.X_WP_assembled = Translation(placement(0));
+    scene_part.mesh_P = part.mesh_P;
+    if (options.assembled) scene_part.X_WP_assembled = Translation(placement(0)) * part.X_AP;
     write.part_comments.push_back(std::to_string(part.report.triangle_count) +
                                   " triangles, volume " + Significant(part.mass.volume_m3, 6) +
                                   " m^3, mass " + Significant(part.mass.mass_kg, 6) + " kg");
   }
+  for (const auto& [key, X] : poses) {
+    if (!poses_used.count(key)) std::cerr << "asmv: warning: " << options.poses << ": '" << key << "' names no part\n";
+  }
   if (options.assembled) {
+    parts::MateInferenceOptions inference;
+    if (options.contact_gap >= 0) inference.contact_gap_m = options.contact_gap * metres_per_unit;
+    const std::vector<sim::SceneMate> mates = sim::AddInferredMates(scene, inference);
+    write.header_comments.push_back("Mates inferred from the assembled poses (carrier -> placed):");
+    for (const sim::SceneMate& mate : mates) {
+      const std::string line = sim::DescribeMate(mate, *unit);
+      std::cerr << "mate " << line << "\n";
+      write.header_comments.push_back("  " + line);
+    }
+    if (mates.empty()) write.header_comments.push_back("  none");
+    std::cerr << mates.size() << " mates inferred\n";
+  }
+  if (options.assembled && options.poses.empty()) {
     // Meshes that share an origin and a size were probably not exported in assembly
     // coordinates (each in its own frame): their assembled poses would overlap.
     for (size_t i = 0; i < authored.size(); ++i) {
@@ -273,7 +317,14 @@ void AddSceneCommands(CLI::App& app) {
   init->add_option("--units", init_options->units, "Unit of the mesh files and the scene: m, cm, mm")
       ->capture_default_str();
   init->add_flag("--assembled", init_options->assembled,
-                 "The meshes are in assembly coordinates: record each part's assembled pose");
+                 "The meshes are in assembly coordinates (or --poses gives where they are): "
+                 "record each part's assembled pose and infer the mates");
+  init->add_option("--poses", init_options->poses,
+                   "With --assembled: a YAML or JSON file of each part's assembled pose (by part "
+                   "id or mesh file name), for meshes exported each in its own frame");
+  init->add_option("--contact-gap", init_options->contact_gap,
+                   "With --assembled: surfaces this close touch, in --units (default 0.1 mm)")
+      ->check(NonNegative());
   init->add_option("--density", init_options->density_kg_m3, "Density of every part, kg/m^3 (steel)")
       ->capture_default_str()
       ->check(Positive());
