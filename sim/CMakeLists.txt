@@ -12,6 +12,7 @@ asmv_add_library(sim
     scene.cc
     scene_writer.cc
     stability.cc
+    teach_auto.cc
     sweep_oracle.cc
     trace.cc
     trace_synth.cc

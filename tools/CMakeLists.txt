@@ -14,7 +14,10 @@ add_executable(asmv
   asmv/replay_command.cc
   asmv/render_command.cc
   asmv/number_list.cc
+  asmv/teach_command.cc
 )
+target_compile_definitions(asmv PRIVATE
+  ASMV_SHIPPED_ROBOT="${PROJECT_SOURCE_DIR}/robots/ur5e/ur5e_gripper.urdf")
 target_compile_options(asmv PRIVATE ${ASMV_COMPILE_OPTIONS})
 target_link_libraries(asmv PRIVATE
   asmv::validation_run asmv::report asmv::render asmv::sim asmv::robots asmv::parts asmv::planner asmv::base

@@ -36,5 +36,6 @@ void AddPlanCommand(CLI::App& app);      // plan                    (plan_comman
 void AddValidateCommand(CLI::App& app);  // validate                (validate_command.cc)
 void AddReplayCommand(CLI::App& app);    // replay                  (replay_command.cc)
 void AddRenderCommand(CLI::App& app);    // render                  (render_command.cc)
+void AddTeachCommand(CLI::App& app);     // teach auto              (teach_command.cc)
 
 }  // namespace asmv::cli

@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   asmv::cli::AddRobotCommands(app);
   asmv::cli::AddSceneCommands(app);
   asmv::cli::AddTraceCommands(app);
+  asmv::cli::AddTeachCommand(app);
   asmv::cli::AddPlanCommand(app);
   asmv::cli::AddValidateCommand(app);
   asmv::cli::AddReplayCommand(app);

@@ -1,0 +1,100 @@
+// asmv teach auto on real exported assemblies: from meshes to a taught, planned scene with
+// no hand edits, in the order the sources give.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "parts/shapes.h"
+#include "sim/scene.h"
+#include "tests/test_support.h"
+
+namespace asmv {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::RunAsmv;
+
+// Position of `id` in the scene's part order (its insertion order after teach auto).
+int Position(const sim::Scene& scene, const std::string& id) { return scene.FindPart(id); }
+
+// scene init, teach auto, trace synth and plan in a fresh folder; returns the taught scene.
+sim::Scene TeachAndPlan(const std::vector<std::string>& init_args) {
+  const std::string dir = testing::MakeTempDir();
+  const std::string scene = dir + "/scene.yaml";
+  std::vector<std::string> args = {"scene", "init"};
+  args.insert(args.end(), init_args.begin(), init_args.end());
+  args.insert(args.end(), {"--assembled", "-o", scene});
+  const auto init = RunAsmv(args);
+  EXPECT_EQ(init.exit_code, 0) << init.err;
+  EXPECT_THAT(init.err, HasSubstr("mates inferred"));
+  const auto teach = RunAsmv({"teach", "auto", scene});
+  EXPECT_EQ(teach.exit_code, 0) << teach.err;
+  std::cout << teach.out;  // the order and the time taken, as figures in the log
+  const auto synth = RunAsmv({"trace", "synth", dir + "/keyframes.yaml", "-o", dir + "/trace.yaml"});
+  EXPECT_EQ(synth.exit_code, 0) << synth.err;
+  const auto plan = RunAsmv({"plan", scene});
+  EXPECT_EQ(plan.exit_code, 0) << plan.out << plan.err;
+  std::cout << plan.out;
+  sim::SceneLoadOptions load;
+  load.load_meshes = false;
+  return sim::LoadScene(scene, load);
+}
+
+TEST(TeachAutoTest, AsapBeamIsTaughtBaseFirstThenPostsThenBeams) {
+  ASMV_REQUIRE_SHARED_DATA();
+  const std::string beam = testing::SharedDataDir() + "/asap/assets/beam_assembly/original";
+  const sim::Scene scene = TeachAndPlan({beam, "--units", "cm", "--poses", beam + "/config.json"});
+  ASSERT_EQ(scene.parts.size(), 5u);
+  // reference/assembly_ground_truth.json: 6 (base) -> 2, 3 (posts) -> 0, 1 (top beams).
+  EXPECT_EQ(Position(scene, "6"), 0);
+  for (const char* beam_id : {"0", "1"}) {
+    for (const char* post : {"2", "3"}) {
+      EXPECT_LT(Position(scene, post), Position(scene, beam_id)) << post << " before " << beam_id;
+    }
+  }
+}
+
+TEST(TeachAutoTest, IndustRealGearsAreTaughtBaseFirst) {
+  ASMV_REQUIRE_SHARED_DATA();
+  const sim::Scene scene = TeachAndPlan(
+      {testing::SharedDataDir() + "/isaacgymenvs/assets/industreal/mesh/industreal_gears"});
+  ASSERT_EQ(scene.parts.size(), 4u);
+  // reference/assembly_ground_truth.json: base fixed, each gear lowered onto its shaft.
+  EXPECT_EQ(scene.parts[0].id, "industreal_gear_base");
+}
+
+TEST(TeachAutoTest, InterlockedPartsAreNamedWithTheDirectionsTried) {
+  // A plate held between the two heads of a pin through its hole (an axle with two collars):
+  // neither can leave by a straight move. Pin: heads of radius 15 mm, 5 mm thick, shank of
+  // radius 5 mm between them (z 5..25 mm); plate 80 x 80 x 20 mm with a hole of radius 6 mm,
+  // z 5..25 mm, touching both heads.
+  const std::string dir = testing::MakeTempDir();
+  const std::vector<Eigen::Vector2d> profile = {{0, 0},       {0.015, 0},     {0.015, 0.005},
+                                                {0.005, 0.005}, {0.005, 0.025}, {0.015, 0.025},
+                                                {0.015, 0.03},  {0, 0.03}};
+  parts::WriteBinaryStl(parts::MakeRevolvedProfile(profile, 32), dir + "/pin.stl");
+  parts::Polygon2d outline = {{-0.04, -0.04}, {0.04, -0.04}, {0.04, 0.04}, {-0.04, 0.04}};
+  Eigen::Isometry3d up = Eigen::Isometry3d::Identity();
+  up.translation().z() = 0.005;
+  parts::WriteBinaryStl(
+      parts::TransformMesh(up, parts::MakeExtrusion(outline, {parts::MakeCirclePolygon(0.006, 32)}, 0.02)),
+      dir + "/plate.stl");
+  const auto init = RunAsmv({"scene", "init", dir + "/pin.stl", dir + "/plate.stl", "--assembled",
+                             "-o", dir + "/scene.yaml"});
+  ASSERT_EQ(init.exit_code, 0) << init.err;
+  const auto teach = RunAsmv({"teach", "auto", dir + "/scene.yaml"});
+  EXPECT_EQ(teach.exit_code, 1);
+  EXPECT_THAT(teach.err, HasSubstr("cannot be taken apart"));
+  EXPECT_THAT(teach.err, HasSubstr("pin: [0, 0, 1] (up: hits plate)"));
+  EXPECT_THAT(teach.err, HasSubstr("plate: [0, 0, 1] (up: hits pin)"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/keyframes.yaml"));
+}
+
+}  // namespace
+}  // namespace asmv

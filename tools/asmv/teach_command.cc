@@ -1,0 +1,80 @@
+// asmv teach auto: keyframes from the assembled poses alone, by assembly-by-disassembly.
+
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "sim/scene.h"
+#include "sim/scene_writer.h"
+#include "sim/teach_auto.h"
+#include "tools/asmv/cache_dir.h"
+#include "tools/asmv/commands.h"
+#include "tools/base/atomic_file.h"
+#include "tools/base/number_format.h"
+
+namespace asmv::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct TeachArguments {
+  std::string scene;
+  std::string robot;
+  std::string output;
+};
+
+void RunTeachAuto(const TeachArguments& args) {
+  const auto started = std::chrono::steady_clock::now();
+  const sim::Scene scene = sim::LoadScene(sim::SceneFilePath(args.scene));
+  sim::TeachOptions options;
+  options.robot_urdf = args.robot.empty() ? std::string(ASMV_SHIPPED_ROBOT) : fs::absolute(args.robot).string();
+  options.decomposition.cache_dir = CacheDirectory();
+  sim::TeachResult taught = sim::TeachAuto(scene, options);
+  const fs::path folder = fs::absolute(scene.path).parent_path();
+  const std::string keyframes = args.output.empty() ? (folder / "keyframes.yaml").string() : args.output;
+  taught.scene.keyframes_path = fs::absolute(keyframes).string();
+  if (taught.scene.trace_path.empty()) taught.scene.trace_path = fs::absolute(folder / "trace.yaml").string();
+  taught.scene.directory = fs::absolute(folder).string();
+
+  std::vector<std::string> comments = {
+      "Taught by `asmv teach auto` from the assembled poses (assembly by disassembly).",
+      "Removals, last first, reversed into these insertions:"};
+  for (auto it = taught.removals.rbegin(); it != taught.removals.rend(); ++it) {
+    comments.push_back("  " + it->part + ": leaves along " + "[" + Trimmed(it->direction_W.x(), 3) + ", " +
+                       Trimmed(it->direction_W.y(), 3) + ", " + Trimmed(it->direction_W.z(), 3) + "] (" +
+                       it->source + ") for " + Significant(it->distance_m, 4) + " m, then up");
+  }
+  sim::SceneWriteOptions write;
+  write.header_comments = {"Scene taught by `asmv teach auto`: parts in insertion order, robot, mates",
+                           "turned so that each part mates onto parts inserted before it."};
+  WriteFilesAtomically({{keyframes, sim::FormatKeyframesYaml(taught.keyframes, comments)},
+                        {scene.path, sim::FormatSceneYaml(taught.scene, write)}});
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  std::cout << "taught " << taught.keyframes.tasks.size() << " parts in " << Fixed(seconds, 1) << " s:";
+  for (const sim::KeyframeTask& task : taught.keyframes.tasks) std::cout << " " << task.part;
+  std::cout << "\n";
+  for (size_t k = 2; k < comments.size(); ++k) std::cout << comments[k] << "\n";
+  std::cout << "wrote " << keyframes << " and " << scene.path << "\n";
+}
+
+}  // namespace
+
+void AddTeachCommand(CLI::App& app) {
+  CLI::App* teach = app.add_subcommand("teach", "Teach a scene without a demonstration");
+  teach->require_subcommand(1);
+  auto args = std::make_shared<TeachArguments>();
+  CLI::App* automatic = teach->add_subcommand(
+      "auto", "Keyframes from the assembled poses by assembly-by-disassembly; updates the scene");
+  automatic->add_option("SCENE", args->scene, "scene.yaml or its folder")->required();
+  automatic->add_option("--robot", args->robot,
+                        "URDF of the robot for a scene without one (default: the shipped UR5e "
+                        "with its gripper)");
+  automatic->add_option("-o,--output", args->output,
+                        "Keyframe file to write (default: keyframes.yaml beside the scene)");
+  automatic->callback([args] { RunTeachAuto(*args); });
+}
+
+}  // namespace asmv::cli
