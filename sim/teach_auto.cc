@@ -56,22 +56,12 @@ constexpr double kGraspOffsets[] = {0, 0.4, -0.4, 0.7, -0.7};
 // An overlap present at the assembled pose is checked at this many poses per straight move.
 constexpr int kOverlapSamples = 20;
 
-struct Bounds {
-  Vector3d lo = Vector3d::Constant(1e300), hi = Vector3d::Constant(-1e300);
-  void Add(const Vector3d& p) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  void Add(const Bounds& b) {
-    lo = lo.cwiseMin(b.lo);
-    hi = hi.cwiseMax(b.hi);
-  }
-  bool empty() const { return lo.x() > hi.x(); }
-};
+// Axis-aligned bounds in W; empty until a point is added.
+using Bounds = Eigen::AlignedBox3d;
 
 Bounds BoundsOf(const parts::TriangleMesh& mesh_P, const Isometry3d& X_WP) {
   Bounds b;
-  for (const Vector3d& v : mesh_P.vertices) b.Add(X_WP * v);
+  for (const Vector3d& v : mesh_P.vertices) b.extend(X_WP * v);
   return b;
 }
 
@@ -84,12 +74,12 @@ Isometry3d Translation(const Vector3d& p) {
 // The distance along unit `d` that takes `moving` clear of `others` (separated along one
 // axis by kClearance_m), or 0 when they are apart already.
 double ClearDistance(const Bounds& moving, const Bounds& others, const Vector3d& d) {
-  if (others.empty()) return kClearance_m;
+  if (others.isEmpty()) return kClearance_m;
   double best = 1e300;
   for (int k = 0; k < 3; ++k) {
     if (std::abs(d[k]) < 1e-9) continue;
-    const double need = d[k] > 0 ? others.hi[k] + kClearance_m - moving.lo[k]
-                                 : moving.hi[k] - (others.lo[k] - kClearance_m);
+    const double need = d[k] > 0 ? others.max()[k] + kClearance_m - moving.min()[k]
+                                 : moving.max()[k] - (others.min()[k] - kClearance_m);
     best = std::min(best, std::max(need, 0.0) / std::abs(d[k]));
   }
   return std::max(best, kClearance_m);
@@ -172,10 +162,10 @@ template <typename Clear>
 Isometry3d TopDownGrasp(const ScenePart& part, double opening_m, const Clear& clear) {
   const Isometry3d& X_WP = *part.X_WP_assembled;
   const Bounds b = BoundsOf(part.mesh_P, X_WP);
-  const double height = b.hi.z() - b.lo.z();
+  const double height = b.max().z() - b.min().z();
   const double depth = std::min(kGraspDepth_m, kGraspDepthShare * height);
   // The fingertips stay above the part's bottom (the table under it).
-  const double tcp_z = std::max(b.hi.z() - depth, b.lo.z() + kFingerReach_m + kFingerLift_m);
+  const double tcp_z = std::max(b.max().z() - depth, b.min().z() + kFingerReach_m + kFingerLift_m);
   // The part's vertices the fingers reach (from the fingertips up to the top).
   std::vector<Vector3d> band;
   for (const Vector3d& v : part.mesh_P.vertices) {
@@ -271,10 +261,10 @@ TeachResult TeachAuto(const Scene& input, const TeachOptions& options) {
     scene.workstation.X_WT = Translation(kTableCentre_m);
     Bounds assembly;
     for (const ScenePart& part : scene.parts) {
-      assembly.Add(BoundsOf(part.mesh_P, *part.X_WP_assembled));
+      assembly.extend(BoundsOf(part.mesh_P, *part.X_WP_assembled));
     }
-    const Vector3d shift(-(assembly.lo.x() + assembly.hi.x()) / 2,
-                         kAssemblyY_m - (assembly.lo.y() + assembly.hi.y()) / 2, -assembly.lo.z());
+    const Vector3d shift(-(assembly.min().x() + assembly.max().x()) / 2,
+                         kAssemblyY_m - (assembly.min().y() + assembly.max().y()) / 2, -assembly.min().z());
     for (ScenePart& part : scene.parts) part.X_WP_assembled = Translation(shift) * *part.X_WP_assembled;
   }
   const double opening = scene.robot->gripper_opening_m;
@@ -310,7 +300,7 @@ TeachResult TeachAuto(const Scene& input, const TeachOptions& options) {
       if (present[p]) order.push_back(p);
     }
     std::stable_sort(order.begin(), order.end(),
-                     [&](int a, int b) { return bounds[a].hi.z() > bounds[b].hi.z(); });
+                     [&](int a, int b) { return bounds[a].max().z() > bounds[b].max().z(); });
     std::string tried;
     bool done = false;
     for (int p : order) {
@@ -320,20 +310,20 @@ TeachResult TeachAuto(const Scene& input, const TeachOptions& options) {
       for (int q = 0; q < n; ++q) {
         if (q == p) continue;
         if (present[q]) {
-          others.Add(bounds[q]);
+          others.extend(bounds[q]);
         } else {
           ignore.insert(obstacle[q]);
         }
       }
-      const double travel_z = std::max(others.empty() ? bounds[p].hi.z() : others.hi.z(),
-                                        bounds[p].hi.z()) + kTravelMargin_m;
+      const double travel_z = std::max(others.isEmpty() ? bounds[p].max().z() : others.max().z(),
+                                        bounds[p].max().z()) + kTravelMargin_m;
       std::string part_tried;
       for (const Candidate& c : Directions(part)) {
         const double distance = ClearDistance(bounds[p], others, c.d);
         const Isometry3d& X0 = *part.X_WP_assembled;
         const Isometry3d X1 = Translation(c.d * distance) * X0;
         // Then up, to travel above what remains.
-        const double rise = travel_z - (bounds[p].lo.z() + c.d.z() * distance);
+        const double rise = travel_z - (bounds[p].min().z() + c.d.z() * distance);
         std::vector<Isometry3d> path = {X0, X1};
         if (rise > 0) path.push_back(Translation(Vector3d(0, 0, rise + kClearance_m)) * X1);
         // Exported models may overlap a little at the assembled pose: an obstacle the part
@@ -418,11 +408,11 @@ TeachResult TeachAuto(const Scene& input, const TeachOptions& options) {
       R.translation().setZero();
       const Bounds b = BoundsOf(part.mesh_P, R);
       const int side = k % 2;
-      const double width = b.hi.x() - b.lo.x();
-      const double x = side == 0 ? next_x[0] - b.lo.x() : next_x[1] - b.hi.x();
+      const double width = b.max().x() - b.min().x();
+      const double x = side == 0 ? next_x[0] - b.min().x() : next_x[1] - b.max().x();
       next_x[side] += side == 0 ? width + kStartGap_m : -(width + kStartGap_m);
       part.X_WP_start =
-          Translation(Vector3d(x, kStartY_m - (b.lo.y() + b.hi.y()) / 2, -b.lo.z())) * R;
+          Translation(Vector3d(x, kStartY_m - (b.min().y() + b.max().y()) / 2, -b.min().z())) * R;
     }
     KeyframeTask& task = result.keyframes.tasks.emplace_back();
     task.part = part.id;
