@@ -2,6 +2,7 @@
 asmv_add_library(sim
   SOURCES
     alignment.cc
+    assembly_mates.cc
     pair_sweeps.cc
     bullet/collision_world.cc
     bullet/dynamics_world.cc
@@ -11,6 +12,7 @@ asmv_add_library(sim
     scene.cc
     scene_writer.cc
     stability.cc
+    teach_auto.cc
     sweep_oracle.cc
     trace.cc
     trace_synth.cc

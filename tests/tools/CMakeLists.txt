@@ -25,3 +25,4 @@ asmv_add_test(mpi_validate_test SOURCES mpi_validate_test.cc LIBS nlohmann_json:
 if(ASMV_WITH_MPI)
   target_compile_definitions(mpi_validate_test PRIVATE ASMV_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()
+asmv_add_test(teach_command_test SOURCES teach_command_test.cc LIBS asmv::sim)

@@ -38,5 +38,6 @@ void AddReplayCommand(CLI::App& app);    // replay                  (replay_comm
 void AddRenderCommand(CLI::App& app);    // render                  (render_command.cc)
 void AddRunCommands(CLI::App& app);      // run, report             (run_command.cc)
 void AddScaleCommands(CLI::App& app);   // merge, batch            (scale_commands.cc)
+void AddTeachCommand(CLI::App& app);     // teach auto              (teach_command.cc)
 
 }  // namespace asmv::cli
