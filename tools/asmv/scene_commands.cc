@@ -14,6 +14,7 @@
 #include "parts/mesh_check.h"
 #include "parts/mesh_import.h"
 #include "parts/mesh_repair.h"
+#include "parts/shapes.h"
 #include "sim/replay.h"
 #include "sim/assembly_mates.h"
 #include "sim/scene.h"
