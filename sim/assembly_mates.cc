@@ -75,8 +75,10 @@ class PoseReader {
   const double metres_per_unit_;
 };
 
+// To the micrometre: finer is rounding noise of the meshes' coordinates.
 std::string Length(double metres, LengthUnit unit) {
-  return Significant(metres / MetresPer(unit), 4);
+  const int decimals = static_cast<int>(std::lround(std::log10(MetresPer(unit) / 1e-6)));
+  return Trimmed(metres / MetresPer(unit), decimals);
 }
 
 std::string Point(const Vector3d& p_m, LengthUnit unit) {

@@ -140,20 +140,22 @@ Trace LoadTrace(const std::string& path, const TraceLoadOptions& options) {
     const std::string csv = ReadBytes(csv_path);
     // The record of the CSV the trace was written with: a CSV of another run (a write cut
     // short between files) or changed since is refused before it is read.
+    const std::string not_this_csv =
+        ": it is not the CSV this trace was written with (to replay a CSV edited since, remove "
+        "samples_bytes and samples_fnv1a from the trace)";
     if (const YAML::Node size = node["samples_bytes"]) {
       const auto recorded = file.As<std::uint64_t>(size, "a size in bytes");
       if (recorded != csv.size()) {
         file.Fail(size, task.samples_file + " has " + std::to_string(csv.size()) +
                             " bytes, the trace records " + std::to_string(recorded) +
-                            ": it is not the CSV this trace was written with");
+                            not_this_csv);
       }
     }
     if (const YAML::Node hash = node["samples_fnv1a"]) {
       const std::string recorded = file.As<std::string>(hash, "16 hex digits");
       if (recorded != Fingerprint(csv)) {
         file.Fail(hash, task.samples_file + " has FNV-1a fingerprint " + Fingerprint(csv) +
-                            ", the trace records " + recorded +
-                            ": it is not the CSV this trace was written with");
+                            ", the trace records " + recorded + not_this_csv);
       }
     }
     task.samples = ReadCsv(csv_path, csv, options.quaternion_norm_tolerance);

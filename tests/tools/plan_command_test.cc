@@ -116,6 +116,10 @@ class BrokenDieSetTest : public ::testing::Test {
     std::string scene = Read(dir_ + "/scene.yaml");
     scene = std::regex_replace(scene, std::regex("\\.\\./\\.\\./robots/"), SourceDir() + "/robots/");
     Write(dir_ + "/scene.yaml", scene);
+    // The tests edit the CSVs by hand, so the trace keeps no record of the CSVs written.
+    const std::string trace = Read(dir_ + "/trace.yaml");
+    Write(dir_ + "/trace.yaml",
+          std::regex_replace(trace, std::regex(" *samples_(bytes|fnv1a):[^\n]*\n"), ""));
   }
   static std::string Read(const std::string& path) {
     std::ifstream in(path, std::ios::binary);

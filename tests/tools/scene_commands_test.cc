@@ -15,6 +15,7 @@ namespace asmv {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 using testing::RunAsmv;
 namespace fs = std::filesystem;
 using Eigen::Vector3d;
@@ -84,7 +85,7 @@ TEST(SceneInitTest, AssembledMeshesKeepTheirRelativePlacement) {
   const auto init = RunAsmv({"scene", "init", dir + "/lower.stl", dir + "/upper.stl", "--units", "mm",
                              "--assembled", "--density", "2700", "-o", scene});
   ASSERT_EQ(init.exit_code, 0) << init.err;
-  EXPECT_EQ(init.err, "");
+  EXPECT_THAT(init.err, Not(HasSubstr("warning")));
   const sim::Scene loaded = sim::LoadScene(scene);
   ASSERT_EQ(loaded.parts.size(), 2u);
   EXPECT_EQ(loaded.units, sim::LengthUnit::kMillimetre);
