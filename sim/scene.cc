@@ -38,7 +38,7 @@ class SceneReader {
     const YAML::Node& root = file_.root();
     if (!root.IsMap()) file_.Fail(root, "expected a scene (a map with version, parts, ...)");
     file_.RejectUnknownKeys(root, {"version", "units", "workstation", "parts", "robot", "trace",
-                                   "keyframes", "physics"});
+                                   "keyframes", "physics", "camera"});
     Scene scene;
     scene.path = file_.path();
     scene.directory = fs::path(file_.path()).parent_path().string();
@@ -49,6 +49,7 @@ class SceneReader {
     if (root["units"]) scene.units = ReadUnit(root["units"]);
     length_scale_ = MetresPer(scene.units);
     if (root["physics"]) scene.physics = ReadPhysics(root["physics"]);
+    if (root["camera"]) scene.camera = ReadCamera(root["camera"]);
     scene.workstation = ReadWorkstation(file_.Required(root, "workstation"));
     const YAML::Node parts = file_.Required(root, "parts");
     if (!parts.IsSequence() || parts.size() == 0) file_.Fail(parts, "expected a list of parts");
@@ -96,6 +97,34 @@ class SceneReader {
     const double value = Number(node, what);
     if (value < 0) file_.Fail(node, std::string("expected ") + what + " (zero or more)");
     return value;
+  }
+
+  // camera: {direction: [x, y, z]} or {eye: [x, y, z], target: [x, y, z]}, lengths in the
+  // scene's units, and fov_deg.
+  SceneCamera ReadCamera(const YAML::Node& node) const {
+    if (!node.IsMap()) file_.Fail(node, "expected a camera: direction, or eye and target");
+    file_.RejectUnknownKeys(node, {"direction", "eye", "target", "fov_deg"});
+    SceneCamera camera;
+    if (node["direction"]) {
+      if (node["eye"] || node["target"]) {
+        file_.Fail(node, "a camera has a direction or an eye and a target, not both");
+      }
+      const Vector3d direction = Triple(node["direction"], "a view direction");
+      if (!(direction.norm() > 0)) file_.Fail(node["direction"], "a view direction cannot be zero");
+      camera.direction_W = direction.normalized();
+    } else {
+      camera.eye_W = Triple(file_.Required(node, "eye"), "an eye position") * length_scale_;
+      camera.target_W = Triple(file_.Required(node, "target"), "a target position") * length_scale_;
+      if (!((camera.target_W - camera.eye_W).norm() > 0)) {
+        file_.Fail(node, "the camera's eye and target are the same point");
+      }
+    }
+    if (node["fov_deg"]) {
+      const double fov = Number(node["fov_deg"], "a field of view in degrees");
+      if (!(fov > 0 && fov < 180)) file_.Fail(node["fov_deg"], "expected a field of view between 0 and 180 degrees");
+      camera.vertical_fov_rad = fov * kRadPerDeg;
+    }
+    return camera;
   }
 
   Vector3d Triple(const YAML::Node& node, const char* what) const {

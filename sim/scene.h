@@ -124,6 +124,15 @@ inline constexpr double kDefaultDensity_kg_m3 = 7850.0;
 /// Coulomb friction coefficient when a part or the workstation gives none.
 inline constexpr double kDefaultFriction = 0.5;
 
+/// How pictures of the scene look at it (the scene's `camera`): along a direction, framing
+/// what is drawn, or from an eye at a target. Frame W, metres.
+struct SceneCamera {
+  std::optional<Eigen::Vector3d> direction_W;  ///< set: frame what is drawn looking along it
+  Eigen::Vector3d eye_W = Eigen::Vector3d::Zero();     ///< without a direction
+  Eigen::Vector3d target_W = Eigen::Vector3d::Zero();  ///< without a direction
+  std::optional<double> vertical_fov_rad;              ///< unset: the renderer's default
+};
+
 /// A whole scene.
 struct Scene {
   std::string path;       ///< the scene.yaml it was read from
@@ -136,6 +145,7 @@ struct Scene {
   std::string trace_path;      ///< resolved, "" when the file names none (may not exist yet)
   std::string keyframes_path;  ///< resolved, "" when the file names none
   PhysicsSettings physics;
+  std::optional<SceneCamera> camera;  ///< unset: pictures frame the scene automatically
 
   /// Index of the part with `id`, or -1.
   int FindPart(const std::string& id) const;

@@ -40,7 +40,7 @@ struct FilmstripOptions {
   /// along kDefaultViewDirection_W with `vertical_fov_rad`. One camera for every frame, so
   /// that steps line up.
   std::optional<Camera> camera;
-  double vertical_fov_rad = 40.0 * kRadPerDeg;
+  double vertical_fov_rad = kDefaultVerticalFovRad;
   ShadeOptions shade;
   /// The settle that re-creates an unstable step's end state: the validation's own.
   /// Unset: sim::StabilityOptionsFor(scene), as SequenceValidator's default.

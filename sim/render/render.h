@@ -66,6 +66,9 @@ struct Camera {
 /// right (+x, +y) and above, down towards -x, -y, -z. In the shipped scenes the robot
 /// stands at the world origin and the product about 0.5 m along +y, so the product is seen
 /// from the side away from the robot.
+/// The vertical field of view of pictures unless one is given, rad.
+inline constexpr double kDefaultVerticalFovRad = 40.0 * kRadPerDeg;
+
 inline const Eigen::Vector3d kDefaultViewDirection_W = Eigen::Vector3d(-0.6, -1.0, -0.8);
 
 /// Image width and height in pixels.
@@ -80,7 +83,7 @@ struct ImageSize {
 /// vertical. An empty box frames the unit cube at the origin. Throws asmv::Error for a zero
 /// or non-finite direction, a field of view outside (0, pi) or a non-positive size.
 Camera FrameBox(const Eigen::AlignedBox3d& box_W, const Eigen::Vector3d& direction_W,
-                const ImageSize& size, double vertical_fov_rad = 40.0 * kRadPerDeg);
+                const ImageSize& size, double vertical_fov_rad = kDefaultVerticalFovRad);
 
 /// The bounding box of every vertex of the scene's objects (empty for no vertices).
 Eigen::AlignedBox3d BoundingBox(const RenderScene& scene);

@@ -161,4 +161,17 @@ AssembledPoses FindAssembledPoses(const std::shared_ptr<const sim::Scene>& scene
   return poses;
 }
 
+Camera SceneCameraFraming(const std::optional<sim::SceneCamera>& given,
+                          const Eigen::AlignedBox3d& box_W, const ImageSize& size,
+                          double vertical_fov_rad) {
+  if (!given) return FrameBox(box_W, kDefaultViewDirection_W, size, vertical_fov_rad);
+  const double fov = given->vertical_fov_rad.value_or(vertical_fov_rad);
+  if (given->direction_W) return FrameBox(box_W, *given->direction_W, size, fov);
+  Camera camera;
+  camera.eye_W = given->eye_W;
+  camera.target_W = given->target_W;
+  camera.vertical_fov_rad = fov;
+  return camera;
+}
+
 }  // namespace asmv::render

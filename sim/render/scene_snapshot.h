@@ -81,6 +81,13 @@ struct SceneView {
 /// and as RobotObjects does.
 RenderScene SceneSnapshot(const sim::Scene& scene, const SceneView& view);
 
+/// The camera of pictures showing `box_W`: `given` (a scene's `camera`; a direction frames
+/// the box) when set, else FrameBox along kDefaultViewDirection_W; `vertical_fov_rad` unless
+/// `given` has one.
+Camera SceneCameraFraming(const std::optional<sim::SceneCamera>& given,
+                          const Eigen::AlignedBox3d& box_W, const ImageSize& size,
+                          double vertical_fov_rad);
+
 /// Where each part stands once assembled, in Scene::parts order.
 struct AssembledPoses {
   std::vector<Eigen::Isometry3d> X_WP;

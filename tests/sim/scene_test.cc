@@ -13,6 +13,7 @@
 
 #include "parts/shapes.h"
 #include "tests/test_support.h"
+#include "tools/base/constants.h"
 #include "tools/base/error.h"
 
 namespace asmv::sim {
@@ -84,6 +85,27 @@ TEST(SceneLoaderTest, ReadsMillimetresAndDefaults) {
   EXPECT_TRUE((cube.frames[0].X_PF.linear() * Vector3d::UnitX()).isApprox(Vector3d::UnitY(), 1e-12));
   EXPECT_FALSE(cube.X_WP_assembled.has_value());
   EXPECT_EQ(cube.collision_source, CollisionSource::kDecompose);
+}
+
+TEST(SceneLoaderTest, CameraInTheScenesUnits) {
+  const std::string dir = testing::MakeTempDir();
+  BoxStl(dir, "cube.stl", 20.0);
+  const std::string cube = "  - id: cube\n    mesh: cube.stl\n    start_pose: {position: [0, 0, 0]}\n";
+  const Scene eye = LoadScene(WriteScene(
+      dir, MinimalScene(cube, "units: mm\ncamera: {eye: [500, -800, 600], target: [0, 0, 50], fov_deg: 30}\n")));
+  ASSERT_TRUE(eye.camera.has_value());
+  EXPECT_FALSE(eye.camera->direction_W.has_value());
+  constexpr double kConversionTolerance = 1e-12;  // rounding of mm -> m
+  EXPECT_TRUE(eye.camera->eye_W.isApprox(Vector3d(0.5, -0.8, 0.6), kConversionTolerance));
+  EXPECT_TRUE(eye.camera->target_W.isApprox(Vector3d(0, 0, 0.05), kConversionTolerance));
+  ASSERT_TRUE(eye.camera->vertical_fov_rad.has_value());
+  EXPECT_NEAR(*eye.camera->vertical_fov_rad, kPi / 6, kConversionTolerance);  // 30 degrees
+  // A direction has no length: it is kept as a unit vector, (0, -3, -4) / 5.
+  const Scene along = LoadScene(WriteScene(dir, MinimalScene(cube, "units: mm\ncamera: {direction: [0, -3, -4]}\n")));
+  ASSERT_TRUE(along.camera && along.camera->direction_W);
+  EXPECT_TRUE(along.camera->direction_W->isApprox(Vector3d(0, -0.6, -0.8), kConversionTolerance));
+  EXPECT_FALSE(along.camera->vertical_fov_rad.has_value());
+  EXPECT_FALSE(LoadScene(WriteScene(dir, MinimalScene(cube))).camera.has_value());
 }
 
 TEST(SceneLoaderTest, RpyIsFixedAxesRollPitchYaw) {
@@ -193,7 +215,18 @@ INSTANTIATE_TEST_SUITE_P(
                  {"huge.stl reaches 150 m from the part's origin, more than any robot cell (100 m)",
                   "in mm it would reach 0.15 m"}},
         BadScene{"MissingUrdf", std::string("  - id: a\n") + kCube, "robot: {urdf: none.urdf}\n",
-                 {"URDF file not found", "none.urdf"}}),
+                 {"URDF file not found", "none.urdf"}},
+        BadScene{"CameraDirectionAndEye", std::string("  - id: a\n") + kCube,
+                 "camera: {direction: [0, -1, -1], eye: [1, 1, 1], target: [0, 0, 0]}\n",
+                 {"scene.yaml:4:9: a camera has a direction or an eye and a target, not both"}},
+        BadScene{"CameraZeroDirection", std::string("  - id: a\n") + kCube,
+                 "camera: {direction: [0, 0, 0]}\n", {"a view direction cannot be zero"}},
+        BadScene{"CameraEyeAtTarget", std::string("  - id: a\n") + kCube,
+                 "camera: {eye: [1, 1, 1], target: [1, 1, 1]}\n",
+                 {"the camera's eye and target are the same point"}},
+        BadScene{"CameraFovOutOfRange", std::string("  - id: a\n") + kCube,
+                 "camera: {direction: [0, -1, -1], fov_deg: 180}\n",
+                 {"field of view between 0 and 180 degrees"}}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST(SceneLoaderTest, UnsupportedVersionAndMissingFile) {

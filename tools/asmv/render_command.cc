@@ -38,7 +38,8 @@ struct RenderArguments {
   std::string q;
   std::string size = "640x480";
   std::string camera = "auto";
-  double fov_deg = 40;
+  double fov_deg = render::kDefaultVerticalFovRad * kDegPerRad;
+  bool fov_given = false;  // --fov on the command line
   bool no_edges = false;
   bool validate = false;
   std::string out;
@@ -67,13 +68,16 @@ std::vector<int> StepOrder(const sim::Scene& scene, const std::string& sequence)
   return candidates[0].parts;
 }
 
-// --camera: "auto", a view direction (3 numbers) or an eye and a target (6 numbers, metres);
-// a direction frames `box_W`.
-render::Camera CameraOf(const RenderArguments& args, const Eigen::AlignedBox3d& box_W,
-                        const render::ImageSize& size) {
+// --camera: "auto" (the scene's camera, or framing automatically), a view direction (3
+// numbers) or an eye and a target (6 numbers, metres); a direction frames `box_W`.
+render::Camera CameraOf(const RenderArguments& args, const sim::Scene& scene,
+                        const Eigen::AlignedBox3d& box_W, const render::ImageSize& size) {
   const double fov = args.fov_deg * kRadPerDeg;
-  if (args.camera == "auto")
-    return render::FrameBox(box_W, render::kDefaultViewDirection_W, size, fov);
+  if (args.camera == "auto") {
+    std::optional<sim::SceneCamera> given = scene.camera;
+    if (given && args.fov_given) given->vertical_fov_rad = fov;  // --fov over the scene's
+    return render::SceneCameraFraming(given, box_W, size, fov);
+  }
   const Eigen::VectorXd values = ParseNumberList(args.camera, "--camera");
   if (values.size() == 3) return render::FrameBox(box_W, values, size, fov);
   if (values.size() == 6) {
@@ -138,8 +142,8 @@ render::Camera CommonCamera(const RenderArguments& args, const RenderSetup& setu
   render::SceneView whole = setup.view;
   whole.workstation = false;
   whole.X_WP.assign(X_WP.begin(), X_WP.end());
-  return CameraOf(args, render::BoundingBox(render::SceneSnapshot(*setup.scene, whole)),
-                  setup.size);
+  return CameraOf(args, *setup.scene,
+                  render::BoundingBox(render::SceneSnapshot(*setup.scene, whole)), setup.size);
 }
 
 // The pictures are written all or nothing, once every one is drawn; then their paths are
@@ -344,8 +348,9 @@ void AddRenderCommand(CLI::App& app) {
           "auto (looking along -0.6,-1,-0.8), a view direction dx,dy,dz framing the assembly, "
           "or an eye and a target ex,ey,ez,tx,ty,tz in metres")
       ->capture_default_str();
-  render->add_option("--fov", args->fov_deg, "Vertical field of view in degrees")
-      ->capture_default_str();
+  render->add_option("--fov", args->fov_deg,
+                     "Vertical field of view in degrees (default: the scene camera's, else 40)")
+      ->each([args](const std::string&) { args->fov_given = true; });
   render->add_flag("--no-edges", args->no_edges,
                    "Shade only, without feature and silhouette edges");
   render->add_option("-o,--out", args->out, "Folder for the PNG files (made if missing)")

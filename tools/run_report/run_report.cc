@@ -150,8 +150,9 @@ class Pictures {
     throw Error(scene_.path + ": no task places '" + id.get<std::string>() + "'");
   }
   render::Camera Frame(const render::SceneView& view) const {
-    return render::FrameBox(render::BoundingBox(render::SceneSnapshot(scene_, view)),
-                            render::kDefaultViewDirection_W, size_);
+    return render::SceneCameraFraming(scene_.camera,
+                                      render::BoundingBox(render::SceneSnapshot(scene_, view)),
+                                      size_, render::kDefaultVerticalFovRad);
   }
   std::string Draw(const render::SceneView& view, const render::Camera& camera) {
     return render::EncodePng(

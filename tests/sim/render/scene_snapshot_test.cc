@@ -104,6 +104,36 @@ TEST(SceneSnapshotTest, BadViewsThrow) {
   ExpectError([&] { SceneSnapshot(scene, view); }, {"highlighted part 4"});
 }
 
+TEST(SceneSnapshotTest, SceneCameraOrFramingAutomatically) {
+  const Eigen::AlignedBox3d box(Eigen::Vector3d(-0.1, -0.1, 0), Eigen::Vector3d(0.1, 0.1, 0.2));
+  const ImageSize size{640, 480};
+  const double fov = kDefaultVerticalFovRad;
+  // No scene camera: the default framing.
+  const Camera framed = SceneCameraFraming(std::nullopt, box, size, fov);
+  const Camera expected = FrameBox(box, kDefaultViewDirection_W, size, fov);
+  EXPECT_EQ(framed.eye_W, expected.eye_W);
+  EXPECT_EQ(framed.target_W, expected.target_W);
+  // An eye and a target are taken as they are, with the scene's field of view.
+  sim::SceneCamera given;
+  given.eye_W = Eigen::Vector3d(1, -2, 3);
+  given.target_W = Eigen::Vector3d(0, 0, 0.1);
+  given.vertical_fov_rad = 0.5;
+  const Camera fixed = SceneCameraFraming(given, box, size, fov);
+  EXPECT_EQ(fixed.eye_W, given.eye_W);
+  EXPECT_EQ(fixed.target_W, given.target_W);
+  EXPECT_EQ(fixed.vertical_fov_rad, 0.5);
+  // A direction frames the box along it: the eye lies behind the box's centre.
+  sim::SceneCamera along;
+  along.direction_W = Eigen::Vector3d(0, 0, -1);
+  const Camera down = SceneCameraFraming(along, box, size, fov);
+  constexpr double kTolerance = 1e-12;  // rounding only
+  EXPECT_TRUE(down.target_W.isApprox(box.center(), kTolerance));
+  EXPECT_NEAR(down.eye_W.x(), box.center().x(), kTolerance);
+  EXPECT_NEAR(down.eye_W.y(), box.center().y(), kTolerance);
+  EXPECT_GT(down.eye_W.z(), box.max().z());
+  EXPECT_EQ(down.vertical_fov_rad, fov);
+}
+
 TEST(SceneSnapshotTest, RobotLinksAtJointValues) {
   const sim::Scene scene = Bridge();
   const RobotGeometry robot = MakeRobotGeometry(*scene.robot);
