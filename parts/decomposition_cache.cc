@@ -13,6 +13,7 @@
 
 #include "tools/base/atomic_file.h"
 #include "tools/base/error.h"
+#include "tools/base/fnv1a.h"
 #include "tools/base/log.h"
 
 namespace asmv::parts::internal {
@@ -25,15 +26,6 @@ constexpr std::uint32_t kFormatVersion = 3;
 //    without inverted faces.
 // 3: decomposed in the canonical frame, work budget, relative threshold.
 constexpr std::uint64_t kAlgorithmVersion = 3;
-
-// FNV-1a, 64 bit.
-struct Fnv1a {
-  std::uint64_t state = 0xcbf29ce484222325ull;
-  void Add(const void* data, std::size_t size) {
-    const auto* bytes = static_cast<const unsigned char*>(data);
-    for (std::size_t i = 0; i < size; ++i) state = (state ^ bytes[i]) * 0x100000001b3ull;
-  }
-};
 
 // A second, independent hash: splitmix64 finalizer chained over 8-byte words.
 struct MixHash {
@@ -99,7 +91,7 @@ class Reader {
 std::uint64_t Checksum(const std::string& bytes, std::size_t size) {
   Fnv1a h;
   h.Add(bytes.data(), size);
-  return h.state;
+  return h.value();
 }
 
 std::optional<Decomposition> Parse(const std::string& bytes, const CacheKey& key) {
@@ -176,7 +168,7 @@ CacheKey MakeCacheKey(const TriangleMesh& mesh, const DecompositionOptions& opti
   const std::uint8_t canonical = options.canonical_frame ? 1 : 0;
   add(&canonical, sizeof(canonical));
   add(&options.max_work, sizeof(options.max_work));
-  return {a.state, b.Value()};
+  return {a.value(), b.Value()};
 }
 
 std::string CacheFilePath(const std::string& dir, const CacheKey& key) {

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "tools/base/error.h"
+#include "tools/base/fnv1a.h"
 #include "tools/base/yaml_input.h"
 #include "tools/base/number_format.h"
 
@@ -22,13 +23,9 @@ constexpr const char* kCsvHeader = "t,x,y,z,qw,qx,qy,qz";
 // 64-bit FNV-1a of `bytes`, as 16 lowercase hex digits: the fingerprint a trace records of
 // each CSV (it detects a CSV of another run, not a forgery).
 std::string Fingerprint(std::string_view bytes) {
-  std::uint64_t hash = 0xcbf29ce484222325ull;
-  for (const char c : bytes) {
-    hash ^= static_cast<unsigned char>(c);
-    hash *= 0x100000001b3ull;
-  }
   char hex[17];
-  std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(hash));
+  std::snprintf(hex, sizeof(hex), "%016llx",
+                static_cast<unsigned long long>(Fnv1a().Add(bytes).value()));
   return hex;
 }
 

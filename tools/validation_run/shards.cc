@@ -8,6 +8,7 @@
 
 #include "tools/base/atomic_file.h"
 #include "tools/base/error.h"
+#include "tools/base/fnv1a.h"
 
 namespace asmv::run {
 namespace {
@@ -15,15 +16,10 @@ namespace {
 namespace fs = std::filesystem;
 using planner::PartSet;
 
-uint64_t Fnv1a(const std::vector<uint64_t>& words) {
-  uint64_t hash = 14695981039346656037ull;
-  for (uint64_t word : words) {
-    for (int byte = 0; byte < 8; ++byte) {
-      hash ^= (word >> (8 * byte)) & 0xffu;
-      hash *= 1099511628211ull;
-    }
-  }
-  return hash;
+uint64_t Fnv1aOfWords(const std::vector<uint64_t>& words) {
+  Fnv1a hash;
+  for (uint64_t word : words) hash.AddLittleEndian(word);
+  return hash.value();
 }
 
 SequenceSelection::Kind KindOfName(const std::string& name, const std::string& where) {
@@ -61,7 +57,7 @@ ShardSpec ParseShard(const std::string& text) {
 std::vector<PartSet> ShareOf(const std::vector<PartSet>& sets, ShardSpec shard) {
   std::vector<PartSet> share;
   for (const PartSet& parts : sets) {
-    if (Fnv1a(parts.words()) % static_cast<uint64_t>(shard.count) ==
+    if (Fnv1aOfWords(parts.words()) % static_cast<uint64_t>(shard.count) ==
         static_cast<uint64_t>(shard.index)) {
       share.push_back(parts);
     }
