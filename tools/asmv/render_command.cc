@@ -69,28 +69,30 @@ std::vector<int> StepOrder(const sim::Scene& scene, const std::string& sequence)
 }
 
 // --camera: "auto" (the scene's camera, or framing automatically), a view direction (3
-// numbers) or an eye and a target (6 numbers, metres); a direction frames `box_W`.
+// numbers) or an eye and a target (6 numbers, metres); a direction frames `box_W`. --fov
+// applies to a camera given here, and to the scene's when given.
 render::Camera CameraOf(const RenderArguments& args, const sim::Scene& scene,
                         const Eigen::AlignedBox3d& box_W, const render::ImageSize& size) {
   const double fov = args.fov_deg * kRadPerDeg;
-  if (args.camera == "auto") {
-    std::optional<sim::SceneCamera> given = scene.camera;
-    if (given && args.fov_given) given->vertical_fov_rad = fov;  // --fov over the scene's
-    return render::SceneCameraFraming(given, box_W, size, fov);
+  std::optional<sim::SceneCamera> camera = scene.camera;
+  if (args.camera != "auto") {
+    const Eigen::VectorXd values = ParseNumberList(args.camera, "--camera");
+    if (values.size() != 3 && values.size() != 6) {
+      throw Error("--camera '" + args.camera +
+                  "': expected auto, a view direction dx,dy,dz or an eye and a target "
+                  "ex,ey,ez,tx,ty,tz (metres), got " +
+                  std::to_string(values.size()) + " numbers");
+    }
+    camera = sim::SceneCamera{};
+    if (values.size() == 3) {
+      camera->direction_W = values.head<3>();
+    } else {
+      camera->eye_W = values.head<3>();
+      camera->target_W = values.tail<3>();
+    }
   }
-  const Eigen::VectorXd values = ParseNumberList(args.camera, "--camera");
-  if (values.size() == 3) return render::FrameBox(box_W, values, size, fov);
-  if (values.size() == 6) {
-    render::Camera camera;
-    camera.eye_W = values.head<3>();
-    camera.target_W = values.tail<3>();
-    camera.vertical_fov_rad = fov;
-    return camera;
-  }
-  throw Error("--camera '" + args.camera +
-              "': expected auto, a view direction dx,dy,dz or an eye and a target "
-              "ex,ey,ez,tx,ty,tz (metres), got " +
-              std::to_string(values.size()) + " numbers");
+  if (camera && (args.fov_given || args.camera != "auto")) camera->vertical_fov_rad = fov;
+  return render::SceneCameraFraming(camera, box_W, size, fov);
 }
 
 std::string StepName(int step, int steps) {
