@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "parts/mass_properties.h"
+#include "planner/assembly_tree.h"
 #include "planner/first_failure.h"
 #include "planner/subassembly_lattice.h"
 #include "sim/plan_pipeline.h"
@@ -210,21 +211,25 @@ TEST(ValidationTest, SameResultsForAnyJobCount) {
   }
 }
 
-// The shipped bridge: for each of its 12 feasible sequences the step-by-step replay reaches
-// the lattice's verdict at the same step (scenes/bridge/README.md has them worked by hand;
-// tests/tools/validate_command_test.cc checks those).
-// Every feasible sequence of a shipped scene judged both ways: by the lattice (each
-// subassembly settled once, fresh) and step by step (one world, parts added in order, settled
-// after each). Returns how many sequences fail.
-int ExpectStepByStepAgreesWithTheLattice(const std::string& scene) {
+// Sequences of a shipped scene judged both ways: by the lattice (each subassembly settled
+// once, fresh) and step by step (one world, parts added in order, settled after each). Checks
+// every feasible sequence, or `sample` of them drawn with seed `seed` when `sample` > 0.
+// Returns how many sequences fail.
+int ExpectStepByStepAgreesWithTheLattice(const std::string& scene, int sample = 0,
+                                         uint64_t seed = 1) {
   PlanRequest request;
   request.scene_path = asmv::testing::SourceDir() + "/scenes/" + scene;
-  request.options.sequence_limit = 0;
+  request.options.sequence_limit = sample > 0 ? 1 : 0;
   const auto plan = std::make_shared<const PlanResult>(RunPlanPipeline(request));
   const std::shared_ptr<const ReplayResult> replay(plan, &plan->replay);
+  std::vector<std::vector<planner::Vertex>> sequences = plan->sequences;
+  if (sample > 0) {
+    const planner::AssemblyTree tree(plan->graph);
+    sequences = tree.Sample(planner::SequenceIndex(plan->graph), sample, seed);
+  }
   SequenceValidator validator(plan->scene, replay, plan->graph);
   int failing = 0;
-  for (const std::vector<planner::Vertex>& sequence : plan->sequences) {
+  for (const std::vector<planner::Vertex>& sequence : sequences) {
     const SequenceVerdict lattice = validator.Judge(sequence);
     const SequenceVerdict replayed = ReplaySequence(*plan->scene, plan->replay, sequence);
     EXPECT_EQ(replayed.verdict, lattice.verdict) << scene;
@@ -234,6 +239,9 @@ int ExpectStepByStepAgreesWithTheLattice(const std::string& scene) {
   return failing;
 }
 
+// The shipped bridge: for each of its 12 feasible sequences the step-by-step replay reaches
+// the lattice's verdict at the same step (scenes/bridge/README.md has them worked by hand;
+// tests/tools/validate_command_test.cc checks those).
 TEST(ValidationTest, BridgeStepByStepReplayAgreesWithTheLattice) {
   EXPECT_EQ(ExpectStepByStepAgreesWithTheLattice("bridge"), 7);  // 4 unstable + 3 blocked
 }
@@ -241,6 +249,12 @@ TEST(ValidationTest, BridgeStepByStepReplayAgreesWithTheLattice) {
 // All 10 die-set sequences: every one stands (scenes/die-set/README.md, "Validation").
 TEST(ValidationTest, DieSetStepByStepReplayAgreesWithTheLattice) {
   EXPECT_EQ(ExpectStepByStepAgreesWithTheLattice("die-set"), 0);
+}
+
+// A seeded sample of 50 of the pendulum's 840 sequences: every one stands
+// (scenes/pendulum/README.md, "Validation").
+TEST(ValidationTest, PendulumSampleStepByStepReplayAgreesWithTheLattice) {
+  EXPECT_EQ(ExpectStepByStepAgreesWithTheLattice("pendulum", 50, 1), 0);
 }
 
 }  // namespace
