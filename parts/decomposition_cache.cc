@@ -6,11 +6,9 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
-#include <sstream>
 #include <vector>
 
+#include "tools/base/file_read.h"
 #include "tools/base/atomic_file.h"
 #include "tools/base/error.h"
 #include "tools/base/fnv1a.h"
@@ -180,10 +178,9 @@ std::string CacheFilePath(const std::string& dir, const CacheKey& key) {
 
 std::optional<Decomposition> LoadCachedDecomposition(const std::string& dir, const CacheKey& key) {
   const std::string path = CacheFilePath(dir, key);
-  std::ifstream file(path, std::ios::binary);
-  if (!file) return std::nullopt;
-  const std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
-  std::optional<Decomposition> d = Parse(bytes, key);
+  const std::optional<std::string> bytes = ReadFileBytes(path);
+  if (!bytes) return std::nullopt;
+  std::optional<Decomposition> d = Parse(*bytes, key);
   if (!d) log::Warning(path + ": ignoring an invalid convex decomposition cache file");
   return d;
 }

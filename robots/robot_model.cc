@@ -7,7 +7,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <mutex>
@@ -15,6 +14,7 @@
 #include <string_view>
 
 #include "parts/mesh_import.h"
+#include "tools/base/file_read.h"
 #include "tools/base/error.h"
 #include "tools/base/utf8.h"
 
@@ -273,14 +273,10 @@ const char* JointTypeName(JointType type) {
 }
 
 RobotModel RobotModel::LoadFile(const std::string& urdf_path, const RobotLoadOptions& options) {
-  std::ifstream in(urdf_path, std::ios::binary);
-  if (!in || fs::is_directory(urdf_path)) {
-    throw Error(urdf_path + ": cannot read the URDF file");
-  }
-  std::stringstream text;
-  text << in.rdbuf();
+  const std::optional<std::string> text = ReadFileBytes(urdf_path);
+  if (!text) throw Error(urdf_path + ": cannot read the URDF file");
   const std::string base_dir = fs::absolute(fs::path(urdf_path)).parent_path().string();
-  return FromString(text.str(), urdf_path, base_dir, options);
+  return FromString(*text, urdf_path, base_dir, options);
 }
 
 RobotModel RobotModel::FromString(const std::string& urdf_text, const std::string& source_name,

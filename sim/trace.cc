@@ -6,10 +6,10 @@
 #include <cstdio>
 #include <string_view>
 #include <filesystem>
-#include <fstream>
 #include <set>
 #include <sstream>
 
+#include "tools/base/file_read.h"
 #include "tools/base/error.h"
 #include "tools/base/fnv1a.h"
 #include "tools/base/yaml_input.h"
@@ -30,12 +30,9 @@ std::string Fingerprint(std::string_view bytes) {
 }
 
 std::string ReadBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot open trace samples file");
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  if (in.bad()) throw Error(path + ": cannot read trace samples file");
-  return bytes.str();
+  std::optional<std::string> bytes = ReadFileBytes(path);
+  if (!bytes) throw Error(path + ": cannot open trace samples file");
+  return std::move(*bytes);
 }
 
 std::vector<TraceSample> ReadCsv(const std::string& path, const std::string& bytes,

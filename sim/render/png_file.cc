@@ -6,10 +6,9 @@
 #include <png.h>
 
 #include <cstring>
-#include <fstream>
-#include <sstream>
 #include <string>
 
+#include "tools/base/file_read.h"
 #include "tools/base/atomic_file.h"
 #include "tools/base/error.h"
 
@@ -66,11 +65,9 @@ void WritePng(const std::string& path, const Image& image) {
 }
 
 Image ReadPng(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot read file");
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return DecodePng(bytes.str(), path);
+  const std::optional<std::string> bytes = ReadFileBytes(path);
+  if (!bytes) throw Error(path + ": cannot read file");
+  return DecodePng(*bytes, path);
 }
 
 }  // namespace asmv::render

@@ -11,6 +11,7 @@ asmv_add_test(validate_command_test SOURCES validate_command_test.cc LIBS nlohma
 asmv_add_test(settle_journal_test SOURCES settle_journal_test.cc LIBS asmv::validation_run)
 asmv_add_test(utf8_test SOURCES utf8_test.cc LIBS asmv::base)
 asmv_add_test(fnv1a_test SOURCES fnv1a_test.cc LIBS asmv::base)
+asmv_add_test(file_read_test SOURCES file_read_test.cc LIBS asmv::base)
 asmv_add_test(atomic_file_test SOURCES atomic_file_test.cc LIBS asmv::base)
 asmv_add_test(replay_command_test SOURCES replay_command_test.cc LIBS asmv::sim nlohmann_json::nlohmann_json)
 asmv_add_test(render_command_test SOURCES render_command_test.cc LIBS asmv::render nlohmann_json::nlohmann_json)

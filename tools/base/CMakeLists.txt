@@ -3,6 +3,7 @@ asmv_add_library(base
   SOURCES
     atomic_file.cc
     error.cc
+    file_read.cc
     log.cc
     number_format.cc
     utf8.cc

@@ -1,8 +1,7 @@
+#include "tools/base/file_read.h"
 #include "tools/base/yaml_input.h"
 
 #include <algorithm>
-#include <fstream>
-#include <sstream>
 #include <vector>
 
 #include "tools/base/error.h"
@@ -29,11 +28,9 @@ size_t EditDistance(std::string_view a, std::string_view b) {
 }  // namespace
 
 YamlFile YamlFile::Load(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot open file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return Parse(text.str(), path);
+  const std::optional<std::string> text = ReadFileBytes(path);
+  if (!text) throw Error(path + ": cannot open file");
+  return Parse(*text, path);
 }
 
 YamlFile YamlFile::Parse(std::string_view text, const std::string& name) {

@@ -3,9 +3,9 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <fstream>
 #include <sstream>
 
+#include "tools/base/file_read.h"
 #include "tools/base/error.h"
 #include "tools/base/utf8.h"
 #include "tools/base/yaml_input.h"
@@ -91,11 +91,9 @@ std::vector<CandidateSequence> ParseCandidateSequences(std::string_view text,
 
 std::vector<CandidateSequence> ReadCandidateSequences(const std::string& path,
                                                       const std::vector<std::string>& part_ids) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot open the sequences file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return ParseCandidateSequences(text.str(), path, part_ids);
+  const std::optional<std::string> text = ReadFileBytes(path);
+  if (!text) throw Error(path + ": cannot open the sequences file");
+  return ParseCandidateSequences(*text, path, part_ids);
 }
 
 }  // namespace asmv::report

@@ -7,7 +7,6 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <optional>
 #include <sstream>
@@ -16,6 +15,7 @@
 #include "sim/render/filmstrip.h"
 #include "sim/render/png_file.h"
 #include "sim/render/scene_snapshot.h"
+#include "tools/base/file_read.h"
 #include "tools/base/atomic_file.h"
 #include "tools/base/error.h"
 #include "tools/base/log.h"
@@ -31,14 +31,12 @@ namespace fs = std::filesystem;
 using report::Json;
 
 std::string ReadText(const fs::path& path, const std::string& run_dir) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+  std::optional<std::string> text = ReadFileBytes(path.string());
+  if (!text) {
     throw Error(path.string() + ": missing; " + run_dir +
                 " is not the folder of a finished `asmv run`");
   }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+  return std::move(*text);
 }
 
 Json ParseJson(const std::string& text, const std::string& where) {
@@ -241,7 +239,7 @@ void WriteReport(const sim::PlanResult& plan, const RunData& data, const std::st
   fs::remove(dir / kPrecedenceSvg);
   fs::create_directories(dir / kImagesDir);
 
-  report::HtmlReportInput input{data.plan, data.summary, data.rows, data.run};
+  report::HtmlReportInput input{data.plan, data.summary, data.rows, data.run, {}, {}, {}, {}};
   std::vector<std::pair<std::string, std::string>> files;
   const auto add = [&files, &dir](const std::string& name, std::string bytes) {
     files.emplace_back((dir / name).string(), std::move(bytes));
