@@ -111,6 +111,13 @@ constexpr double kPatchHoldSpan = 0.99;
 constexpr double kPatchHoldDepthMm = 1e-4;
 constexpr double kPatchReuseMm = 1e-4;
 constexpr double kPatchReuseRad = 1e-5;
+// Merged patches (MergingSolver). The contact points of a body pair, over all its pairs of
+// pieces, are grouped by normal and each group of more than kMergedPatchPoints is reduced to
+// that many for the solver. Normals within kMergeNormalRad (0.57 degree) are one group: the
+// faces of one flat surface cut into pieces agree to rounding, while the facets of the
+// finest shipped polygon (a 288-gon, 1.25 degrees apart) stay apart.
+constexpr size_t kMergedPatchPoints = 4;
+constexpr double kMergeNormalRad = 0.01;
 // ---------------------------------------------------------------------------------------
 
 btVector3 ToBtMm(const Eigen::Vector3d& p_m) {
@@ -268,6 +275,102 @@ struct PatchPoint {
   double depth = 0;
 };
 
+// For each of the points `held_W` a patch holds, the nearest of `points` within `reach2`
+// (squared, mm^2); empty unless every held point has one of its own.
+std::vector<int> HeldPoints(const std::vector<PatchPoint>& points,
+                            const std::vector<btVector3>& held_W, double reach2) {
+  std::vector<int> held;
+  for (const btVector3& q : held_W) {
+    int best = -1;
+    double best_d2 = reach2;
+    for (int k = 0; k < static_cast<int>(points.size()); ++k) {
+      const double d2 = (points[k].point_on_b - q).length2();
+      if (d2 < best_d2) best = k, best_d2 = d2;
+    }
+    if (best < 0 || std::find(held.begin(), held.end(), best) != held.end()) return {};
+    held.push_back(best);
+  }
+  return held;
+}
+
+// How far points `ks` of `points` spread: 0 for one, the distance of two (mm), the area of
+// the convex hull of three or four seen along the normal (mm^2: the largest of the triangles
+// and of the three quadrilaterals through all four).
+double PatchSpan(const std::vector<PatchPoint>& points, const std::vector<int>& ks) {
+  const auto at = [&points](int i) -> const btVector3& { return points[i].point_on_b; };
+  if (ks.size() < 3) return ks.size() == 2 ? (at(ks[1]) - at(ks[0])).length() : 0.0;
+  const btVector3 n = points[ks[0]].normal_on_b;
+  const auto twice = [&](int p, int q, int r) {
+    return std::abs(static_cast<double>((at(q) - at(p)).cross(at(r) - at(p)).dot(n)));
+  };
+  if (ks.size() == 3) return 0.5 * twice(ks[0], ks[1], ks[2]);
+  const int a = ks[0], b = ks[1], c = ks[2], d = ks[3];
+  double best = std::max({twice(a, b, c), twice(a, b, d), twice(a, c, d), twice(b, c, d)});
+  for (const std::array<int, 4>& o :
+       {std::array{a, b, c, d}, std::array{a, b, d, c}, std::array{a, c, b, d}}) {
+    const btVector3 quad = (at(o[1]) - at(o[0])).cross(at(o[2]) - at(o[0])) +
+                           (at(o[2]) - at(o[0])).cross(at(o[3]) - at(o[0]));
+    best = std::max(best, std::abs(static_cast<double>(quad.dot(n))));
+  }
+  return 0.5 * best;
+}
+
+// At most four of `points` that span them: the deepest, the one farthest from it, the one
+// making the largest triangle with both and the one farthest outside that triangle.
+std::vector<int> ReducePatch(const std::vector<PatchPoint>& points) {
+  const int n = static_cast<int>(points.size());
+  const auto at = [&points](int i) -> const btVector3& { return points[i].point_on_b; };
+  const auto argmax = [n](const auto& score) {
+    int best = -1;
+    double best_score = 0;
+    for (int i = 0; i < n; ++i) {
+      const double s = score(i);
+      if (best < 0 || s > best_score) best = i, best_score = s;
+    }
+    return std::make_pair(best, best_score);
+  };
+  const int a = argmax([&](int i) { return -points[i].depth; }).first;
+  const btVector3 normal = points[a].normal_on_b;
+  const int b = argmax([&](int i) { return (at(i) - at(a)).length2(); }).first;
+  std::vector<int> keep = {a};
+  if ((at(b) - at(a)).length2() == 0) return keep;
+  keep.push_back(b);
+  // Signed twice-area of (p, q, r) seen along the normal.
+  const auto area = [&](const btVector3& p, const btVector3& q, const btVector3& r) {
+    return static_cast<double>((q - p).cross(r - p).dot(normal));
+  };
+  const auto [c, c_area] = argmax([&](int i) { return std::abs(area(at(a), at(b), at(i))); });
+  if (c_area == 0) return keep;
+  keep.push_back(c);
+  // Orient the triangle counter-clockwise, then take the point farthest outside an edge.
+  const double sign = area(at(a), at(b), at(c)) > 0 ? 1.0 : -1.0;
+  const auto [d, d_out] = argmax([&](int i) {
+    return -std::min({sign * area(at(a), at(b), at(i)), sign * area(at(b), at(c), at(i)),
+                      sign * area(at(c), at(a), at(i))});
+  });
+  if (d_out > 0) keep.push_back(d);
+  return keep;
+}
+
+// The points of `points` (two or more) a patch keeps: those nearest to the points `held_W`
+// it held (within `reach2`, mm^2) while they span at least kPatchHoldSpan of what the fresh
+// choice (ReducePatch) would and the deepest of them is within kPatchHoldDepthMm of the
+// deepest point; the fresh choice otherwise.
+std::vector<int> ChoosePatch(const std::vector<PatchPoint>& points,
+                             const std::vector<btVector3>& held_W, double reach2) {
+  std::vector<int> keep = ReducePatch(points);
+  const std::vector<int> held = HeldPoints(points, held_W, reach2);
+  if (!held.empty() && held.size() == keep.size()) {
+    double deepest = points[held[0]].depth;
+    for (int k : held) deepest = std::min<double>(deepest, points[k].depth);
+    if (deepest <= points[keep[0]].depth + kPatchHoldDepthMm &&
+        PatchSpan(points, held) >= kPatchHoldSpan * PatchSpan(points, keep)) {
+      keep = held;
+    }
+  }
+  return keep;
+}
+
 class PatchResult : public btManifoldResult {
  public:
   PatchResult(const btCollisionObjectWrapper* b0, const btCollisionObjectWrapper* b1,
@@ -315,16 +418,11 @@ class PatchResult : public btManifoldResult {
     }
     const double reach2 =
         manifold.getContactBreakingThreshold() * manifold.getContactBreakingThreshold();
-    std::vector<int> keep = Reduce();
-    const std::vector<int> held = Held(manifold, reach2);
-    if (!held.empty() && held.size() == keep.size()) {
-      double deepest = points_[held[0]].depth;
-      for (int k : held) deepest = std::min<double>(deepest, points_[k].depth);
-      if (deepest <= points_[keep[0]].depth + kPatchHoldDepthMm &&
-          Span(held) >= kPatchHoldSpan * Span(keep)) {
-        keep = held;
-      }
+    std::vector<btVector3> held_W;
+    for (int i = 0; i < manifold.getNumContacts(); ++i) {
+      held_W.push_back(manifold.getContactPoint(i).getPositionWorldOnB());
     }
+    const std::vector<int> keep = ChoosePatch(points_, held_W, reach2);
     for (int i = manifold.getNumContacts() - 1; i >= 0; --i) {
       const btManifoldPoint& old = manifold.getContactPoint(i);
       bool replaced = false;
@@ -337,6 +435,7 @@ class PatchResult : public btManifoldResult {
     }
     // Clipped points lie on a face: its normal (towards A, like GJK's) is the contact
     // normal. GJK's own is off by its tolerance, and a tilted normal pushes sideways.
+    const auto at = [this](int i) -> const btVector3& { return points_[i].point_on_b; };
     btVector3 normal = points_[keep[0]].normal_on_b;
     if (keep.size() >= 3) {
       const btVector3 face = (at(keep[1]) - at(keep[0])).cross(at(keep[2]) - at(keep[0]));
@@ -350,81 +449,6 @@ class PatchResult : public btManifoldResult {
   }
 
  private:
-  const btVector3& at(int i) const { return points_[i].point_on_b; }
-
-  // For each point the manifold holds, the nearest new point within `reach2` (squared, mm^2);
-  // empty unless every held point has one of its own.
-  std::vector<int> Held(const btPersistentManifold& manifold, double reach2) const {
-    std::vector<int> held;
-    for (int i = 0; i < manifold.getNumContacts(); ++i) {
-      const btVector3& q = manifold.getContactPoint(i).getPositionWorldOnB();
-      int best = -1;
-      double best_d2 = reach2;
-      for (int k = 0; k < static_cast<int>(points_.size()); ++k) {
-        const double d2 = (at(k) - q).length2();
-        if (d2 < best_d2) best = k, best_d2 = d2;
-      }
-      if (best < 0 || std::find(held.begin(), held.end(), best) != held.end()) return {};
-      held.push_back(best);
-    }
-    return held;
-  }
-
-  // How far points `ks` spread: 0 for one, the distance of two (mm), the area of the convex
-  // hull of three or four seen along the normal (mm^2: the largest of the triangles and of
-  // the three quadrilaterals through all four).
-  double Span(const std::vector<int>& ks) const {
-    if (ks.size() < 3) return ks.size() == 2 ? (at(ks[1]) - at(ks[0])).length() : 0.0;
-    const btVector3 n = points_[ks[0]].normal_on_b;
-    const auto twice = [&](int p, int q, int r) {
-      return std::abs(static_cast<double>((at(q) - at(p)).cross(at(r) - at(p)).dot(n)));
-    };
-    if (ks.size() == 3) return 0.5 * twice(ks[0], ks[1], ks[2]);
-    const int a = ks[0], b = ks[1], c = ks[2], d = ks[3];
-    double best = std::max({twice(a, b, c), twice(a, b, d), twice(a, c, d), twice(b, c, d)});
-    for (const std::array<int, 4>& o :
-         {std::array{a, b, c, d}, std::array{a, b, d, c}, std::array{a, c, b, d}}) {
-      const btVector3 quad = (at(o[1]) - at(o[0])).cross(at(o[2]) - at(o[0])) +
-                             (at(o[2]) - at(o[0])).cross(at(o[3]) - at(o[0]));
-      best = std::max(best, std::abs(static_cast<double>(quad.dot(n))));
-    }
-    return 0.5 * best;
-  }
-
-  std::vector<int> Reduce() const {
-    const int n = static_cast<int>(points_.size());
-    const auto argmax = [n](const auto& score) {
-      int best = -1;
-      double best_score = 0;
-      for (int i = 0; i < n; ++i) {
-        const double s = score(i);
-        if (best < 0 || s > best_score) best = i, best_score = s;
-      }
-      return std::make_pair(best, best_score);
-    };
-    const int a = argmax([this](int i) { return -points_[i].depth; }).first;
-    const btVector3 normal = points_[a].normal_on_b;
-    const int b = argmax([&](int i) { return (at(i) - at(a)).length2(); }).first;
-    std::vector<int> keep = {a};
-    if ((at(b) - at(a)).length2() == 0) return keep;
-    keep.push_back(b);
-    // Signed twice-area of (p, q, r) seen along the normal.
-    const auto area = [&](const btVector3& p, const btVector3& q, const btVector3& r) {
-      return static_cast<double>((q - p).cross(r - p).dot(normal));
-    };
-    const auto [c, c_area] = argmax([&](int i) { return std::abs(area(at(a), at(b), at(i))); });
-    if (c_area == 0) return keep;
-    keep.push_back(c);
-    // Orient the triangle counter-clockwise, then take the point farthest outside an edge.
-    const double sign = area(at(a), at(b), at(c)) > 0 ? 1.0 : -1.0;
-    const auto [d, d_out] = argmax([&](int i) {
-      return -std::min({sign * area(at(a), at(b), at(i)), sign * area(at(b), at(c), at(i)),
-                        sign * area(at(c), at(a), at(i))});
-    });
-    if (d_out > 0) keep.push_back(d);
-    return keep;
-  }
-
   std::vector<PatchPoint> points_;
 };
 
@@ -632,6 +656,153 @@ class Dispatcher : public btCollisionDispatcher {
   std::set<std::pair<int, int>> disabled;
 };
 
+// The solver over merged patches. A pair of bodies made of many convex pieces touches at a
+// patch per pair of pieces, up to four points each: the pendulum's largest subassemblies
+// hold about 2,000 points in one island, and the solver's cost grows with them. What holds
+// one body on another is the hull of all those points, which a few of them span as well.
+// Before each solve the points of every body pair with more than one manifold are grouped
+// by their normal (within kMergeNormalRad), and a group of more than four is reduced to four
+// as one patch is (ChoosePatch: spanning the group, held while they still span it); the
+// solver gets those in a manifold of its own per group, the pair's other points not at all.
+// The impulses it finds are written back to the points they came from (Bullet starts the
+// next step from them), and the points left out start from none when they are chosen.
+class MergingSolver : public btSequentialImpulseConstraintSolver {
+ public:
+  btScalar solveGroup(btCollisionObject** bodies, int num_bodies, btPersistentManifold** manifolds,
+                      int num_manifolds, btTypedConstraint** constraints, int num_constraints,
+                      const btContactSolverInfo& info, btIDebugDraw* debug,
+                      btDispatcher* dispatcher) override {
+    Merge(manifolds, num_manifolds);
+    const btScalar residual = btSequentialImpulseConstraintSolver::solveGroup(
+        bodies, num_bodies, solved_.data(), static_cast<int>(solved_.size()), constraints,
+        num_constraints, info, debug, dispatcher);
+    for (const auto& [source, copy] : copies_) {
+      source->m_appliedImpulse = copy->m_appliedImpulse;
+      source->m_appliedImpulseLateral1 = copy->m_appliedImpulseLateral1;
+      source->m_appliedImpulseLateral2 = copy->m_appliedImpulseLateral2;
+    }
+    for (btManifoldPoint* left_out : left_out_) {
+      left_out->m_appliedImpulse = 0;
+      left_out->m_appliedImpulseLateral1 = 0;
+      left_out->m_appliedImpulseLateral2 = 0;
+    }
+    return residual;
+  }
+
+ private:
+  // A point a merged patch keeps, on body 1 (its Bullet frame, mm; the normal as a unit
+  // vector in that frame).
+  struct Kept {
+    btVector3 p_B;
+    btVector3 n_B;
+  };
+
+  // Fills solved_ with the manifolds the solver gets for `manifolds`.
+  void Merge(btPersistentManifold** manifolds, int num_manifolds) {
+    solved_.clear();
+    copies_.clear();
+    left_out_.clear();
+    // Manifolds by body pair, the pairs in the order they first appear.
+    std::vector<std::vector<btPersistentManifold*>> pairs;
+    std::map<std::pair<const btCollisionObject*, const btCollisionObject*>, size_t> index;
+    for (int i = 0; i < num_manifolds; ++i) {
+      btPersistentManifold* m = manifolds[i];
+      const auto [it, added] = index.try_emplace({m->getBody0(), m->getBody1()}, pairs.size());
+      if (added) pairs.emplace_back();
+      pairs[it->second].push_back(m);
+    }
+    size_t used = 0;
+    for (const std::vector<btPersistentManifold*>& pair : pairs) {
+      if (pair.size() == 1 || !MergePair(pair, used)) {
+        solved_.insert(solved_.end(), pair.begin(), pair.end());
+      }
+    }
+  }
+
+  // Adds the merged patches of one body pair's manifolds to solved_, from pool_[used] on;
+  // false, adding nothing, when no group of points has more than four.
+  bool MergePair(const std::vector<btPersistentManifold*>& pair, size_t& used) {
+    const btCollisionObject* body0 = pair[0]->getBody0();
+    const btCollisionObject* body1 = pair[0]->getBody1();
+    const std::pair<int, int> key{body0->getUserIndex(), body1->getUserIndex()};
+    // The points the solver would use (Bullet's condition), grouped by normal.
+    std::vector<btManifoldPoint*> sources;
+    std::vector<std::vector<int>> groups;
+    std::vector<std::vector<PatchPoint>> group_points;
+    bool reduce = false;
+    for (btPersistentManifold* m : pair) {
+      for (int k = 0; k < m->getNumContacts(); ++k) {
+        btManifoldPoint& cp = m->getContactPoint(k);
+        if (cp.getDistance() > m->getContactProcessingThreshold()) continue;
+        const int i = static_cast<int>(sources.size());
+        sources.push_back(&cp);
+        size_t g = 0;
+        while (g < groups.size() &&
+               group_points[g][0].normal_on_b.dot(cp.m_normalWorldOnB) < std::cos(kMergeNormalRad)) {
+          ++g;
+        }
+        if (g == groups.size()) {
+          groups.emplace_back();
+          group_points.emplace_back();
+        }
+        groups[g].push_back(i);
+        group_points[g].push_back({cp.m_normalWorldOnB, cp.getPositionWorldOnB(), cp.getDistance()});
+        reduce = reduce || groups[g].size() > kMergedPatchPoints;
+      }
+    }
+    if (!reduce) {
+      held_.erase(key);
+      return false;
+    }
+    const btTransform& X_WB = body1->getWorldTransform();
+    const double reach2 = pair[0]->getContactBreakingThreshold() * pair[0]->getContactBreakingThreshold();
+    const std::vector<Kept> before = std::move(held_[key]);
+    std::vector<Kept>& kept = held_[key];
+    kept.clear();
+    std::vector<bool> chosen(sources.size(), false);
+    for (size_t g = 0; g < groups.size(); ++g) {
+      const std::vector<PatchPoint>& points = group_points[g];
+      std::vector<int> keep;
+      if (points.size() <= kMergedPatchPoints) {
+        for (int k = 0; k < static_cast<int>(points.size()); ++k) keep.push_back(k);
+      } else {
+        std::vector<btVector3> held_W;
+        for (const Kept& p : before) {
+          if ((X_WB.getBasis() * p.n_B).dot(points[0].normal_on_b) >= std::cos(kMergeNormalRad)) {
+            held_W.push_back(X_WB(p.p_B));
+          }
+        }
+        keep = ChoosePatch(points, held_W, reach2);
+      }
+      if (used == pool_.size()) pool_.push_back(std::make_unique<btPersistentManifold>());
+      btPersistentManifold& merged = *pool_[used++];
+      merged.clearManifold();
+      merged.setBodies(body0, body1);
+      merged.setContactBreakingThreshold(pair[0]->getContactBreakingThreshold());
+      merged.setContactProcessingThreshold(pair[0]->getContactProcessingThreshold());
+      for (int k : keep) {
+        btManifoldPoint* source = sources[groups[g][k]];
+        chosen[groups[g][k]] = true;
+        const int slot = merged.addManifoldPoint(*source, /*isPredictive=*/true);
+        copies_.emplace_back(source, &merged.getContactPoint(slot));
+        kept.push_back({X_WB.invXform(points[k].point_on_b),
+                        X_WB.getBasis().transpose() * points[k].normal_on_b});
+      }
+      solved_.push_back(&merged);
+    }
+    for (size_t i = 0; i < sources.size(); ++i) {
+      if (!chosen[i]) left_out_.push_back(sources[i]);
+    }
+    return true;
+  }
+
+  std::vector<btPersistentManifold*> solved_;                // what the solver gets
+  std::vector<std::unique_ptr<btPersistentManifold>> pool_;  // merged patches, reused
+  std::vector<std::pair<btManifoldPoint*, btManifoldPoint*>> copies_;  // source, merged
+  std::vector<btManifoldPoint*> left_out_;
+  std::map<std::pair<int, int>, std::vector<Kept>> held_;  // by body ids (body 0, body 1)
+};
+
 // The collision configuration's pool of algorithms must hold PatchAlgorithm, which is larger
 // than Bullet's own (the dispatcher's pool does not check the size it hands out).
 btDefaultCollisionConstructionInfo CollisionConfigurationInfo() {
@@ -679,7 +850,7 @@ struct DynamicsWorld::Impl {
   btDefaultCollisionConfiguration configuration{CollisionConfigurationInfo()};
   Dispatcher dispatcher{&configuration};
   btDbvtBroadphase broadphase;
-  btSequentialImpulseConstraintSolver solver;
+  MergingSolver solver;
   btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &configuration};
   std::vector<Body> bodies;
   std::vector<GraspConstraint> grasps;

@@ -155,6 +155,45 @@ TEST(StabilityTest, FactoryRoundPegRestsInItsHole) {
 // asleep once they have been slow for the sleeping time (0.1 s), a few steps after the start.
 // Every piece's top face is an octagon: under the strip, more equally deep corners than a
 // patch keeps.
+// The same beam on a plate of 10 slabs across it (a body of many pieces, whose contact
+// points with the beam and with the table are merged into one patch per normal): the beam
+// rests on five slabs, and the patch must span all of them out to the plate's edge at
+// x = 0. It rests with its centre of mass 2 mm inside the edge and tips 2 mm past it.
+class BeamOnManyPiecesTest : public ::testing::TestWithParam<double> {};
+
+TEST_P(BeamOnManyPiecesTest, TipsExactlyWhenTheCentreOfMassIsPastThePlateEdge) {
+  const double kPlateX = 0.2, kPlateY = 0.1, kPlateZ = 0.02;
+  DynamicBodySpec plate =
+      BoxBody("plate", {kPlateX, kPlateY, kPlateZ}, Translation(-kPlateX / 2, 0, kPlateZ / 2));
+  plate.shapes_P.clear();
+  const int kSlabs = 10;
+  for (int i = 0; i < kSlabs; ++i) {
+    std::vector<Eigen::Vector3d> corners;
+    for (const double x : {i * kPlateX / kSlabs, (i + 1) * kPlateX / kSlabs}) {
+      for (const double y : {-kPlateY / 2, kPlateY / 2}) {
+        for (const double z : {-kPlateZ / 2, kPlateZ / 2}) {
+          corners.emplace_back(x - kPlateX / 2, y, z);
+        }
+      }
+    }
+    plate.shapes_P.push_back(parts::ConvexPiece{corners});
+  }
+  const double com_x = GetParam();
+  const StabilityResult r = Settle(
+      {Table()}, {plate, BoxBody("beam", {0.2, 0.02, 0.01}, Translation(com_x, 0, kPlateZ + 0.005))});
+  ASSERT_EQ(r.bodies.size(), 2u);
+  if (com_x < 0) {
+    EXPECT_EQ(r.verdict, StabilityVerdict::kStable) << r.cause;
+  } else {
+    EXPECT_EQ(r.verdict, StabilityVerdict::kUnstable);
+    EXPECT_EQ(r.first_moved, 1);
+    EXPECT_GT(r.bodies[1].tilt_deg, 10.0);  // it falls off: far beyond the threshold
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(InsideAndPastTheEdge, BeamOnManyPiecesTest,
+                         ::testing::Values(-0.002, 0.002));
+
 TEST(StabilityTest, StripAcrossASlottedPlateOfManyPiecesFallsAsleep) {
   const double kSlotHalf = 0.015, kPlateHalfX = 0.12, kPlateY = 0.15, kPlateZ = 0.03;
   DynamicBodySpec plate =
