@@ -108,6 +108,11 @@ SequenceValidator::SequenceValidator(std::shared_ptr<const Scene> scene,
       options_(std::move(options)),
       stability_(options_.stability ? *options_.stability : StabilityOptionsFor(*scene_)) {
   ASMV_CHECK(graph_.part_count() == part_count());
+  // Every settle builds the same parts again, in a world of its own: their convex pieces'
+  // contact features are made once and shared.
+  if (!stability_.dynamics.piece_cache) {
+    stability_.dynamics.piece_cache = std::make_shared<ConvexPieceCache>();
+  }
   PairSweepOptions sweep_options;
   sweep_options.robot = options_.robot;
   sweep_options.later_parts_only = false;

@@ -4,6 +4,7 @@
 #include "sim/bullet/dynamics_world.h"
 
 #include <BulletCollision/CollisionDispatch/btConvexConvexAlgorithm.h>
+#include <BulletCollision/CollisionShapes/btConvexPolyhedron.h>
 #include <BulletCollision/NarrowPhaseCollision/btGjkEpaPenetrationDepthSolver.h>
 #include <BulletCollision/NarrowPhaseCollision/btGjkPairDetector.h>
 #include <BulletCollision/NarrowPhaseCollision/btPointCollector.h>
@@ -18,6 +19,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <set>
 #include <string>
 #include <type_traits>
@@ -166,9 +168,23 @@ struct Compound {
   }
 };
 
-// The convex hull of `points_S` (metres, frame S), as given.
+}  // namespace
+
+// Polyhedra by the exact coordinates of the points they were made from (mm).
+struct ConvexPieceCache::Impl {
+  std::mutex mutex;
+  std::map<std::vector<std::array<double, 3>>, btConvexPolyhedron> polyhedra;
+};
+
+ConvexPieceCache::ConvexPieceCache() : impl_(std::make_unique<Impl>()) {}
+ConvexPieceCache::~ConvexPieceCache() = default;
+
+namespace {
+
+// The convex hull of `points_S` (metres, frame S), as given; its polyhedron from `cache`
+// when it holds one for these points (nullptr: none).
 std::unique_ptr<btCollisionShape> MakeHull(const std::vector<Eigen::Vector3d>& points_S,
-                                           const std::string& what) {
+                                           const std::string& what, ConvexPieceCache* cache) {
   if (points_S.size() < 4) {
     throw Error(what + ": a convex piece needs at least 4 points, got " +
                 std::to_string(points_S.size()));
@@ -176,15 +192,37 @@ std::unique_ptr<btCollisionShape> MakeHull(const std::vector<Eigen::Vector3d>& p
   for (const Eigen::Vector3d& p : points_S) {
     if (!p.allFinite()) throw Error(what + ": non-finite coordinate");
   }
+  auto shape = std::make_unique<btConvexHullShape>();
+  std::vector<std::array<double, 3>> key;
+  key.reserve(points_S.size());
+  for (const Eigen::Vector3d& p : points_S) {
+    const btVector3 p_mm = ToBtMm(p);
+    shape->addPoint(p_mm, false);
+    key.push_back({p_mm.x(), p_mm.y(), p_mm.z()});
+  }
+  shape->recalcLocalAabb();
+  shape->setMargin(kHullMarginMm);
+  if (cache != nullptr) {
+    ConvexPieceCache::Impl& c = cache->impl();
+    const std::lock_guard<std::mutex> lock(c.mutex);
+    const auto found = c.polyhedra.find(key);
+    if (found != c.polyhedra.end()) {  // made from these points, so neither flat nor new
+      shape->setPolyhedralFeatures(found->second);
+      return shape;
+    }
+  }
   // A flat piece has no volume: GJK on it gives meaningless depths, and clipping fails.
   if (parts::ComputeConvexHull(points_S).vertices.empty()) {
     throw Error(what + ": convex piece is flat (its points span no volume)");
   }
-  auto shape = std::make_unique<btConvexHullShape>();
-  for (const Eigen::Vector3d& p : points_S) shape->addPoint(ToBtMm(p), false);
-  shape->recalcLocalAabb();
-  shape->setMargin(kHullMarginMm);
-  if (kPolyhedralContacts) shape->initializePolyhedralFeatures();
+  if (kPolyhedralContacts) {
+    shape->initializePolyhedralFeatures();
+    if (cache != nullptr && shape->getConvexPolyhedron() != nullptr) {
+      ConvexPieceCache::Impl& c = cache->impl();
+      const std::lock_guard<std::mutex> lock(c.mutex);
+      c.polyhedra.try_emplace(std::move(key), *shape->getConvexPolyhedron());
+    }
+  }
   return shape;
 }
 
@@ -204,7 +242,8 @@ bool AllPositive(std::initializer_list<double> sizes) {
 
 // The compound of `shapes_P` with every shape moved by X_BP (body frame B from P).
 Compound MakeCompound(const std::vector<parts::CollisionShape>& shapes_P,
-                      const Eigen::Isometry3d& X_BP, const std::string& what) {
+                      const Eigen::Isometry3d& X_BP, const std::string& what,
+                      ConvexPieceCache* cache) {
   if (shapes_P.empty()) throw Error(what + ": no collision shapes");
   Compound compound;
   for (size_t k = 0; k < shapes_P.size(); ++k) {
@@ -219,7 +258,7 @@ Compound MakeCompound(const std::vector<parts::CollisionShape>& shapes_P,
             std::vector<Eigen::Vector3d> points_B;
             points_B.reserve(s.points_P.size());
             for (const Eigen::Vector3d& p : s.points_P) points_B.push_back(X_BP * p);
-            compound.Add(MakeHull(points_B, piece), Eigen::Isometry3d::Identity());
+            compound.Add(MakeHull(points_B, piece, cache), Eigen::Isometry3d::Identity());
           } else if constexpr (std::is_same_v<T, parts::BoxShape>) {
             const Eigen::Vector3d& h = s.half_extents_m;
             require(AllPositive({h.x(), h.y(), h.z()}), "box size must be positive");
@@ -998,7 +1037,8 @@ RigidBodyId DynamicsWorld::AddDynamicBody(const DynamicBodySpec& spec) {
   b.mass_kg = m.mass_kg;
   b.X_PB.linear() = R_PB;
   b.X_PB.translation() = m.p_PCm;
-  b.compound = MakeCompound(spec.shapes_P, b.X_PB.inverse(), what);
+  b.compound = MakeCompound(spec.shapes_P, b.X_PB.inverse(), what,
+                              impl_->settings.piece_cache.get());
   const btVector3 inertia_kg_mm2(principal.x() * kMmPerM * kMmPerM,
                                  principal.y() * kMmPerM * kMmPerM,
                                  principal.z() * kMmPerM * kMmPerM);
@@ -1018,7 +1058,10 @@ RigidBodyId DynamicsWorld::AddKinematicBody(const std::string& name,
   Body b;
   b.name = name;
   b.kind = RigidBodyKind::kKinematic;
-  if (!shapes_L.empty()) b.compound = MakeCompound(shapes_L, Eigen::Isometry3d::Identity(), what);
+  if (!shapes_L.empty()) {
+    b.compound = MakeCompound(shapes_L, Eigen::Isometry3d::Identity(), what,
+                              impl_->settings.piece_cache.get());
+  }
   b.motion = std::make_unique<btDefaultMotionState>(ToBtMm(X_WL));
   btRigidBody::btRigidBodyConstructionInfo info(0, b.motion.get(), b.compound.shape.get());
   b.rigid = std::make_unique<btRigidBody>(info);

@@ -35,6 +35,25 @@ using RigidBodyId = int;
 /// Handle of a grasp constraint in one DynamicsWorld (0, 1, 2, ... in the order made).
 using GraspId = int;
 
+/// The contact features of convex pieces (the faces Bullet clips contacts with), made once
+/// per distinct piece and handed to every world given the same cache: a validation run
+/// builds the same parts in one world per subassembly. Thread-safe; a world gives the same
+/// results, bit for bit, with or without one.
+class ConvexPieceCache {
+ public:
+  ConvexPieceCache();
+  ~ConvexPieceCache();
+  ConvexPieceCache(const ConvexPieceCache&) = delete;
+  ConvexPieceCache& operator=(const ConvexPieceCache&) = delete;
+
+  struct Impl;
+  /// Bullet's side, for dynamics_world.cc only.
+  Impl& impl() { return *impl_; }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
 /// Settings of a dynamics world.
 struct DynamicsSettings {
   /// Fixed time step, s. At 1 kHz a resting stack of three drifts 2 um per second and a
@@ -45,6 +64,9 @@ struct DynamicsSettings {
   /// Let dynamic bodies that have stayed slow for a while sleep (Bullet then stops moving
   /// them until something active touches them). Thresholds: dynamics_world.cc.
   bool allow_sleeping = true;
+  /// Where the world takes convex pieces' contact features from and leaves those it makes;
+  /// none: the world makes every piece's own.
+  std::shared_ptr<ConvexPieceCache> piece_cache;
 };
 
 /// Kind of a body.

@@ -319,8 +319,8 @@ TEST(DynamicsWorldTest, RestingBoxFallsAsleepAndSleepingCanBeOff) {
 
 // A falling box hits a stack of three while a paddle sweeps through: everything that can
 // differ between runs (contacts, islands, sleeping) is exercised.
-std::vector<Eigen::Isometry3d> BusyScenario() {
-  DynamicsWorld world;
+std::vector<Eigen::Isometry3d> BusyScenario(const DynamicsSettings& settings = {}) {
+  DynamicsWorld world(settings);
   world.AddStaticBody(Table());
   for (const DynamicBodySpec& b : StackOfThree()) world.AddDynamicBody(b);
   world.AddDynamicBody(BoxBody("dropped", {0.02, 0.02, 0.02}, Translation(0.01, 0.005, 0.2)));
@@ -343,6 +343,22 @@ TEST(DynamicsWorldTest, SameScenarioGivesBitIdenticalPoses) {
   ASSERT_EQ(first.size(), second.size());
   for (size_t k = 0; k < first.size(); ++k) {
     EXPECT_EQ(first[k].matrix(), second[k].matrix()) << "body " << k;
+  }
+}
+
+// Worlds sharing a piece cache take the faces of pieces seen before from it (the stack's
+// equal boxes already within the first world): the poses are those of worlds that make
+// every piece's faces themselves.
+TEST(DynamicsWorldTest, PieceCacheGivesBitIdenticalPoses) {
+  const auto own = BusyScenario();
+  DynamicsSettings shared;
+  shared.piece_cache = std::make_shared<ConvexPieceCache>();
+  for (int run = 0; run < 2; ++run) {
+    const auto cached = BusyScenario(shared);
+    ASSERT_EQ(cached.size(), own.size());
+    for (size_t k = 0; k < own.size(); ++k) {
+      EXPECT_EQ(cached[k].matrix(), own[k].matrix()) << "run " << run << ", body " << k;
+    }
   }
 }
 
