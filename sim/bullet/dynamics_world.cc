@@ -776,8 +776,8 @@ class MergingSolver : public btSequentialImpulseConstraintSolver {
         const int i = static_cast<int>(sources.size());
         sources.push_back(&cp);
         size_t g = 0;
-        while (g < groups.size() &&
-               group_points[g][0].normal_on_b.dot(cp.m_normalWorldOnB) < std::cos(kMergeNormalRad)) {
+        while (g < groups.size() && group_points[g][0].normal_on_b.dot(cp.m_normalWorldOnB) <
+                                        std::cos(kMergeNormalRad)) {
           ++g;
         }
         if (g == groups.size()) {
@@ -785,7 +785,8 @@ class MergingSolver : public btSequentialImpulseConstraintSolver {
           group_points.emplace_back();
         }
         groups[g].push_back(i);
-        group_points[g].push_back({cp.m_normalWorldOnB, cp.getPositionWorldOnB(), cp.getDistance()});
+        group_points[g].push_back(
+            {cp.m_normalWorldOnB, cp.getPositionWorldOnB(), cp.getDistance()});
         reduce = reduce || groups[g].size() > kMergedPatchPoints;
       }
     }
@@ -794,7 +795,8 @@ class MergingSolver : public btSequentialImpulseConstraintSolver {
       return false;
     }
     const btTransform& X_WB = body1->getWorldTransform();
-    const double reach2 = pair[0]->getContactBreakingThreshold() * pair[0]->getContactBreakingThreshold();
+    const double reach2 =
+        pair[0]->getContactBreakingThreshold() * pair[0]->getContactBreakingThreshold();
     const std::vector<Kept> before = std::move(held_[key]);
     std::vector<Kept>& kept = held_[key];
     kept.clear();
@@ -835,8 +837,8 @@ class MergingSolver : public btSequentialImpulseConstraintSolver {
     return true;
   }
 
-  std::vector<btPersistentManifold*> solved_;                // what the solver gets
-  std::vector<std::unique_ptr<btPersistentManifold>> pool_;  // merged patches, reused
+  std::vector<btPersistentManifold*> solved_;                          // what the solver gets
+  std::vector<std::unique_ptr<btPersistentManifold>> pool_;            // merged patches, reused
   std::vector<std::pair<btManifoldPoint*, btManifoldPoint*>> copies_;  // source, merged
   std::vector<btManifoldPoint*> left_out_;
   std::map<std::pair<int, int>, std::vector<Kept>> held_;  // by body ids (body 0, body 1)
@@ -1037,8 +1039,8 @@ RigidBodyId DynamicsWorld::AddDynamicBody(const DynamicBodySpec& spec) {
   b.mass_kg = m.mass_kg;
   b.X_PB.linear() = R_PB;
   b.X_PB.translation() = m.p_PCm;
-  b.compound = MakeCompound(spec.shapes_P, b.X_PB.inverse(), what,
-                              impl_->settings.piece_cache.get());
+  b.compound =
+      MakeCompound(spec.shapes_P, b.X_PB.inverse(), what, impl_->settings.piece_cache.get());
   const btVector3 inertia_kg_mm2(principal.x() * kMmPerM * kMmPerM,
                                  principal.y() * kMmPerM * kMmPerM,
                                  principal.z() * kMmPerM * kMmPerM);

@@ -179,8 +179,9 @@ TEST_P(BeamOnManyPiecesTest, TipsExactlyWhenTheCentreOfMassIsPastThePlateEdge) {
     plate.shapes_P.push_back(parts::ConvexPiece{corners});
   }
   const double com_x = GetParam();
-  const StabilityResult r = Settle(
-      {Table()}, {plate, BoxBody("beam", {0.2, 0.02, 0.01}, Translation(com_x, 0, kPlateZ + 0.005))});
+  const StabilityResult r =
+      Settle({Table()},
+             {plate, BoxBody("beam", {0.2, 0.02, 0.01}, Translation(com_x, 0, kPlateZ + 0.005))});
   ASSERT_EQ(r.bodies.size(), 2u);
   if (com_x < 0) {
     EXPECT_EQ(r.verdict, StabilityVerdict::kStable) << r.cause;
