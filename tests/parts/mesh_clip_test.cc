@@ -2,11 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <vector>
 
 #include "parts/mesh_check.h"
+#include "parts/mesh_import.h"
 #include "parts/shapes.h"
+#include "tests/test_support.h"
 
 namespace asmv::parts::internal {
 namespace {
@@ -86,6 +89,33 @@ TEST(MeshClipTest, RepeatedCutsStayClosedAndSmallAfterMerging) {
     EXPECT_NEAR(MeshVolume(piece), kept, kVolumeRelTolerance * volume) << "cut " << cut;
   }
   EXPECT_LT(piece.triangles.size(), static_cast<std::size_t>(4 * n));
+}
+
+// The die-set punch (scenes/die-set/meshes/punch.stl, mm): a 48-gon shaft of circumradius
+// 12.5 mm from z = 0 to 60 mm under a 48-gon head of 22.5 mm to z = 80 mm. The plane of the
+// shoulder contains the head's underside (an annulus of in-plane triangles), which must
+// close the head while the shaft gets a cap, whichever way up the punch is.
+TEST(MeshClipTest, PlaneThroughAShoulderFaceGivesTwoClosedSteps) {
+  // STL coordinates are single precision (relative 6e-8), so volumes agree to about 1e-7.
+  constexpr double kStlVolumeRelTolerance = 1e-6;
+  MeshImportOptions import;
+  import.scale = 1e-3;
+  const TriangleMesh punch =
+      ImportMesh(testing::SourceDir() + "/scenes/die-set/meshes/punch.stl", import).mesh;
+  const double shaft = NGonArea(0.0125, 48) * 0.06, head = NGonArea(0.0225, 48) * 0.02;
+  for (const double up : {1.0, -1.0}) {
+    // up = -1: turned half a turn about x (y and z negated), the shoulder at z = -60 mm.
+    Eigen::Isometry3d X_QP = Eigen::Isometry3d::Identity();
+    X_QP.linear() = Vector3d(1.0, up, up).asDiagonal();
+    const ClipResult clip =
+        ClipMesh(TransformMesh(X_QP, punch), Plane{Vector3d::UnitZ(), up * 0.06}, 1e-10);
+    ExpectClosedAndOutward(clip.below);
+    ExpectClosedAndOutward(clip.above);
+    const TriangleMesh& shaft_side = up > 0.0 ? clip.below : clip.above;
+    const TriangleMesh& head_side = up > 0.0 ? clip.above : clip.below;
+    EXPECT_NEAR(MeshVolume(shaft_side), shaft, kStlVolumeRelTolerance * shaft) << "up " << up;
+    EXPECT_NEAR(MeshVolume(head_side), head, kStlVolumeRelTolerance * head) << "up " << up;
+  }
 }
 
 }  // namespace
