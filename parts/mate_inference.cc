@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <optional>
+#include <vector>
 
 #include "parts/mass_properties.h"
 #include "parts/surface_distance.h"
@@ -14,9 +16,17 @@ namespace {
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
 
-// Triangles are halved at most this many times (4^10 pieces): only the large triangles of
-// flat faces come near it, and only their pieces near the other part are divided.
+// Triangles are quartered at most this many times (4^10 pieces): only the large triangles of
+// flat faces come near it, and only their pieces near the other part are divided. A thin
+// piece (its height over its longest edge less than kThin of that edge) is halved across that
+// edge instead, at most kMaxHalvings times, and sampled once it holds no more than
+// kThinLeafArea of a square of the spacing: quartering keeps a piece's shape and would cut a
+// sliver 40 mm long into (40 mm / spacing)^2 pieces, and the fans of slivers that tessellate
+// a gear's faces hold each less area than a piece at the spacing.
 constexpr int kMaxDepth = 10;
+constexpr double kThin = 0.25;
+constexpr int kMaxHalvings = 40;
+constexpr double kThinLeafArea = 0.5;
 // Coaxial: at least this share of the contact area lies around the axis (a gear's bore is a
 // small share beside the face it rests on), the normals there spread (the smaller
 // eigenvalue of their in-plane scatter is at least kMinSpread of their area: the two
@@ -30,6 +40,13 @@ constexpr double kMinConsistentShare = 0.9;
 constexpr double kBesideEdge = 1e-3;
 // A normal within 45 degrees of z makes a contact "horizontal": the part below carries.
 constexpr double kHorizontalCos = 0.7071067811865476;
+// Clearance fit: each band's samples lie within this share of its mean radius of the axis
+// (the facets of a 10-gon and finer; a gear's teeth spread over more), and cover at least
+// kMinCoveredSectors of kSectors equal sectors around it (a bore all round, a shaft in a
+// split bearing; not the few teeth where two gears mesh).
+constexpr double kMaxRadiusSpread = 0.05;
+constexpr int kSectors = 12;
+constexpr int kMinCoveredSectors = 9;
 
 struct Box {
   Vector3d lo = Vector3d::Constant(1e300), hi = Vector3d::Constant(-1e300);
@@ -60,12 +77,14 @@ Vector3d Normal(const TriangleMesh& mesh, int t, double* area) {
   return norm > 0 ? Vector3d(c / norm) : Vector3d::Zero();
 }
 
-// Samples of `mesh`'s surface near `other` (within `gap`, normals opposite within the
-// angle), each piece's centroid standing for its area. `sign` turns the normals into
-// the pair's first part's outward normals (+1 for the first part, -1 for the second).
+// Samples of `mesh`'s surface within `reach` of `other` with normals opposite within the
+// angle, each piece's centroid standing for its area. `sign` turns the normals into the
+// pair's first part's outward normals (+1 for the first part, -1 for the second). Only
+// triangles whose bounding boxes come within `reach` of one of `other`'s are examined, and
+// the searches of the other surface go no farther than a piece could reach.
 void ContactSamples(const TriangleMesh& mesh, const internal::TriangleTree& other,
-                    const Box& other_box, double spacing, const MateInferenceOptions& options,
-                    double sign, std::vector<Sample>& out) {
+                    const Box& other_box, double spacing, double reach,
+                    const MateInferenceOptions& options, double sign, std::vector<Sample>& out) {
   const double cos_limit = std::cos(options.normal_angle_rad);
   for (int t = 0; t < static_cast<int>(mesh.triangles.size()); ++t) {
     const Eigen::Vector3i& f = mesh.triangles[t];
@@ -76,46 +95,89 @@ void ContactSamples(const TriangleMesh& mesh, const internal::TriangleTree& othe
     box.Add(a);
     box.Add(b);
     box.Add(c);
-    if (!box.Overlaps(other_box, options.contact_gap_m)) continue;
+    if (!box.Overlaps(other_box, reach) || !other.AnyBoxWithin(box.lo, box.hi, reach)) continue;
     double area = 0;
     const Vector3d n = Normal(mesh, t, &area);
     if (area <= 0) continue;
-    // Halve the triangle (four by its edge midpoints) down to the spacing, leaving out the
-    // pieces farther from the other surface than the gap: a piece's points are within its
-    // circumscribing radius R of its centroid g, so none is nearer than d(g) - R.
-    const double cos_limit_n = cos_limit;
+    // Divide the triangle (in four by its edge midpoints, a thin piece in two across its longest
+    // edge) down to the spacing, leaving out the pieces farther from the other surface than the
+    // reach: a piece's points are within its circumscribing radius R of its centroid g, so none
+    // is nearer than d(g) - R.
     auto visit = [&](auto& self, const Vector3d& p0, const Vector3d& p1, const Vector3d& p2,
-                     double piece_area, int depth) -> void {
+                     double piece_area, int depth, int halvings) -> void {
       Box piece;
       piece.Add(p0);
       piece.Add(p1);
       piece.Add(p2);
-      if (!piece.Overlaps(other_box, options.contact_gap_m)) return;
+      if (!piece.Overlaps(other_box, reach)) return;
       const Vector3d g = (p0 + p1 + p2) / 3;
-      const double longest = std::max({(p1 - p0).norm(), (p2 - p1).norm(), (p0 - p2).norm()});
-      const internal::TriangleTree::Hit hit = other.Nearest(g);
-      if (hit.triangle < 0) return;
-      if (longest > spacing && depth < kMaxDepth) {
+      const double e[3] = {(p1 - p0).norm(), (p2 - p1).norm(), (p0 - p2).norm()};
+      const int k = static_cast<int>(std::max_element(e, e + 3) - e);  // edge k: p_k, p_k+1
+      const double longest = e[k];
+      const bool thin = 2 * piece_area < kThin * longest * longest;
+      const bool halve = thin && halvings < kMaxHalvings && piece_area > kThinLeafArea * spacing * spacing;
+      if (longest > spacing && (halve || (!thin && depth < kMaxDepth))) {
         const double R = std::max({(p0 - g).norm(), (p1 - g).norm(), (p2 - g).norm()});
-        if (hit.distance - R > options.contact_gap_m) return;
+        if (other.Nearest(g, R + reach).triangle < 0) return;
+        if (halve) {
+          const Vector3d* p[3] = {&p0, &p1, &p2};
+          const Vector3d& a = *p[k];
+          const Vector3d& b = *p[(k + 1) % 3];
+          const Vector3d& c = *p[(k + 2) % 3];
+          const Vector3d m = (a + b) / 2;
+          self(self, a, m, c, piece_area / 2, depth, halvings + 1);
+          self(self, m, b, c, piece_area / 2, depth, halvings + 1);
+          return;
+        }
         const Vector3d m01 = (p0 + p1) / 2, m12 = (p1 + p2) / 2, m20 = (p2 + p0) / 2;
-        self(self, p0, m01, m20, piece_area / 4, depth + 1);
-        self(self, m01, p1, m12, piece_area / 4, depth + 1);
-        self(self, m20, m12, p2, piece_area / 4, depth + 1);
-        self(self, m01, m12, m20, piece_area / 4, depth + 1);
+        self(self, p0, m01, m20, piece_area / 4, depth + 1, halvings);
+        self(self, m01, p1, m12, piece_area / 4, depth + 1, halvings);
+        self(self, m20, m12, p2, piece_area / 4, depth + 1, halvings);
+        self(self, m01, m12, m20, piece_area / 4, depth + 1, halvings);
         return;
       }
-      if (hit.distance > options.contact_gap_m) return;
+      const internal::TriangleTree::Hit hit = other.Nearest(g, reach);
+      if (hit.triangle < 0) return;
       const Vector3d m = Normal(other.mesh(), hit.triangle, nullptr);
-      if (n.dot(m) > -cos_limit_n) return;
+      if (n.dot(m) > -cos_limit) return;
       // Facing the other surface's face, not beside its edge: the nearest point is the foot
       // of the perpendicular to the face's plane.
       const Vector3d& q = other.mesh().vertices[other.mesh().triangles[hit.triangle][0]];
       if (hit.distance - std::abs((g - q).dot(m)) > kBesideEdge * options.contact_gap_m) return;
       out.push_back({g, sign * n, piece_area, hit.distance});
     };
-    visit(visit, a, b, c, area, 0);
+    visit(visit, a, b, c, area, 0, 0);
   }
+}
+
+double Area(const std::vector<Sample>& samples) {
+  double area = 0;
+  for (const Sample& s : samples) area += s.w;
+  return area;
+}
+
+std::vector<Sample> WithinGap(const std::vector<Sample>& samples, double gap) {
+  std::vector<Sample> within;
+  for (const Sample& s : samples) {
+    if (s.gap <= gap) within.push_back(s);
+  }
+  return within;
+}
+
+// Both sides' samples, each side weighted to half: normals outward of part i.
+std::vector<Sample> Balanced(const std::vector<Sample>& side_i, const std::vector<Sample>& side_j) {
+  const double area_i = Area(side_i), area_j = Area(side_j);
+  std::vector<Sample> all;
+  for (const Sample& s : side_i) all.push_back({s.p, s.n, s.w / (2 * area_i), s.gap});
+  for (const Sample& s : side_j) all.push_back({s.p, s.n, s.w / (2 * area_j), s.gap});
+  return all;
+}
+
+// Principal directions of the samples' normals (columns, by ascending weight).
+Matrix3d NormalDirections(const std::vector<Sample>& samples) {
+  Matrix3d M = Matrix3d::Zero();
+  for (const Sample& s : samples) M += s.w * s.n * s.n.transpose();
+  return Eigen::SelfAdjointEigenSolver<Matrix3d>(M).eigenvectors();
 }
 
 // A unit vector normal to `z`: A's x projected, or its y when x lies too close to z.
@@ -128,6 +190,127 @@ Matrix3d FrameAxes(const Vector3d& z) {
   R.col(1) = z.cross(x);
   R.col(2) = z;
   return R;
+}
+
+// The point of the plane through the origin normal to `R`'s z nearest, in least squares, to
+// the lines along the samples' normals (projected into that plane), in the plane's (x, y).
+// `spread`, if given, gets the smaller eigenvalue of the normals' in-plane scatter per unit of
+// the samples' area (0 when they all point one way: the point is then not fixed).
+Eigen::Vector2d AxisPoint(const std::vector<Sample>& band, const Matrix3d& R,
+                          double* spread = nullptr) {
+  Eigen::Matrix2d lhs = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d rhs = Eigen::Vector2d::Zero();
+  double area = 0;
+  for (const Sample& s : band) {
+    Eigen::Vector2d n2(s.n.dot(R.col(0)), s.n.dot(R.col(1)));
+    n2.normalize();
+    const Eigen::Vector2d p2(s.p.dot(R.col(0)), s.p.dot(R.col(1)));
+    const Eigen::Matrix2d P = Eigen::Matrix2d::Identity() - n2 * n2.transpose();
+    lhs += s.w * P;
+    rhs += s.w * P * p2;
+    area += s.w;
+  }
+  if (spread) {
+    *spread = area > 0 ? Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(lhs).eigenvalues()(0) / area
+                       : 0.0;
+  }
+  return lhs.ldlt().solve(rhs);
+}
+
+// One part's band of a clearance fit, about the axis through `c` (plane coordinates of R).
+struct Cylinder {
+  double radius = 0;
+  int outward = 0;  // +1: the normals point away from the axis (the shaft), -1: towards it
+};
+
+std::optional<Cylinder> MeasureCylinder(const std::vector<Sample>& band, const Matrix3d& R,
+                                        const Eigen::Vector2d& c, double cos_limit) {
+  double area = 0, radius = 0;
+  for (const Sample& s : band) {
+    const Eigen::Vector2d p2(s.p.dot(R.col(0)), s.p.dot(R.col(1)));
+    radius += s.w * (p2 - c).norm();
+    area += s.w;
+  }
+  radius /= area;
+  if (!(radius > 0)) return std::nullopt;
+  double away = 0, towards = 0, off_radius = 0;
+  std::vector<bool> covered(kSectors, false);
+  for (const Sample& s : band) {
+    const Eigen::Vector2d d = Eigen::Vector2d(s.p.dot(R.col(0)), s.p.dot(R.col(1))) - c;
+    const Eigen::Vector2d n2 = Eigen::Vector2d(s.n.dot(R.col(0)), s.n.dot(R.col(1))).normalized();
+    const double r = d.norm();
+    if (std::abs(r - radius) > kMaxRadiusSpread * radius) off_radius += s.w;
+    const double radial = r > 0 ? n2.dot(d / r) : 0;
+    if (radial >= cos_limit) away += s.w;
+    if (radial <= -cos_limit) towards += s.w;
+    const double angle = std::atan2(d.y(), d.x()) + kPi;  // 0 .. 2 pi
+    covered[std::min(kSectors - 1, static_cast<int>(angle / (2 * kPi) * kSectors))] = true;
+  }
+  if (off_radius > (1 - kMinConsistentShare) * area) return std::nullopt;
+  if (std::count(covered.begin(), covered.end(), true) < kMinCoveredSectors) return std::nullopt;
+  if (away >= kMinConsistentShare * area) return Cylinder{radius, +1};
+  if (towards >= kMinConsistentShare * area) return Cylinder{radius, -1};
+  return std::nullopt;
+}
+
+struct ClearanceFit {
+  Vector3d axis = Vector3d::Zero();
+  Vector3d origin = Vector3d::Zero();  // on the axis at the middle of the bands
+  double inner_radius = 0, outer_radius = 0, axis_offset = 0, area = 0;
+};
+
+// A shaft in a bore among the samples within the fit clearance (module comment), or nullopt.
+// `min_area`: the smallest band area that counts.
+std::optional<ClearanceFit> FindClearanceFit(const std::vector<Sample>& side_i,
+                                             const std::vector<Sample>& side_j,
+                                             const MateInferenceOptions& options,
+                                             double min_area) {
+  if (side_i.empty() || side_j.empty()) return std::nullopt;
+  const double sin_limit = std::sin(options.normal_angle_rad);
+  const double cos_limit = std::cos(options.normal_angle_rad);
+  const Matrix3d directions = NormalDirections(Balanced(side_i, side_j));
+  std::optional<ClearanceFit> best;
+  for (int e = 0; e < 3; ++e) {
+    const Vector3d axis = directions.col(e).normalized();
+    std::vector<Sample> band_i, band_j;
+    for (const Sample& s : side_i) {
+      if (std::abs(s.n.dot(axis)) < sin_limit) band_i.push_back(s);
+    }
+    for (const Sample& s : side_j) {
+      if (std::abs(s.n.dot(axis)) < sin_limit) band_j.push_back(s);
+    }
+    const double area = std::min(Area(band_i), Area(band_j));
+    if (area <= min_area || (best && area <= best->area)) continue;
+    const Matrix3d R = FrameAxes(axis);
+    const std::vector<Sample> both = Balanced(band_i, band_j);
+    double spread_i = 0, spread_j = 0;
+    const Eigen::Vector2d c = AxisPoint(both, R);
+    const Eigen::Vector2d c_i = AxisPoint(band_i, R, &spread_i);
+    const Eigen::Vector2d c_j = AxisPoint(band_j, R, &spread_j);
+    if (spread_i < kMinSpread || spread_j < kMinSpread) continue;
+    const std::optional<Cylinder> cyl_i = MeasureCylinder(band_i, R, c, cos_limit);
+    const std::optional<Cylinder> cyl_j = MeasureCylinder(band_j, R, c, cos_limit);
+    // Normals are part i's outward ones on both sides: both point away from the axis when i
+    // is the shaft, towards it when i holds the bore.
+    if (!cyl_i || !cyl_j || cyl_i->outward != cyl_j->outward) continue;
+    const bool i_inside = cyl_i->outward > 0;
+    if (i_inside != (cyl_i->radius < cyl_j->radius)) continue;
+    ClearanceFit fit;
+    fit.inner_radius = std::min(cyl_i->radius, cyl_j->radius);
+    fit.outer_radius = std::max(cyl_i->radius, cyl_j->radius);
+    fit.axis_offset = (c_i - c_j).norm();
+    if (fit.outer_radius - fit.inner_radius > options.max_fit_clearance_m ||
+        fit.axis_offset > options.max_fit_clearance_m) {
+      continue;
+    }
+    double along = 0;
+    for (const Sample& s : both) along += s.w * s.p.dot(axis);  // the weights sum to 1
+    fit.axis = axis;
+    fit.origin = R.col(0) * c.x() + R.col(1) * c.y() + axis * along;
+    fit.area = area;
+    best = fit;
+  }
+  return best;
 }
 
 struct PartInfo {
@@ -154,113 +337,124 @@ std::vector<InferredMate> InferMates(const std::vector<TriangleMesh>& meshes_A,
     info[i].tree = std::make_unique<internal::TriangleTree>(meshes_A[i]);
   }
   const double sin_limit = std::sin(options.normal_angle_rad);
+  const double cos_limit = std::cos(options.normal_angle_rad);
+  const double reach = std::max(options.contact_gap_m, options.max_fit_clearance_m);
   std::vector<InferredMate> mates;
   for (int i = 0; i < static_cast<int>(meshes_A.size()); ++i) {
     for (int j = i + 1; j < static_cast<int>(meshes_A.size()); ++j) {
-      if (!info[i].box.Overlaps(info[j].box, options.contact_gap_m)) continue;
+      if (!info[i].box.Overlaps(info[j].box, reach)) continue;
       const double size = std::min(info[i].box.Largest(), info[j].box.Largest());
       const double spacing = options.sample_spacing_m > 0 ? options.sample_spacing_m : size / 60;
-      std::vector<Sample> side_i, side_j;
-      ContactSamples(meshes_A[i], *info[j].tree, info[j].box, spacing, options, 1.0, side_i);
-      ContactSamples(meshes_A[j], *info[i].tree, info[i].box, spacing, options, -1.0, side_j);
-      double area_i = 0, area_j = 0;
-      for (const Sample& s : side_i) area_i += s.w;
-      for (const Sample& s : side_j) area_j += s.w;
-      const double area = std::min(area_i, area_j);
-      if (area <= options.min_area_fraction * size * size) continue;
-      // Both sides' samples, each side weighted to half: normals outward of part i.
-      std::vector<Sample> all;
-      for (Sample s : side_i) all.push_back({s.p, s.n, s.w / (2 * area_i), s.gap});
-      for (Sample s : side_j) all.push_back({s.p, s.n, s.w / (2 * area_j), s.gap});
-      Matrix3d M = Matrix3d::Zero();
-      double max_gap = 0, mean_gap = 0;
-      for (const Sample& s : all) {
-        M += s.w * s.n * s.n.transpose();
-        max_gap = std::max(max_gap, s.gap);
-        mean_gap += s.w * s.gap;
-      }
-      const Eigen::SelfAdjointEigenSolver<Matrix3d> eigen(M);  // ascending eigenvalues
-      // The axis, if any: of the principal directions of the normals, the one that the
-      // most contact is consistent with (normals perpendicular to it, or along it), with
-      // normals around it pointing more than one way.
-      const double cos_limit = std::cos(options.normal_angle_rad);
-      Vector3d axis = Vector3d::Zero();
-      double best_consistent = -1, side_w = 0;
-      for (int e = 0; e < 3; ++e) {
-        const Vector3d a = eigen.eigenvectors().col(e).normalized();
-        double side = 0, along = 0;
-        Matrix3d S = Matrix3d::Zero();
-        for (const Sample& s : all) {
-          const double c = std::abs(s.n.dot(a));
-          if (c < sin_limit) {
-            side += s.w;
-            S += s.w * s.n * s.n.transpose();
-          } else if (c >= cos_limit) {
-            along += s.w;
-          }
-        }
-        const Eigen::SelfAdjointEigenSolver<Matrix3d> spread(S);
-        if (side < kMinSideShare || spread.eigenvalues()(1) < kMinSpread * side) continue;
-        if (side + along < kMinConsistentShare || side + along <= best_consistent) continue;
-        best_consistent = side + along;
-        axis = a;
-        side_w = side;
-      }
-      const bool coaxial = best_consistent > 0;
+      const double min_area = options.min_area_fraction * size * size;
+      std::vector<Sample> near_i, near_j;  // within the reach
+      ContactSamples(meshes_A[i], *info[j].tree, info[j].box, spacing, reach, options, 1.0,
+                     near_i);
+      ContactSamples(meshes_A[j], *info[i].tree, info[i].box, spacing, reach, options, -1.0,
+                     near_j);
+      const std::vector<Sample> side_i = WithinGap(near_i, options.contact_gap_m);
+      const std::vector<Sample> side_j = WithinGap(near_j, options.contact_gap_m);
+      const double area = std::min(Area(side_i), Area(side_j));
+      const bool touch = area > min_area;
 
       InferredMate mate;
-      mate.contact_area_m2 = area;
-      mate.max_gap_m = max_gap;
-      mate.mean_gap_m = mean_gap;
-      Vector3d z, origin;
-      if (coaxial) {
-        mate.kind = MateKind::kCoaxial;
-        // The axis line: the point c of the plane normal to it (through the contact's
-        // centroid) nearest, in least squares, to every sample's normal line.
-        const Matrix3d R = FrameAxes(axis);
-        Eigen::Matrix2d lhs = Eigen::Matrix2d::Zero();
-        Eigen::Vector2d rhs = Eigen::Vector2d::Zero();
-        Vector3d centroid = Vector3d::Zero();
+      Vector3d z = Vector3d::Zero(), origin = Vector3d::Zero();
+      bool coaxial = false;
+      if (touch) {
+        const std::vector<Sample> all = Balanced(side_i, side_j);
+        double max_gap = 0, mean_gap = 0;
         for (const Sample& s : all) {
-          if (std::abs(s.n.dot(axis)) >= sin_limit) continue;
-          centroid += s.w * s.p;
-          Eigen::Vector2d n2(s.n.dot(R.col(0)), s.n.dot(R.col(1)));
-          n2.normalize();
-          const Eigen::Vector2d p2(s.p.dot(R.col(0)), s.p.dot(R.col(1)));
-          const Eigen::Matrix2d P = Eigen::Matrix2d::Identity() - n2 * n2.transpose();
-          lhs += s.w * P;
-          rhs += s.w * P * p2;
+          max_gap = std::max(max_gap, s.gap);
+          mean_gap += s.w * s.gap;
         }
-        centroid /= side_w;
-        const Eigen::Vector2d c2 = lhs.ldlt().solve(rhs);
-        origin = R.col(0) * c2.x() + R.col(1) * c2.y() + axis * centroid.dot(axis);
-        double radius = 0;
-        for (const Sample& s : all) {
-          if (std::abs(s.n.dot(axis)) >= sin_limit) continue;
-          const Vector3d d = s.p - origin;
-          radius += s.w * (d - axis * d.dot(axis)).norm();
+        mate.contact_area_m2 = area;
+        mate.max_gap_m = max_gap;
+        mate.mean_gap_m = mean_gap;
+        // The axis, if any: of the principal directions of the normals, the one that the
+        // most contact is consistent with (normals perpendicular to it, or along it), with
+        // normals around it pointing more than one way.
+        const Matrix3d directions = NormalDirections(all);
+        Vector3d axis = Vector3d::Zero();
+        double best_consistent = -1;
+        for (int e = 0; e < 3; ++e) {
+          const Vector3d a = directions.col(e).normalized();
+          double side = 0, along = 0;
+          Matrix3d S = Matrix3d::Zero();
+          for (const Sample& s : all) {
+            const double c = std::abs(s.n.dot(a));
+            if (c < sin_limit) {
+              side += s.w;
+              S += s.w * s.n * s.n.transpose();
+            } else if (c >= cos_limit) {
+              along += s.w;
+            }
+          }
+          const Eigen::SelfAdjointEigenSolver<Matrix3d> spread(S);
+          if (side < kMinSideShare || spread.eigenvalues()(1) < kMinSpread * side) continue;
+          if (side + along < kMinConsistentShare || side + along <= best_consistent) continue;
+          best_consistent = side + along;
+          axis = a;
         }
-        mate.radius_m = radius / side_w;
-        z = axis;
-      } else {
-        mate.kind = MateKind::kPlanar;
-        // The dominant normal: of the larger of the two sides of the main direction.
-        const Vector3d e = eigen.eigenvectors().col(2).normalized();
-        Vector3d sum[2] = {Vector3d::Zero(), Vector3d::Zero()};
-        Vector3d at[2] = {Vector3d::Zero(), Vector3d::Zero()};
-        double w[2] = {0, 0};
-        for (const Sample& s : all) {
-          const double c = s.n.dot(e);
-          const int k = c >= cos_limit ? 0 : (c <= -cos_limit ? 1 : -1);
-          if (k < 0) continue;
-          sum[k] += s.w * s.n;
-          at[k] += s.w * s.p;
-          w[k] += s.w;
+        coaxial = best_consistent > 0;
+        if (coaxial) {
+          // The axis line: the point of the plane normal to it (through the contact's
+          // centroid) nearest, in least squares, to every sample's normal line.
+          const Matrix3d R = FrameAxes(axis);
+          std::vector<Sample> around;
+          double side_w = 0;
+          for (const Sample& s : all) {
+            if (std::abs(s.n.dot(axis)) >= sin_limit) continue;
+            around.push_back(s);
+            side_w += s.w;
+          }
+          Vector3d centroid = Vector3d::Zero();
+          for (const Sample& s : around) centroid += s.w * s.p;
+          centroid /= side_w;
+          const Eigen::Vector2d c2 = AxisPoint(around, R);
+          origin = R.col(0) * c2.x() + R.col(1) * c2.y() + axis * centroid.dot(axis);
+          double radius = 0;
+          for (const Sample& s : around) {
+            const Vector3d d = s.p - origin;
+            radius += s.w * (d - axis * d.dot(axis)).norm();
+          }
+          mate.radius_m = radius / side_w;
+          z = axis;
+        } else {
+          // The dominant normal: of the larger of the two sides of the main direction.
+          const Vector3d e = directions.col(2).normalized();
+          Vector3d sum[2] = {Vector3d::Zero(), Vector3d::Zero()};
+          Vector3d at[2] = {Vector3d::Zero(), Vector3d::Zero()};
+          double w[2] = {0, 0};
+          for (const Sample& s : all) {
+            const double c = s.n.dot(e);
+            const int k = c >= cos_limit ? 0 : (c <= -cos_limit ? 1 : -1);
+            if (k < 0) continue;
+            sum[k] += s.w * s.n;
+            at[k] += s.w * s.p;
+            w[k] += s.w;
+          }
+          const int k = w[0] >= w[1] ? 0 : 1;
+          z = sum[k].normalized();
+          origin = at[k] / w[k];
         }
-        const int k = w[0] >= w[1] ? 0 : 1;
-        z = sum[k].normalized();
-        origin = at[k] / w[k];
       }
+      if (!coaxial) {
+        // A shaft in a bore with more clearance than the gap.
+        if (const std::optional<ClearanceFit> fit =
+                FindClearanceFit(near_i, near_j, options, min_area)) {
+          coaxial = true;
+          mate.clearance_fit = true;
+          mate.radius_m = fit->inner_radius;
+          mate.outer_radius_m = fit->outer_radius;
+          mate.clearance_m = fit->outer_radius - fit->inner_radius;
+          mate.axis_offset_m = fit->axis_offset;
+          mate.fit_area_m2 = fit->area;
+          z = fit->axis;
+          origin = fit->origin;
+        } else if (!touch) {
+          continue;
+        }
+      }
+      mate.kind = coaxial ? MateKind::kCoaxial : MateKind::kPlanar;
       // Who carries: the part below.
       bool i_carries;
       if (mate.kind == MateKind::kPlanar && std::abs(z.z()) >= kHorizontalCos) {

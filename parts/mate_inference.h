@@ -2,7 +2,10 @@
 // Mates inferred from an assembled model: for every pair of parts, where their surfaces touch
 // (within a gap) with opposing normals, whether the contact is planar (faces on faces) or
 // coaxial (a peg in a hole, a shaft in a bore, a prism in a notch: contact normals spread
-// around a common axis), and the mate frame that goes with it.
+// around a common axis), and the mate frame that goes with it. A shaft in a bore with a
+// radial clearance above the gap (a clearance fit) is coaxial too: the two cylinders are
+// measured (radii, axis offset) where their surfaces face each other within the clearance
+// limit. Only surfaces within that reach of each other are searched (bounding-volume tree).
 //
 // Frames: A the assembly (the frame all meshes are given in), F the mate frame. Metres.
 
@@ -19,6 +22,10 @@ struct MateInferenceOptions {
   /// below the distance between faces that only face each other (the teeth of meshing
   /// gears stand 0.19 mm apart in the IndustReal set).
   double contact_gap_m = 1e-4;
+  /// A shaft in a bore is a coaxial mate up to this radial clearance (metres), whether they
+  /// touch or not: below 1 mm, so that parts 1 mm apart are not mated; above the 0.5 mm of
+  /// the IndustReal gears on their shafts.
+  double max_fit_clearance_m = 7.5e-4;
   /// Touching surfaces must face each other: their normals opposite within this angle.
   double normal_angle_rad = 10.0 * kPi / 180.0;
   /// Surfaces are sampled at this spacing (metres); 0: 1/60 of the pair's smaller largest
@@ -52,18 +59,34 @@ struct InferredMate {
   /// Largest and mean distance between the surfaces over the contact, metres.
   double max_gap_m = 0;
   double mean_gap_m = 0;
-  /// Coaxial: mean distance of the contact from the axis, metres (0 for planar).
+  /// Coaxial: mean distance of the contact from the axis, metres (0 for planar); for a
+  /// clearance fit, the radius of the inner cylinder (the shaft).
   double radius_m = 0;
+  /// A clearance fit: the mate is a shaft in a bore measured within the clearance limit
+  /// (the contact fields above then describe the contact within the gap, if any).
+  bool clearance_fit = false;
+  /// Clearance fit: radius of the outer cylinder (the bore), the radial clearance (bore
+  /// radius less shaft radius), the distance between the two cylinders' axes, and the area
+  /// of the narrower of the two facing cylinder bands. Metres, m^2.
+  double outer_radius_m = 0;
+  double clearance_m = 0;
+  double axis_offset_m = 0;
+  double fit_area_m2 = 0;
 };
 
 /// The mates of the parts `meshes_A` (closed meshes, all in the assembly frame A), pairs in
 /// index order (i < j), at most one per pair. Coaxial when, for one of the principal
 /// directions of the contact normals, nine tenths of the contact area have normals
 /// perpendicular to it or along it (within the normal angle), at least 5% perpendicular and
-/// pointing more than one way around it (a bore, a notch; not the two faces of a slot);
-/// else planar along the dominant contact normal. The carrier is
-/// the part below for a contact normal within 45 degrees of A's z, else the part whose
-/// centre of volume is lower along z (then the larger; then the lower index).
+/// pointing more than one way around it (a bore, a notch; not the two faces of a slot).
+/// Otherwise coaxial when the surfaces within the fit clearance of each other hold a
+/// clearance fit: for one principal direction of their normals, the facing bands of both
+/// parts perpendicular to it are cylinders about one axis (nine tenths of each band's area
+/// with radial normals and within 5% of the band's mean radius, the band going at least
+/// three quarters of the way round), the one inside, the other outside, radial clearance
+/// and axis offset within the limit. Else planar along the dominant contact normal. The
+/// carrier is the part below for a planar contact normal within 45 degrees of A's z, else
+/// the part whose centre of volume is lower along z (then the larger; then the lower index).
 std::vector<InferredMate> InferMates(const std::vector<TriangleMesh>& meshes_A,
                                      const MateInferenceOptions& options = {});
 

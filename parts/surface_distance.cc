@@ -108,21 +108,23 @@ int TriangleTree::Build(int first, int count) {
   return index;
 }
 
-TriangleTree::Hit TriangleTree::Nearest(const Vector3d& p) const {
+TriangleTree::Hit TriangleTree::Nearest(const Vector3d& p, double max_distance) const {
   Hit hit{std::numeric_limits<double>::infinity(), -1};
   if (nodes_.empty()) return hit;
   auto box_distance2 = [&](const Node& n) {
     const Vector3d d = (n.lo - p).cwiseMax(p - n.hi).cwiseMax(0.0);
     return d.squaredNorm();
   };
-  double best2 = std::numeric_limits<double>::infinity();
+  // Until a triangle is found, one at exactly `max_distance` still counts.
+  double best2 = max_distance * max_distance;
+  auto beyond = [&](double d2) { return hit.triangle < 0 ? d2 > best2 : d2 >= best2; };
   int stack[128];
   int top = 0;
   stack[top++] = 0;
   while (top > 0) {
     const Node& n = nodes_[stack[--top]];
     ++visits_;
-    if (box_distance2(n) >= best2) continue;
+    if (beyond(box_distance2(n))) continue;
     if (n.left < 0) {
       visits_ += n.count;
       for (int i = n.first; i < n.first + n.count; ++i) {
@@ -130,7 +132,7 @@ TriangleTree::Hit TriangleTree::Nearest(const Vector3d& p) const {
         const Vector3d q = ClosestPointOnTriangle(p, mesh_.vertices[t[0]], mesh_.vertices[t[1]],
                                                   mesh_.vertices[t[2]]);
         const double d2 = (q - p).squaredNorm();
-        if (d2 < best2) best2 = d2, hit.triangle = order_[i];
+        if (!beyond(d2)) best2 = d2, hit.triangle = order_[i];
       }
       continue;
     }
@@ -144,8 +146,37 @@ TriangleTree::Hit TriangleTree::Nearest(const Vector3d& p) const {
       stack[top++] = n.right;
     }
   }
-  hit.distance = std::sqrt(best2);
+  if (hit.triangle >= 0) hit.distance = std::sqrt(best2);
   return hit;
+}
+
+bool TriangleTree::AnyBoxWithin(const Vector3d& lo, const Vector3d& hi, double margin) const {
+  if (nodes_.empty()) return false;
+  auto near = [&](const Vector3d& box_lo, const Vector3d& box_hi) {
+    return ((lo.array() - margin) <= box_hi.array()).all() &&
+           ((box_lo.array() - margin) <= hi.array()).all();
+  };
+  int stack[128];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& n = nodes_[stack[--top]];
+    if (!near(n.lo, n.hi)) continue;
+    if (n.left >= 0) {
+      stack[top++] = n.left;
+      stack[top++] = n.right;
+      continue;
+    }
+    for (int i = n.first; i < n.first + n.count; ++i) {
+      const Eigen::Vector3i& t = mesh_.triangles[order_[i]];
+      const Vector3d t_lo =
+          mesh_.vertices[t[0]].cwiseMin(mesh_.vertices[t[1]]).cwiseMin(mesh_.vertices[t[2]]);
+      const Vector3d t_hi =
+          mesh_.vertices[t[0]].cwiseMax(mesh_.vertices[t[1]]).cwiseMax(mesh_.vertices[t[2]]);
+      if (near(t_lo, t_hi)) return true;
+    }
+  }
+  return false;
 }
 
 namespace {

@@ -1,7 +1,7 @@
 #pragma once
-// Internal to the convex decomposition: unsigned distance from points to a triangle
-// surface (bounding-volume tree), used to measure how far piece hulls reach beyond
-// their pieces.
+// Internal to parts: unsigned distance from points to a triangle surface (bounding-volume
+// tree), used by the convex decomposition to measure how far piece hulls reach beyond their
+// pieces, and by mate inference to find where two parts' surfaces come near.
 
 #include <Eigen/Core>
 
@@ -42,7 +42,16 @@ class TriangleTree {
     int triangle;  ///< index into the mesh's triangles
   };
   /// The nearest triangle to `p` and the distance to it (-1 and infinity when empty).
-  Hit Nearest(const Eigen::Vector3d& p) const;
+  Hit Nearest(const Eigen::Vector3d& p) const {
+    return Nearest(p, std::numeric_limits<double>::infinity());
+  }
+  /// The nearest triangle to `p` when it lies within `max_distance` (metres), else -1 and
+  /// infinity; parts of the tree farther than that are not searched. Of triangles equally
+  /// near, the one the unbounded search returns.
+  Hit Nearest(const Eigen::Vector3d& p, double max_distance) const;
+  /// Whether the bounding box of some triangle comes within `margin` (metres, per axis) of
+  /// the box [lo, hi].
+  bool AnyBoxWithin(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double margin) const;
   const TriangleMesh& mesh() const { return mesh_; }
   /// Nodes visited and triangles tested by Nearest since the last call (a measure of the
   /// work done; a tree is used by one thread).

@@ -145,7 +145,13 @@ std::string DescribeMate(const SceneMate& mate, LengthUnit unit) {
                      Trimmed(m.X_AF(2, 2), 4) + "] at " + Point(m.X_AF.translation(), unit) +
                      " " + LengthUnitName(unit) + ", gap max " + Length(m.max_gap_m, unit) +
                      " mean " + Length(m.mean_gap_m, unit) + " " + LengthUnitName(unit);
-  if (m.kind == parts::MateKind::kCoaxial) {
+  if (m.clearance_fit) {
+    text += ", clearance fit: shaft radius " + Length(m.radius_m, unit) + ", bore radius " +
+            Length(m.outer_radius_m, unit) + ", clearance " + Length(m.clearance_m, unit) +
+            ", axis offset " + Length(m.axis_offset_m, unit) + " " + LengthUnitName(unit) +
+            ", facing " + Significant(m.fit_area_m2 / area_unit, 4) + " " + LengthUnitName(unit) +
+            "^2";
+  } else if (m.kind == parts::MateKind::kCoaxial) {
     text += ", radius " + Length(m.radius_m, unit) + " " + LengthUnitName(unit);
   }
   return text;

@@ -42,7 +42,9 @@ std::vector<SceneMate> AddInferredMates(Scene& scene,
                                         const parts::MateInferenceOptions& options = {});
 
 /// One line of evidence: "carrier -> placed: coaxial, contact 12.3 cm^2, axis [0, 0, 1] at
-/// [x, y, z] mm, gap max 0.05 mean 0.05 mm, radius 4 mm", lengths in `unit`.
+/// [x, y, z] mm, gap max 0.05 mean 0.05 mm, radius 4 mm", lengths in `unit`; a clearance fit
+/// ends "clearance fit: shaft radius 4.5, bore radius 5, clearance 0.5, axis offset 0.001 mm,
+/// facing 2.8 cm^2" (a fit with no contact within the gap has contact 0).
 std::string DescribeMate(const SceneMate& mate, LengthUnit unit);
 
 }  // namespace asmv::sim

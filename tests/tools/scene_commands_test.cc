@@ -191,22 +191,89 @@ TEST(SceneInitTest, BrokenMeshIsRepairedStepByStep) {
   EXPECT_THAT(check.out, HasSubstr("usable: yes"));
 }
 
-TEST(SceneInitTest, UnitsAreInferredFromTheSizes) {
+TEST(SceneInitTest, UnitsAreInferredFromTheVolume) {
   struct Case {
     double side;  // of a cube, in the file's numbers
     const char* unit;
   };
-  // Largest part under 2.5 numbers: m; under 25: cm; else mm (docs/cli.md).
-  for (const Case& c : {Case{0.05, "m"}, Case{2.4, "m"}, Case{15, "cm"}, Case{40, "mm"}, Case{1117, "mm"}}) {
+  // The first of mm, m, cm in which the largest part holds 1 cm^3 to 1 m^3 (docs/cli.md):
+  // side^3 cubic units is side^3 mm^3, m^3 or cm^3. 0.05: 125 cm^3 in m (1.25e-4 mm^3 in
+  // mm). 0.9: 0.73 m^3 in m. 3: 27 cm^3 in cm (0.027 cm^3 in mm, 27 m^3 in m). 9: 729 cm^3
+  // in cm (0.73 cm^3 in mm). 20, a 20 mm cube alone: 8 cm^3 in mm. 1117: 1.39 m^3 in mm,
+  // more than 1 m^3 but nearer to it than 1.39e3 m^3 in cm or 1.39e9 m^3 in m.
+  for (const Case& c : {Case{0.05, "m"}, Case{0.9, "m"}, Case{3, "cm"}, Case{9, "cm"}, Case{20, "mm"},
+                        Case{40, "mm"}, Case{1117, "mm"}}) {
     SCOPED_TRACE(c.side);
     const std::string dir = testing::MakeTempDir();
     parts::WriteBinaryStl(parts::MakeBox(Vector3d::Constant(c.side)), dir + "/cube.stl");
     const auto init = RunAsmv({"scene", "init", dir + "/cube.stl", "-o", dir + "/scene.yaml"});
     ASSERT_EQ(init.exit_code, 0) << init.err;
-    EXPECT_THAT(init.out, HasSubstr(std::string("units: ") + c.unit + " (inferred: the largest part is "));
+    EXPECT_THAT(init.out, HasSubstr(std::string("units: ") + c.unit +
+                                    " (inferred: the largest part's convex hull holds "));
     const sim::Scene loaded = sim::LoadScene(dir + "/scene.yaml");
     EXPECT_EQ(sim::LengthUnitName(loaded.units), std::string(c.unit));
   }
+}
+
+TEST(SceneInitTest, TheLargestPartDecidesTheUnit) {
+  // A 20 mm cube beside a 5 mm one, in mm: the larger holds 8 cm^3 in mm; alone, the small
+  // one (125 cubic units) would read as cm.
+  const std::string dir = testing::MakeTempDir();
+  parts::WriteBinaryStl(parts::MakeBox(Vector3d::Constant(20)), dir + "/large.stl");
+  parts::WriteBinaryStl(parts::MakeBox(Vector3d::Constant(5)), dir + "/small.stl");
+  const auto both = RunAsmv({"scene", "init", dir, "-o", dir + "/both.yaml"});
+  ASSERT_EQ(both.exit_code, 0) << both.err;
+  EXPECT_THAT(both.out, HasSubstr("units: mm (inferred"));
+  const auto alone = RunAsmv({"scene", "init", dir + "/small.stl", "-o", dir + "/alone.yaml"});
+  ASSERT_EQ(alone.exit_code, 0) << alone.err;
+  EXPECT_THAT(alone.out, HasSubstr("units: cm (inferred"));
+}
+
+// Every mesh file under ../shared/data that is a part, one scene each, with the unit that
+// SOURCES.md and reference/assembly_ground_truth.json give its folder: the Factory and
+// IndustReal assets in metres (their URDFs and asset yaml), the ASAP beam in centimetres.
+// The robot folders (SOURCES.md, "Robot arms") hold link meshes, not parts; a mesh in
+// neither kind of folder fails the test, so a new folder is not left out unnoticed.
+TEST(SceneInitTest, EverySharedPartMeshLoadsAloneWithItsUnit) {
+  ASMV_REQUIRE_SHARED_DATA();
+  const std::string data = testing::SharedDataDir();
+  const std::vector<std::pair<std::string, const char*>> part_folders = {
+      {"isaacgymenvs/assets/factory", "m"},
+      {"isaacgymenvs/assets/industreal", "m"},
+      {"asap/assets/beam_assembly/original", "cm"},
+  };
+  const std::vector<std::string> robot_folders = {
+      "universal_robot", "example-robot-data", "bullet3/data/kuka_iiwa"};
+  auto under = [](const std::string& relative, const std::string& folder) {
+    return relative.compare(0, folder.size() + 1, folder + "/") == 0;
+  };
+  int parts_found = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(data)) {
+    std::string ext = entry.path().extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (!entry.is_regular_file() || (ext != ".stl" && ext != ".obj" && ext != ".ply" && ext != ".dae")) continue;
+    const std::string relative = fs::relative(entry.path(), data).string();
+    SCOPED_TRACE(relative);
+    const auto part = std::find_if(part_folders.begin(), part_folders.end(),
+                                   [&](const auto& f) { return under(relative, f.first); });
+    if (part == part_folders.end()) {
+      EXPECT_TRUE(std::any_of(robot_folders.begin(), robot_folders.end(),
+                              [&](const std::string& f) { return under(relative, f); }))
+          << "a mesh in a folder SOURCES.md does not describe";
+      continue;
+    }
+    ++parts_found;
+    const std::string dir = testing::MakeTempDir();
+    const auto init = RunAsmv({"scene", "init", entry.path().string(), "-o", dir + "/scene.yaml"});
+    ASSERT_EQ(init.exit_code, 0) << init.err;
+    EXPECT_THAT(init.out, HasSubstr(std::string("units: ") + part->second + " (inferred"));
+    const sim::Scene loaded = sim::LoadScene(dir + "/scene.yaml");
+    ASSERT_EQ(loaded.parts.size(), 1u);
+    EXPECT_TRUE(loaded.parts[0].mesh_report.usable_for_dynamics());
+  }
+  // SOURCES.md: Factory 8 mesh files (4 pegs, 2 holes, nut, bolt), IndustReal 8 (4 gear-set
+  // parts, 2 pegs, 2 tray inserts), ASAP 5.
+  EXPECT_EQ(parts_found, 21);
 }
 
 // Every part mesh of ../shared/data, folder by folder, with the unit inferred: IndustReal

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -77,31 +78,52 @@ void AddRepairOptions(CLI::App* command, RepairArguments& args, const std::strin
       ->check(CLI::Range(3, 1 << 30));
 }
 
-// Part sizes (in the numbers of the files) above which a unit is not the files' unit: a
-// robot cell's product spans about 2.5 cm to 2.5 m, so a largest part of s numbers is in m
-// when s < kMetreLimit, in cm when s < kCentimetreLimit, otherwise in mm.
-constexpr double kMetreLimit = 2.5;
-constexpr double kCentimetreLimit = 25.0;
+// A robot cell's largest part holds at least 1 cm^3 (8 g of steel) and at most 1 m^3 (more
+// than any robot of a cell lifts, in any metal).
+constexpr double kSmallestPlausibleVolume_m3 = 1e-6;
+constexpr double kLargestPlausibleVolume_m3 = 1.0;
 
 struct UnitChoice {
   sim::LengthUnit unit;
   std::string reason;
 };
 
-// The unit of unit-less mesh files whose largest part has `largest` as its largest side, in
-// the files' numbers, and why.
-UnitChoice InferUnit(double largest) {
-  const sim::LengthUnit unit = largest < kMetreLimit        ? sim::LengthUnit::kMetre
-                               : largest < kCentimetreLimit ? sim::LengthUnit::kCentimetre
-                                                            : sim::LengthUnit::kMillimetre;
-  std::string reason = "the largest part is " + Significant(largest, 4) + " units across: ";
-  for (const sim::LengthUnit u : {sim::LengthUnit::kMetre, sim::LengthUnit::kCentimetre, sim::LengthUnit::kMillimetre}) {
-    reason += (u == sim::LengthUnit::kMetre ? "" : ", ") + Significant(largest * sim::MetresPer(u), 4) + " m in " +
-              sim::LengthUnitName(u);
+// The unit of unit-less mesh files whose largest part's convex hull holds `volume` cubic
+// units (the files' numbers), and why: the first of mm (what CAD systems export), m (robot
+// and simulation assets), cm in which that volume is plausible for a robot cell's part; when
+// none is, the one nearest to plausible (by ratio). The volume changes a thousandfold from mm
+// to cm and a millionfold from cm to m while the plausible range spans a millionfold, so at
+// most two readings are plausible (mm and cm, or m and cm at the range's edge); a 20 mm cube
+// is then read in mm, not as a 20 cm one, and ASAP's beams (30 cubic units) in cm.
+UnitChoice InferUnit(double volume) {
+  const sim::LengthUnit order[] = {sim::LengthUnit::kMillimetre, sim::LengthUnit::kMetre,
+                                   sim::LengthUnit::kCentimetre};
+  sim::LengthUnit unit = order[0];
+  double best = std::numeric_limits<double>::infinity();
+  std::string readings;
+  for (const sim::LengthUnit u : order) {
+    const double volume_m3 = volume * std::pow(sim::MetresPer(u), 3);
+    // How far outside the plausible range, as a ratio (1 inside it).
+    const double off = std::max({1.0, kSmallestPlausibleVolume_m3 / volume_m3,
+                                 volume_m3 / kLargestPlausibleVolume_m3});
+    if (off < best) best = off, unit = u;
+    readings += (readings.empty() ? "" : ", ") + Significant(volume_m3 * 1e6, 4) + " cm^3 in " +
+                sim::LengthUnitName(u);
   }
-  reason += "; parts of a robot cell are " + Significant(kMetreLimit / 100, 2) + " m to " +
-            Significant(kMetreLimit, 2) + " m across";
+  std::string reason = "the largest part's convex hull holds " + Significant(volume, 4) +
+                       " cubic units: " + readings + "; a robot cell's largest part holds 1 cm^3 to 1 m^3";
+  if (best > 1.0) {
+    reason += ", which no unit gives: the nearest";
+  } else {
+    reason += ", which " + std::string(sim::LengthUnitName(unit)) + " gives first of mm, m, cm";
+  }
   return {unit, reason};
+}
+
+// The volume of the convex hull of `mesh`'s vertices, in cubic units of its numbers (0 when
+// they span no volume).
+double HullVolume(const parts::TriangleMesh& mesh) {
+  return parts::ConvexHullVolume(parts::ComputeConvexHull(mesh.vertices));
 }
 
 struct InitOptions {
@@ -112,6 +134,7 @@ struct InitOptions {
   bool assembled = false;
   std::string poses;          // assembled poses file, with --assembled
   double contact_gap = -1;    // in --units; negative: the inference's default
+  double fit_clearance = -1;  // in --units; negative: the inference's default
   double density_kg_m3 = sim::kDefaultDensity_kg_m3;
 };
 
@@ -197,13 +220,14 @@ void RunInit(const InitOptions& options) {
     parts::ImportedMesh mesh;
   };
   std::vector<Read> read;
-  double largest_unitless = 0;
+  double largest_unitless = -1;  // hull volume, cubic units; negative: no unit-less file
   for (const fs::path& file : MeshFiles(options.inputs)) {
     read.push_back({file, parts::ImportMesh(file.string())});
-    if (HasOwnUnit(file)) continue;
-    Vector3d lo = Vector3d::Constant(1e300), hi = -lo;
-    for (const Vector3d& v : read.back().mesh.mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
-    largest_unitless = std::max(largest_unitless, (hi - lo).maxCoeff());
+    if (!HasOwnUnit(file)) largest_unitless = std::max(largest_unitless, HullVolume(read.back().mesh.mesh));
+  }
+  if (!unit && largest_unitless < 0) {
+    unit = sim::LengthUnit::kMetre;  // the unit the scene's COLLADA and glTF meshes are read in
+    std::cout << "units: m (every mesh carries its own unit; give --units to choose)\n";
   }
   if (!unit) {
     const UnitChoice choice = InferUnit(largest_unitless);
@@ -346,6 +370,7 @@ void RunInit(const InitOptions& options) {
   if (options.assembled) {
     parts::MateInferenceOptions inference;
     if (options.contact_gap >= 0) inference.contact_gap_m = options.contact_gap * metres_per_unit;
+    if (options.fit_clearance >= 0) inference.max_fit_clearance_m = options.fit_clearance * metres_per_unit;
     const std::vector<sim::SceneMate> mates = sim::AddInferredMates(scene, inference);
     write.header_comments.push_back("Mates inferred from the assembled poses (carrier -> placed):");
     for (const sim::SceneMate& mate : mates) {
@@ -421,7 +446,7 @@ void CheckScene(const CheckOptions& options) {
     const double size_m = part.mesh_report.largest_size_m;
     if (size_m > kLargestPlausiblePart_m || size_m < kSmallestPlausiblePart_m) {
       const double numbers = size_m / sim::MetresPer(scene.units);
-      const UnitChoice likely = InferUnit(numbers);
+      const UnitChoice likely = InferUnit(HullVolume(part.mesh_P) / std::pow(sim::MetresPer(scene.units), 3));
       std::string warning = "the part is " + Significant(size_m, 4) + " m across, " +
                             (size_m > kLargestPlausiblePart_m ? "more than 20 m" : "less than 0.1 mm");
       if (likely.unit != scene.units) {
@@ -511,6 +536,10 @@ void AddSceneCommands(CLI::App& app) {
                    "id or mesh file name), for meshes exported each in its own frame");
   init->add_option("--contact-gap", init_options->contact_gap,
                    "With --assembled: surfaces this close touch, in --units (default 0.1 mm)")
+      ->check(NonNegative());
+  init->add_option("--fit-clearance", init_options->fit_clearance,
+                   "With --assembled: a shaft in a bore with up to this radial clearance is a "
+                   "coaxial mate, in --units (default 0.75 mm)")
       ->check(NonNegative());
   init->add_option("--density", init_options->density_kg_m3, "Density of every part, kg/m^3 (steel)")
       ->capture_default_str()
