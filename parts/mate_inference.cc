@@ -115,7 +115,8 @@ void ContactSamples(const TriangleMesh& mesh, const internal::TriangleTree& othe
       const int k = static_cast<int>(std::max_element(e, e + 3) - e);  // edge k: p_k, p_k+1
       const double longest = e[k];
       const bool thin = 2 * piece_area < kThin * longest * longest;
-      const bool halve = thin && halvings < kMaxHalvings && piece_area > kThinLeafArea * spacing * spacing;
+      const bool halve =
+          thin && halvings < kMaxHalvings && piece_area > kThinLeafArea * spacing * spacing;
       if (longest > spacing && (halve || (!thin && depth < kMaxDepth))) {
         const double R = std::max({(p0 - g).norm(), (p1 - g).norm(), (p2 - g).norm()});
         if (other.Nearest(g, R + reach).triangle < 0) return;
@@ -263,8 +264,7 @@ struct ClearanceFit {
 // `min_area`: the smallest band area that counts.
 std::optional<ClearanceFit> FindClearanceFit(const std::vector<Sample>& side_i,
                                              const std::vector<Sample>& side_j,
-                                             const MateInferenceOptions& options,
-                                             double min_area) {
+                                             const MateInferenceOptions& options, double min_area) {
   if (side_i.empty() || side_j.empty()) return std::nullopt;
   const double sin_limit = std::sin(options.normal_angle_rad);
   const double cos_limit = std::cos(options.normal_angle_rad);
@@ -347,8 +347,7 @@ std::vector<InferredMate> InferMates(const std::vector<TriangleMesh>& meshes_A,
       const double spacing = options.sample_spacing_m > 0 ? options.sample_spacing_m : size / 60;
       const double min_area = options.min_area_fraction * size * size;
       std::vector<Sample> near_i, near_j;  // within the reach
-      ContactSamples(meshes_A[i], *info[j].tree, info[j].box, spacing, reach, options, 1.0,
-                     near_i);
+      ContactSamples(meshes_A[i], *info[j].tree, info[j].box, spacing, reach, options, 1.0, near_i);
       ContactSamples(meshes_A[j], *info[i].tree, info[i].box, spacing, reach, options, -1.0,
                      near_j);
       const std::vector<Sample> side_i = WithinGap(near_i, options.contact_gap_m);

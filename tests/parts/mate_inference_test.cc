@@ -124,10 +124,13 @@ TEST(InferMatesTest, PartsFartherApartThanTheGapHaveNoMate) {
 std::vector<TriangleMesh> ShaftInBore(double shaft_radius_m) {
   const Polygon2d outline = {{-0.03, -0.03}, {0.03, -0.03}, {0.03, 0.03}, {-0.03, 0.03}};
   const TriangleMesh plate = MakeExtrusion(outline, {MakeCirclePolygon(0.01, 64)}, 0.03);
-  const TriangleMesh shaft = MakeRevolvedProfile(
-      {{0, 0}, {shaft_radius_m, 0}, {shaft_radius_m, 0.03}, {0.015, 0.03}, {0.015, 0.035},
-       {0, 0.035}},
-      64);
+  const TriangleMesh shaft = MakeRevolvedProfile({{0, 0},
+                                                  {shaft_radius_m, 0},
+                                                  {shaft_radius_m, 0.03},
+                                                  {0.015, 0.03},
+                                                  {0.015, 0.035},
+                                                  {0, 0.035}},
+                                                 64);
   return {plate, shaft};
 }
 

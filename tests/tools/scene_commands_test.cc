@@ -201,8 +201,8 @@ TEST(SceneInitTest, UnitsAreInferredFromTheVolume) {
   // mm). 0.9: 0.73 m^3 in m. 3: 27 cm^3 in cm (0.027 cm^3 in mm, 27 m^3 in m). 9: 729 cm^3
   // in cm (0.73 cm^3 in mm). 20, a 20 mm cube alone: 8 cm^3 in mm. 1117: 1.39 m^3 in mm,
   // more than 1 m^3 but nearer to it than 1.39e3 m^3 in cm or 1.39e9 m^3 in m.
-  for (const Case& c : {Case{0.05, "m"}, Case{0.9, "m"}, Case{3, "cm"}, Case{9, "cm"}, Case{20, "mm"},
-                        Case{40, "mm"}, Case{1117, "mm"}}) {
+  for (const Case& c : {Case{0.05, "m"}, Case{0.9, "m"}, Case{3, "cm"}, Case{9, "cm"},
+                        Case{20, "mm"}, Case{40, "mm"}, Case{1117, "mm"}}) {
     SCOPED_TRACE(c.side);
     const std::string dir = testing::MakeTempDir();
     parts::WriteBinaryStl(parts::MakeBox(Vector3d::Constant(c.side)), dir + "/cube.stl");
@@ -242,16 +242,20 @@ TEST(SceneInitTest, EverySharedPartMeshLoadsAloneWithItsUnit) {
       {"isaacgymenvs/assets/industreal", "m"},
       {"asap/assets/beam_assembly/original", "cm"},
   };
-  const std::vector<std::string> robot_folders = {
-      "universal_robot", "example-robot-data", "bullet3/data/kuka_iiwa"};
+  const std::vector<std::string> robot_folders = {"universal_robot", "example-robot-data",
+                                                  "bullet3/data/kuka_iiwa"};
   auto under = [](const std::string& relative, const std::string& folder) {
     return relative.compare(0, folder.size() + 1, folder + "/") == 0;
   };
   int parts_found = 0;
   for (const auto& entry : fs::recursive_directory_iterator(data)) {
     std::string ext = entry.path().extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-    if (!entry.is_regular_file() || (ext != ".stl" && ext != ".obj" && ext != ".ply" && ext != ".dae")) continue;
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return std::tolower(c); });
+    if (!entry.is_regular_file() ||
+        (ext != ".stl" && ext != ".obj" && ext != ".ply" && ext != ".dae")) {
+      continue;
+    }
     const std::string relative = fs::relative(entry.path(), data).string();
     SCOPED_TRACE(relative);
     const auto part = std::find_if(part_folders.begin(), part_folders.end(),

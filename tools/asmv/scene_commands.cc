@@ -16,8 +16,8 @@
 #include "parts/mesh_import.h"
 #include "parts/mesh_repair.h"
 #include "parts/shapes.h"
-#include "sim/replay.h"
 #include "sim/assembly_mates.h"
+#include "sim/replay.h"
 #include "sim/scene.h"
 #include "sim/scene_writer.h"
 #include "sim/trace.h"
@@ -104,14 +104,15 @@ UnitChoice InferUnit(double volume) {
   for (const sim::LengthUnit u : order) {
     const double volume_m3 = volume * std::pow(sim::MetresPer(u), 3);
     // How far outside the plausible range, as a ratio (1 inside it).
-    const double off = std::max({1.0, kSmallestPlausibleVolume_m3 / volume_m3,
-                                 volume_m3 / kLargestPlausibleVolume_m3});
+    const double off = std::max(
+        {1.0, kSmallestPlausibleVolume_m3 / volume_m3, volume_m3 / kLargestPlausibleVolume_m3});
     if (off < best) best = off, unit = u;
     readings += (readings.empty() ? "" : ", ") + Significant(volume_m3 * 1e6, 4) + " cm^3 in " +
                 sim::LengthUnitName(u);
   }
   std::string reason = "the largest part's convex hull holds " + Significant(volume, 4) +
-                       " cubic units: " + readings + "; a robot cell's largest part holds 1 cm^3 to 1 m^3";
+                       " cubic units: " + readings +
+                       "; a robot cell's largest part holds 1 cm^3 to 1 m^3";
   if (best > 1.0) {
     reason += ", which no unit gives: the nearest";
   } else {
@@ -223,7 +224,9 @@ void RunInit(const InitOptions& options) {
   double largest_unitless = -1;  // hull volume, cubic units; negative: no unit-less file
   for (const fs::path& file : MeshFiles(options.inputs)) {
     read.push_back({file, parts::ImportMesh(file.string())});
-    if (!HasOwnUnit(file)) largest_unitless = std::max(largest_unitless, HullVolume(read.back().mesh.mesh));
+    if (!HasOwnUnit(file)) {
+      largest_unitless = std::max(largest_unitless, HullVolume(read.back().mesh.mesh));
+    }
   }
   if (!unit && largest_unitless < 0) {
     unit = sim::LengthUnit::kMetre;  // the unit the scene's COLLADA and glTF meshes are read in
@@ -370,7 +373,9 @@ void RunInit(const InitOptions& options) {
   if (options.assembled) {
     parts::MateInferenceOptions inference;
     if (options.contact_gap >= 0) inference.contact_gap_m = options.contact_gap * metres_per_unit;
-    if (options.fit_clearance >= 0) inference.max_fit_clearance_m = options.fit_clearance * metres_per_unit;
+    if (options.fit_clearance >= 0) {
+      inference.max_fit_clearance_m = options.fit_clearance * metres_per_unit;
+    }
     const std::vector<sim::SceneMate> mates = sim::AddInferredMates(scene, inference);
     write.header_comments.push_back("Mates inferred from the assembled poses (carrier -> placed):");
     for (const sim::SceneMate& mate : mates) {
@@ -446,7 +451,8 @@ void CheckScene(const CheckOptions& options) {
     const double size_m = part.mesh_report.largest_size_m;
     if (size_m > kLargestPlausiblePart_m || size_m < kSmallestPlausiblePart_m) {
       const double numbers = size_m / sim::MetresPer(scene.units);
-      const UnitChoice likely = InferUnit(HullVolume(part.mesh_P) / std::pow(sim::MetresPer(scene.units), 3));
+      const UnitChoice likely =
+          InferUnit(HullVolume(part.mesh_P) / std::pow(sim::MetresPer(scene.units), 3));
       std::string warning = "the part is " + Significant(size_m, 4) + " m across, " +
                             (size_m > kLargestPlausiblePart_m ? "more than 20 m" : "less than 0.1 mm");
       if (likely.unit != scene.units) {
