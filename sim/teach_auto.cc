@@ -3,13 +3,16 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
-#include <iterator>
+#include <cstdint>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
+#include <unordered_map>
 
 #include "parts/shapes.h"
 #include "sim/bullet/collision_world.h"
+#include "robots/kinematics.h"
 #include "sim/replay.h"
 #include "sim/scene_writer.h"
 #include "tools/base/constants.h"
@@ -42,17 +45,40 @@ constexpr double kSameDirectionCos = 0.9998;  // 1.1 degrees
 constexpr double kTransferSpeed_m_s = 0.25;
 constexpr double kInsertSpeed_m_s = 0.05;
 constexpr double kMinSegment_s = 0.5;
-// Top-down grasp: the TCP this far below the part's top (fingertips 15 mm below the TCP),
-// at most this share of the part's height; the pads need this margin inside the opening.
+// Grasps: the TCP this far past the near edge of the faces along the approach (fingertips
+// 15 mm past the TCP), at most this share of the faces' extent along it; the pads need this
+// margin inside the opening, and a pair of faces at least this width.
 constexpr double kGraspDepth_m = 0.01;
 constexpr double kGraspDepthShare = 0.4;
 constexpr double kOpeningMargin_m = 0.01;
-constexpr double kFingerReach_m = 0.015;
-// Fingertips stay this far above the part's bottom, and pads this far off its sides when
-// their clearance is checked.
+constexpr double kMinGraspWidth_m = 0.002;
+// Pads stand this far off their faces when their clearance is checked, and fingertips this
+// far short of the part's far side. The pads (robots/ur5e/ur5e_gripper.urdf) reach from 45 mm
+// behind the TCP to 15 mm past it along its z.
 constexpr double kFingerLift_m = 0.002;
-// Grasp points tried along the part's top, as shares of its half length from the middle.
+constexpr double kFingerTip_m = 0.015;
+constexpr double kPadBehind_m = 0.045;
+// Grasp points tried across the approach, as shares of the face's half extent from its middle.
 constexpr double kGraspOffsets[] = {0, 0.4, -0.4, 0.7, -0.7};
+// A planar face: triangle normals within 1 degree of each other, planes within 0.5 mm (a
+// CAD export's flat face is one plane to far better than that). Faces smaller than a 5 x 5 mm
+// square give a pad no hold. Faces of a pair are parallel within 2 degrees; a pair is square
+// to an approach when its normal is within 5 degrees of perpendicular to it. A grasp point
+// on a face's edge counts as on it (0.1 mm).
+constexpr double kFaceCos = 0.99985;
+constexpr double kFacePlane_m = 0.5e-3;
+constexpr double kNormalCell = 0.05;  // cells of the normal lookup, wider than kFaceCos
+constexpr double kMinFaceArea_m2 = 25e-6;
+constexpr double kParallelCos = 0.99939;
+constexpr double kSquareSin = 0.0872;
+constexpr double kOnFace_m = 1e-4;
+// Grasp candidates tried per part at most (each is swept and followed by IK).
+constexpr int kMaxGraspCandidates = 200;
+// Two-move removals: the first move goes this share, 1/4 to 4/4, of its free stretch (less a
+// 1 mm back-off so that it ends clear), and a stretch shorter than 5 mm is not tried.
+constexpr int kFirstMoveSteps = 4;
+constexpr double kBackOff_m = 1e-3;
+constexpr double kMinFirstMove_m = 5e-3;
 // An overlap present at the assembled pose is checked at this many poses per straight move.
 constexpr int kOverlapSamples = 20;
 
@@ -85,9 +111,6 @@ double ClearDistance(const Bounds& moving, const Bounds& others, const Vector3d&
   return std::max(best, kClearance_m);
 }
 
-std::string Direction(const Vector3d& d) {
-  return "[" + Trimmed(d.x() + 0.0, 3) + ", " + Trimmed(d.y() + 0.0, 3) + ", " + Trimmed(d.z() + 0.0, 3) + "]";
-}
 
 struct Candidate {
   Vector3d d;
@@ -153,82 +176,194 @@ void OrientMates(Scene& scene) {
   }
 }
 
-// Top-down grasp X_PG of `part` at its assembled pose: closing across the narrower of the
-// horizontal principal directions of its top, the TCP on the middle line between the two
-// sides, at the first of a few points along it (the centre, then towards the ends) where the
-// fingers are clear of the other parts and of the table. `clear` says whether fingers
-// holding a part of that width at X_WG are clear.
-template <typename Clear>
-Isometry3d TopDownGrasp(const ScenePart& part, double opening_m, const Clear& clear) {
+// A planar face of a mesh in W: triangles whose normals agree within kFaceCos and whose
+// planes lie within kFacePlane_m of the first one's.
+struct Face {
+  Vector3d n = Vector3d::UnitZ();  // outward unit normal
+  double d = 0;                    // plane n . x = d
+  double area_m2 = 0;
+  std::vector<int> triangles;
+};
+
+std::vector<Face> PlanarFaces(const parts::TriangleMesh& mesh_P, const Isometry3d& X_WP) {
+  std::vector<Vector3d> v_W;
+  v_W.reserve(mesh_P.vertices.size());
+  for (const Vector3d& v : mesh_P.vertices) v_W.push_back(X_WP * v);
+  std::vector<Face> faces;
+  // Faces by a cell of their normal, so that a triangle is compared with nearby faces only.
+  std::unordered_map<std::int64_t, std::vector<int>> cells;
+  auto cell = [](const Vector3d& n, int dx, int dy, int dz) {
+    const auto c = [](double x, int o) {
+      return static_cast<std::int64_t>(std::floor(x / kNormalCell)) + o + 64;
+    };
+    return (c(n.x(), dx) * 256 + c(n.y(), dy)) * 256 + c(n.z(), dz);
+  };
+  for (int t = 0; t < static_cast<int>(mesh_P.triangles.size()); ++t) {
+    const auto& tri = mesh_P.triangles[t];
+    const Vector3d& a = v_W[tri[0]];
+    const Vector3d cross = (v_W[tri[1]] - a).cross(v_W[tri[2]] - a);
+    const double twice_area = cross.norm();
+    if (!(twice_area > 1e-14)) continue;
+    const Vector3d n = cross / twice_area;
+    const double d = n.dot((a + v_W[tri[1]] + v_W[tri[2]]) / 3);
+    int found = -1;
+    for (int dx = -1; dx <= 1 && found < 0; ++dx) {
+      for (int dy = -1; dy <= 1 && found < 0; ++dy) {
+        for (int dz = -1; dz <= 1 && found < 0; ++dz) {
+          const auto it = cells.find(cell(n, dx, dy, dz));
+          if (it == cells.end()) continue;
+          for (int f : it->second) {
+            if (faces[f].n.dot(n) > kFaceCos && std::abs(faces[f].d - d) < kFacePlane_m) {
+              found = f;
+              break;
+            }
+          }
+        }
+      }
+    }
+    if (found < 0) {
+      found = static_cast<int>(faces.size());
+      faces.push_back({n, d, 0, {}});
+      cells[cell(n, 0, 0, 0)].push_back(found);
+    }
+    faces[found].area_m2 += twice_area / 2;
+    faces[found].triangles.push_back(t);
+  }
+  std::vector<Face> large;
+  for (Face& f : faces) {
+    if (f.area_m2 >= kMinFaceArea_m2) large.push_back(std::move(f));
+  }
+  return large;
+}
+
+// True when the point with coordinates (u, v) along unit `eu`, `ev` (both in the face's plane)
+// lies on `face`, within kOnFace_m.
+bool OnFace(const Face& face, const parts::TriangleMesh& mesh_P, const Isometry3d& X_WP,
+            const Vector3d& eu, const Vector3d& ev, double u, double v) {
+  for (int t : face.triangles) {
+    Eigen::Vector2d q[3];
+    for (int k = 0; k < 3; ++k) {
+      const Vector3d w = X_WP * mesh_P.vertices[mesh_P.triangles[t][k]];
+      q[k] = Eigen::Vector2d(w.dot(eu), w.dot(ev));
+    }
+    const Eigen::Vector2d p(u, v);
+    bool inside = true;
+    for (int k = 0; k < 3 && inside; ++k) {
+      const Eigen::Vector2d e = q[(k + 1) % 3] - q[k];
+      const double cross = e.x() * (p - q[k]).y() - e.y() * (p - q[k]).x();
+      const double area = (q[1] - q[0]).x() * (q[2] - q[0]).y() - (q[1] - q[0]).y() * (q[2] - q[0]).x();
+      if ((area > 0 ? cross : -cross) < -kOnFace_m * e.norm()) inside = false;
+    }
+    if (inside) return true;
+  }
+  return false;
+}
+
+// A pair of parallel faces, outward normals opposite, `width_m` apart.
+struct FacePair {
+  int a = 0, b = 0;           // faces; `a`'s normal is the closing direction
+  Vector3d n;                 // unit, from face b to face a
+  double width_m = 0;
+  double mid = 0;             // the middle plane: n . x = mid
+  double smaller_area_m2 = 0;
+};
+
+// The pairs of parallel faces of `faces` whose width is within the opening, firmest first:
+// by the smaller face's area, larger first, then narrower, then by face order.
+std::vector<FacePair> FacePairs(const std::vector<Face>& faces, double opening_m) {
+  std::vector<FacePair> pairs;
+  for (int i = 0; i < static_cast<int>(faces.size()); ++i) {
+    for (int j = 0; j < static_cast<int>(faces.size()); ++j) {
+      if (faces[i].n.dot(faces[j].n) > -kParallelCos) continue;
+      // Face i is on the +n side of face j: a point x of face j has n_i . x = -d_j.
+      const double width = faces[i].d + faces[j].d;
+      if (width < kMinGraspWidth_m || width > opening_m - kOpeningMargin_m) continue;
+      if (i > j) continue;  // each pair once, closing along the first face's normal
+      const Vector3d n = (faces[i].n - faces[j].n).normalized();
+      pairs.push_back({i, j, n, width, (faces[i].d - faces[j].d) / 2,
+                       std::min(faces[i].area_m2, faces[j].area_m2)});
+    }
+  }
+  std::stable_sort(pairs.begin(), pairs.end(), [](const FacePair& x, const FacePair& y) {
+    if (x.smaller_area_m2 != y.smaller_area_m2) return x.smaller_area_m2 > y.smaller_area_m2;
+    return x.width_m < y.width_m;
+  });
+  return pairs;
+}
+
+// One grasp to try: the TCP pose at the assembled pose, the width the fingers close to.
+struct GraspCandidate {
+  Isometry3d X_WG;
+  double width_m = 0;
+};
+
+// The grasp candidates of `part` at its assembled pose, in the order tried: for each
+// approach (from above, then horizontally from the robot's side, from its left, from its
+// right, from the far side), the face pairs square to it, firmest first, and on each pair
+// the TCP at the middle of the smaller face's extent across the approach, then towards its
+// ends; along the approach, kGraspDepth_m (at most kGraspDepthShare of the face's extent)
+// past the face's near edge, the fingertips kept short of the part's far side. A point is
+// kept when the middle of the pads' overlap with the faces lies on both faces.
+std::vector<GraspCandidate> GraspCandidates(const ScenePart& part, const Vector3d& p_WR,
+                                            double opening_m) {
   const Isometry3d& X_WP = *part.X_WP_assembled;
-  const Bounds b = BoundsOf(part.mesh_P, X_WP);
-  const double height = b.max().z() - b.min().z();
-  const double depth = std::min(kGraspDepth_m, kGraspDepthShare * height);
-  // The fingertips stay above the part's bottom (the table under it).
-  const double tcp_z = std::max(b.max().z() - depth, b.min().z() + kFingerReach_m + kFingerLift_m);
-  // The part's vertices the fingers reach (from the fingertips up to the top).
-  std::vector<Vector3d> band;
-  for (const Vector3d& v : part.mesh_P.vertices) {
-    const Vector3d w = X_WP * v;
-    if (w.z() >= tcp_z - kFingerReach_m) band.push_back(w);
-  }
-  Vector3d centre = Vector3d::Zero();
-  for (const Vector3d& w : band) centre += w;
-  centre /= std::max<size_t>(band.size(), 1);
-  Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
-  for (const Vector3d& w : band) {
-    const Eigen::Vector2d d = (w - centre).head<2>();
-    scatter += d * d.transpose();
-  }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> axes(scatter);
-  double width = 1e300;
-  Eigen::Vector2d close = Eigen::Vector2d::UnitX(), along = Eigen::Vector2d::UnitY();
-  double mid_u = 0, lo_v = 0, hi_v = 0;
-  for (int k = 0; k < 2; ++k) {
-    const Eigen::Vector2d u = axes.eigenvectors().col(k).normalized();
-    const Eigen::Vector2d v(-u.y(), u.x());
-    double lo = 1e300, hi = -1e300, vlo = 1e300, vhi = -1e300;
-    for (const Vector3d& w : band) {
-      lo = std::min(lo, w.head<2>().dot(u));
-      hi = std::max(hi, w.head<2>().dot(u));
-      vlo = std::min(vlo, w.head<2>().dot(v));
-      vhi = std::max(vhi, w.head<2>().dot(v));
+  const std::vector<Face> faces = PlanarFaces(part.mesh_P, X_WP);
+  const std::vector<FacePair> pairs = FacePairs(faces, opening_m);
+  Vector3d toward = X_WP.translation() - p_WR;
+  toward.z() = 0;
+  toward = toward.norm() > 1e-9 ? toward.normalized() : Vector3d::UnitY();
+  const Vector3d left = Vector3d::UnitZ().cross(toward);
+  const Vector3d approaches[] = {-Vector3d::UnitZ(), toward, -left, left, -toward};
+  std::vector<GraspCandidate> out;
+  for (const Vector3d& a : approaches) {
+    for (const FacePair& pair : pairs) {
+      if (std::abs(pair.n.dot(a)) > kSquareSin) continue;
+      const Vector3d z = (a - a.dot(pair.n) * pair.n).normalized();
+      const Vector3d y = pair.n;
+      const Vector3d x = y.cross(z);
+      const Face& small = faces[pair.smaller_area_m2 == faces[pair.a].area_m2 ? pair.a : pair.b];
+      double z_lo = 1e300, z_hi = -1e300, x_lo = 1e300, x_hi = -1e300;
+      for (int t : small.triangles) {
+        for (int k = 0; k < 3; ++k) {
+          const Vector3d w = X_WP * part.mesh_P.vertices[part.mesh_P.triangles[t][k]];
+          z_lo = std::min(z_lo, w.dot(z));
+          z_hi = std::max(z_hi, w.dot(z));
+          x_lo = std::min(x_lo, w.dot(x));
+          x_hi = std::max(x_hi, w.dot(x));
+        }
+      }
+      // The fingertips stay short of the part's far side (the table under it at the start).
+      double far = -1e300;
+      for (const Vector3d& v : part.mesh_P.vertices) far = std::max(far, (X_WP * v).dot(z));
+      const double zg = std::min(z_lo + std::min(kGraspDepth_m, kGraspDepthShare * (z_hi - z_lo)),
+                                 far - kFingerTip_m - kFingerLift_m);
+      // The middle of where the pads overlap the faces.
+      const double pad_lo = std::max(z_lo, zg - kPadBehind_m), pad_hi = std::min(z_hi, zg + kFingerTip_m);
+      if (pad_hi <= pad_lo) continue;
+      const double zc = (pad_lo + pad_hi) / 2;
+      for (double offset : kGraspOffsets) {
+        const double xg = (x_lo + x_hi) / 2 + offset * (x_hi - x_lo) / 2;
+        if (!OnFace(faces[pair.a], part.mesh_P, X_WP, z, x, zc, xg) ||
+            !OnFace(faces[pair.b], part.mesh_P, X_WP, z, x, zc, xg)) {
+          continue;
+        }
+        GraspCandidate c;
+        c.X_WG.setIdentity();
+        c.X_WG.linear().col(0) = x;
+        c.X_WG.linear().col(1) = y;
+        c.X_WG.linear().col(2) = z;
+        c.X_WG.translation() = pair.mid * y + zg * z + xg * x;
+        c.width_m = pair.width_m;
+        out.push_back(c);
+      }
     }
-    if (hi - lo < width) {
-      width = hi - lo;
-      close = u;
-      along = v;
-      mid_u = (lo + hi) / 2;
-      lo_v = vlo;
-      hi_v = vhi;
-    }
   }
-  if (width > opening_m - kOpeningMargin_m) {
-    throw Error("part '" + part.id + "': no top-down grasp fits the gripper opening (" +
-                Significant(opening_m, 4) + " m): the narrowest width across its top is " +
-                Significant(width, 4) + " m");
-  }
-  // TCP z down (a half turn about x), its y (the closing direction) along `close`.
-  const double yaw = std::atan2(close.x(), -close.y());
-  const Eigen::Matrix3d R_WG = (Eigen::AngleAxisd(yaw, Vector3d::UnitZ()) *
-                                Eigen::AngleAxisd(kPi, Vector3d::UnitX()))
-                                   .toRotationMatrix();
-  const double v_mid = (lo_v + hi_v) / 2, half = (hi_v - lo_v) / 2;
-  Isometry3d first;
-  for (int k = 0; k < static_cast<int>(std::size(kGraspOffsets)); ++k) {
-    const Eigen::Vector2d xy = close * mid_u + along * (v_mid + kGraspOffsets[k] * half);
-    Isometry3d X_WG = Translation(Vector3d(xy.x(), xy.y(), tcp_z));
-    X_WG.linear() = R_WG;
-    if (k == 0) first = X_WG;
-    if (clear(X_WG, width)) return X_WP.inverse() * X_WG;
-  }
-  log::Warning("part '" + part.id + "': no top-down grasp with the fingers clear of the other "
-               "parts at the assembled pose; grasped at the middle of its top");
-  return X_WP.inverse() * first;
+  return out;
 }
 
 // The two fingers (robots/ur5e/ur5e_gripper.urdf: boxes 20 x 15 x 60 mm, from 45 mm behind
-// the TCP to 15 mm past it along its z) closed on a part `width_m` wide, in the TCP frame G.
+// the TCP to 15 mm past it along its z) closed on a part `width_m` wide, in the TCP frame G,
+// each kFingerLift_m off its face.
 std::vector<parts::CollisionShape> FingerShapes(double width_m) {
   std::vector<parts::CollisionShape> shapes;
   for (double side : {-1.0, 1.0}) {
@@ -238,6 +373,45 @@ std::vector<parts::CollisionShape> FingerShapes(double width_m) {
     shapes.push_back(box);
   }
   return shapes;
+}
+
+// The TCP path of `task` in the robot base R: the keyframe motion sampled at the file's rate
+// with no hand noise (what `asmv trace synth` makes, less the tremor).
+std::vector<robots::TimedPose> TcpPath(const KeyframeTask& task, const KeyframeFile& file,
+                                       const Isometry3d& X_WR) {
+  KeyframeFile one;
+  one.rate_hz = file.rate_hz;
+  one.noise = HandNoise{0, 0, 0};
+  one.tasks = {task};
+  const Trace trace = SynthesizeTrace(one);
+  std::vector<robots::TimedPose> path;
+  for (const auto& s : trace.tasks[0].samples) path.push_back({s.t_s, X_WR.inverse() * s.X_WG});
+  return path;
+}
+
+// Counts of what the refused grasp candidates of a part met, for the message naming it.
+struct GraspRefusals {
+  int candidates = 0;
+  std::map<std::string, int> fingers_hit;  // by obstacle
+  int unreachable = 0;
+  double first_unreachable_t_s = 0;
+};
+
+std::string DescribeRefusals(const std::string& part, int faces, int pairs, double opening_m,
+                             const GraspRefusals& r) {
+  std::string why = "part '" + part + "': no grasp passes: " + std::to_string(faces) +
+                    " planar faces, " + std::to_string(pairs) +
+                    " pairs of parallel faces within the gripper opening (" +
+                    Significant(opening_m, 4) + " m less " + Significant(kOpeningMargin_m, 2) +
+                    " m), " + std::to_string(r.candidates) + " grasp points on both faces of a pair";
+  for (const auto& [obstacle, count] : r.fingers_hit) {
+    why += "; the fingers hit " + obstacle + " at " + std::to_string(count);
+  }
+  if (r.unreachable > 0) {
+    why += "; the arm cannot follow the path at " + std::to_string(r.unreachable) +
+           " (first out of reach at t = " + Trimmed(r.first_unreachable_t_s, 3) + " s)";
+  }
+  return why;
 }
 
 }  // namespace
@@ -268,6 +442,7 @@ TeachResult TeachAuto(const Scene& input, const TeachOptions& options) {
     for (ScenePart& part : scene.parts) part.X_WP_assembled = Translation(shift) * *part.X_WP_assembled;
   }
   const double opening = scene.robot->gripper_opening_m;
+  const ReplayRobot arm = MakeReplayRobot(*scene.robot);
 
   // The collision world: every part's mesh at its assembled pose and the table, as obstacles;
   // every part's collision shapes as a moving body.
@@ -285,7 +460,7 @@ TeachResult TeachAuto(const Scene& input, const TeachOptions& options) {
     body[p] = world.AddMovingBody(part.id, PartCollisionShapes(part, options.decomposition));
     bounds[p] = BoundsOf(part.mesh_P, *part.X_WP_assembled);
   }
-  world.AddObstacle(kWorkstationName, table_mesh, X_WT);
+  const ObstacleId table = world.AddObstacle(kWorkstationName, table_mesh, X_WT);
   SweepOptions sweep;
   sweep.touch_tolerance_m = scene.physics.touch_tolerance_m;
 
@@ -317,21 +492,15 @@ TeachResult TeachAuto(const Scene& input, const TeachOptions& options) {
       }
       const double travel_z = std::max(others.isEmpty() ? bounds[p].max().z() : others.max().z(),
                                         bounds[p].max().z()) + kTravelMargin_m;
-      std::string part_tried;
-      for (const Candidate& c : Directions(part)) {
-        const double distance = ClearDistance(bounds[p], others, c.d);
-        const Isometry3d& X0 = *part.X_WP_assembled;
-        const Isometry3d X1 = Translation(c.d * distance) * X0;
-        // Then up, to travel above what remains.
-        const double rise = travel_z - (bounds[p].min().z() + c.d.z() * distance);
-        std::vector<Isometry3d> path = {X0, X1};
-        if (rise > 0) path.push_back(Translation(Vector3d(0, 0, rise + kClearance_m)) * X1);
-        // Exported models may overlap a little at the assembled pose: an obstacle the part
-        // is in at the start is swept past when the overlap never deepens along the path.
-        std::map<ObstacleId, double> start_depth;
-        for (const Penetration& pen : world.Penetrations(body[p], X0, ignore, sweep)) {
-          start_depth[pen.obstacle] = pen.depth_m;
-        }
+      const Isometry3d& X0 = *part.X_WP_assembled;
+      // Exported models may overlap a little at the assembled pose: an obstacle the part
+      // is in at the start is swept past when the overlap never deepens along the path.
+      std::map<ObstacleId, double> start_depth;
+      for (const Penetration& pen : world.Penetrations(body[p], X0, ignore, sweep)) {
+        start_depth[pen.obstacle] = pen.depth_m;
+      }
+      // The earliest hit of the part along `path` (segment, then fraction), if any.
+      auto first_hit = [&](const std::vector<Isometry3d>& path) -> std::optional<ObstacleHit> {
         SweepRequest request;
         request.body = body[p];
         request.X_WB = path;
@@ -346,30 +515,90 @@ TeachResult TeachAuto(const Scene& input, const TeachOptions& options) {
             for (const Penetration& pen : world.Penetrations(body[p], X, ignore, sweep)) {
               const auto it = start_depth.find(pen.obstacle);
               if (it != start_depth.end() && pen.depth_m > it->second + sweep.touch_tolerance_m) {
-                swept.hits.push_back({pen.obstacle, pen.obstacle_name, static_cast<int>(s), f});
+                ObstacleHit hit;
+                hit.obstacle = pen.obstacle;
+                hit.obstacle_name = pen.obstacle_name;
+                hit.sample = static_cast<int>(s);
+                hit.fraction = f;
+                swept.hits.push_back(hit);
               }
             }
           }
         }
-        if (swept.hits.empty()) {
+        if (swept.hits.empty()) return std::nullopt;
+        return *std::min_element(swept.hits.begin(), swept.hits.end(), [](const auto& x, const auto& y) {
+          return std::make_pair(x.sample, x.fraction) < std::make_pair(y.sample, y.fraction);
+        });
+      };
+      // The moves from X0 through `moves`, then up to travel above what remains.
+      auto path_of = [&](const std::vector<RemovalMove>& moves, double* lift) {
+        std::vector<Isometry3d> path = {X0};
+        Vector3d shift = Vector3d::Zero();
+        for (const RemovalMove& m : moves) {
+          shift += m.direction_W * m.distance_m;
+          path.push_back(Translation(shift) * X0);
+        }
+        const double rise = travel_z - (bounds[p].min().z() + shift.z());
+        *lift = rise > 0 ? rise + kClearance_m : 0;
+        if (*lift > 0) path.push_back(Translation(Vector3d(0, 0, *lift)) * path.back());
+        return path;
+      };
+      auto shifted = [&](const Vector3d& by) {
+        return Bounds(bounds[p].min() + by, bounds[p].max() + by);
+      };
+      const std::vector<Candidate> directions = Directions(part);
+      std::string part_tried;
+      std::optional<Removal> found;
+      // One straight move along each direction, until the part is clear of the rest.
+      for (const Candidate& c : directions) {
+        const std::vector<RemovalMove> moves = {{c.d, ClearDistance(bounds[p], others, c.d), c.source}};
+        double lift = 0;
+        const std::vector<Isometry3d> path = path_of(moves, &lift);
+        const std::optional<ObstacleHit> hit = first_hit(path);
+        if (!hit) {
+          found = Removal{part.id, moves, lift};
           removal_path[p] = path;
-          result.removals.push_back({part.id, c.d, distance, c.source});
-          done = true;
           break;
         }
-        part_tried += (part_tried.empty() ? "" : ", ") + Direction(c.d) + " (" + c.source +
-                      ": hits " + swept.hits.front().obstacle_name + ")";
+        part_tried += (part_tried.empty() ? "" : ", ") + FormatYamlTriple(c.d, 3) + " (" + c.source +
+                      ": hits " + hit->obstacle_name + ")";
       }
-      if (done) {
+      // Two: part of the free stretch along one direction, then along another until clear.
+      for (size_t i = 0; i < directions.size() && !found; ++i) {
+        const Candidate& c1 = directions[i];
+        const double reach = ClearDistance(bounds[p], others, c1.d);
+        const std::optional<ObstacleHit> stop = first_hit({X0, Translation(c1.d * reach) * X0});
+        const double free = (stop ? stop->fraction * reach : reach) - kBackOff_m;
+        if (free < kMinFirstMove_m) continue;
+        for (int k = 1; k <= kFirstMoveSteps && !found; ++k) {
+          const double s = free * k / kFirstMoveSteps;
+          for (const Candidate& c2 : directions) {
+            if (std::abs(c2.d.dot(c1.d)) > kSameDirectionCos) continue;
+            const std::vector<RemovalMove> moves = {
+                {c1.d, s, c1.source}, {c2.d, ClearDistance(shifted(c1.d * s), others, c2.d), c2.source}};
+            double lift = 0;
+            const std::vector<Isometry3d> path = path_of(moves, &lift);
+            if (!first_hit(path)) {
+              found = Removal{part.id, moves, lift};
+              removal_path[p] = path;
+              break;
+            }
+          }
+        }
+      }
+      if (found) {
+        result.removals.push_back(*found);
         present[p] = false;
         removed.push_back(p);
+        done = true;
         break;
       }
       tried += "\n  " + part.id + ": " + part_tried;
     }
     if (!done) {
       throw Error(scene.path + ": these parts cannot be taken apart by straight moves (each "
-                  "direction tried, and what it hits):" + tried);
+                  "direction tried, and what it hits; no two of them in turn are free "
+                  "either):" + tried);
     }
   }
 
@@ -398,9 +627,21 @@ TeachResult TeachAuto(const Scene& input, const TeachOptions& options) {
   }
 
   // Start poses in a row in front of the robot, alternately right and left, each part in its
-  // assembled orientation standing on the table; then the keyframes.
+  // assembled orientation standing on the table, the row clear of the assembly; then the
+  // keyframes and the grasps.
+  Bounds assembly;
+  double deepest = 0;  // the largest start footprint along y
+  for (const ScenePart& part : scene.parts) {
+    assembly.extend(BoundsOf(part.mesh_P, *part.X_WP_assembled));
+    Isometry3d R = *part.X_WP_assembled;
+    R.translation().setZero();
+    const Bounds b = BoundsOf(part.mesh_P, R);
+    deepest = std::max(deepest, b.max().y() - b.min().y());
+  }
+  const double row_y = std::min(kStartY_m, assembly.min().y() - kStartGap_m - deepest / 2);
   double next_x[2] = {kStartFirstX_m, -kStartFirstX_m};
   result.keyframes.tasks.clear();
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(arm.chain->num_joints());  // as the replay starts
   for (int k = 0; k < n; ++k) {
     ScenePart& part = scene.parts[k];
     if (!input.robot) {
@@ -412,15 +653,11 @@ TeachResult TeachAuto(const Scene& input, const TeachOptions& options) {
       const double x = side == 0 ? next_x[0] - b.min().x() : next_x[1] - b.max().x();
       next_x[side] += side == 0 ? width + kStartGap_m : -(width + kStartGap_m);
       part.X_WP_start =
-          Translation(Vector3d(x, kStartY_m - (b.min().y() + b.max().y()) / 2, -b.min().z())) * R;
+          Translation(Vector3d(x, row_y - (b.min().y() + b.max().y()) / 2, -b.min().z())) * R;
     }
     KeyframeTask& task = result.keyframes.tasks.emplace_back();
     task.part = part.id;
     const int p = index_of.at(part.id);
-    task.X_PG = TopDownGrasp(part, opening, [&](const Isometry3d& X_WG, double width) {
-      const BodyId fingers = world.AddMovingBody(part.id + " fingers", FingerShapes(width));
-      return world.Penetrations(fingers, X_WG, {obstacle[p]}, sweep).empty();
-    });
     task.keyframes.push_back({0.0, part.X_WP_start});
     // Up from the start to where the removal ended (above what was left of the assembly),
     // across, and back along the removal.
@@ -433,6 +670,69 @@ TeachResult TeachAuto(const Scene& input, const TeachOptions& options) {
     for (auto it = removal.rbegin(); it != removal.rend(); ++it) {
       MoveTo(task, it->translation(), kInsertSpeed_m_s);
     }
+
+    // The grasp: the first candidate whose fingers are clear of the part itself at the
+    // assembled pose and of the table and the parts inserted before along the whole path,
+    // and whose path the arm follows.
+    std::set<ObstacleId> not_there;  // the parts inserted later
+    for (int later = k; later < n; ++later) not_there.insert(obstacle[index_of.at(scene.parts[later].id)]);
+    std::set<ObstacleId> only_self;
+    for (int other = 0; other < n; ++other) {
+      if (other != p) only_self.insert(obstacle[other]);
+    }
+    only_self.insert(table);
+    const Isometry3d& X_WP = *part.X_WP_assembled;
+    const std::vector<GraspCandidate> candidates =
+        GraspCandidates(part, scene.robot->X_WR.translation(), opening);
+    GraspRefusals refusals;
+    refusals.candidates = static_cast<int>(candidates.size());
+    std::optional<TaughtGrasp> chosen;
+    std::map<double, BodyId> fingers_of;  // by width
+    for (int c = 0; c < static_cast<int>(candidates.size()) && c < kMaxGraspCandidates && !chosen; ++c) {
+      const GraspCandidate& candidate = candidates[c];
+      if (!fingers_of.count(candidate.width_m)) {
+        fingers_of[candidate.width_m] =
+            world.AddMovingBody(part.id + " fingers", FingerShapes(candidate.width_m));
+      }
+      const BodyId fingers = fingers_of.at(candidate.width_m);
+      const Isometry3d X_PG = X_WP.inverse() * candidate.X_WG;
+      const std::vector<Penetration> self = world.Penetrations(fingers, candidate.X_WG, only_self, sweep);
+      if (!self.empty()) {
+        ++refusals.fingers_hit[self.front().obstacle_name];
+        continue;
+      }
+      SweepRequest request;
+      request.body = fingers;
+      request.ignore = not_there;
+      for (const Keyframe& key : task.keyframes) request.X_WB.push_back(key.X_WP * X_PG);
+      const SweepResult swept = world.Sweep(request, sweep);
+      if (!swept.hits.empty()) {
+        ++refusals.fingers_hit[swept.hits.front().obstacle_name];
+        continue;
+      }
+      task.X_PG = X_PG;
+      const robots::PathResult followed =
+          robots::FollowPath(*arm.chain, TcpPath(task, result.keyframes, arm.X_WR), q);
+      if (!followed.all_reachable()) {
+        if (refusals.unreachable++ == 0) refusals.first_unreachable_t_s = followed.unreachable.front().t_s;
+        continue;
+      }
+      q = followed.samples.back().q;
+      chosen = TaughtGrasp{part.id, X_PG, candidate.width_m, candidate.X_WG.linear().col(1),
+                           candidate.X_WG.linear().col(2), c};
+    }
+    if (!chosen) {
+      const std::vector<Face> faces = PlanarFaces(part.mesh_P, X_WP);
+      throw Error(scene.path + ": " +
+                  DescribeRefusals(part.id, static_cast<int>(faces.size()),
+                                   static_cast<int>(FacePairs(faces, opening).size()), opening,
+                                   refusals) +
+                  (refusals.candidates > kMaxGraspCandidates
+                       ? " (the first " + std::to_string(kMaxGraspCandidates) + " tried)"
+                       : std::string()));
+    }
+    task.X_PG = chosen->X_PG;
+    result.grasps.push_back(*chosen);
   }
   result.keyframes.path = "";
   scene.keyframes_path.clear();

@@ -1,9 +1,10 @@
 #pragma once
 // Automatic teaching: the keyframes a demonstration would have given, from the assembled
 // poses alone, by assembly-by-disassembly. Parts are taken off the assembly one at a time
-// along collision-free straight moves (the mate axes, the contact normals, the principal
-// axes; each followed by a lift clear of the assembly), and the reversed removals are the
-// insertions. Keyframe format: docs/formats.md, "Keyframe file".
+// along collision-free straight moves (up, the mate axes, the principal axes; one move, or two
+// where one is not enough; then a lift clear of the assembly), and the reversed removals are
+// the insertions. Each part is then grasped on a pair of parallel faces, checked for finger
+// clearance and for reach by the robot's IK along its whole path. Keyframe format: docs/formats.md, "Keyframe file".
 //
 // Frames: W world, T table, R robot base, P part, G TCP, F mate frame. Metres, radians.
 
@@ -26,12 +27,29 @@ struct TeachOptions {
   parts::DecompositionOptions decomposition;
 };
 
-/// How one part leaves the assembly.
+/// One straight move of a removal.
+struct RemovalMove {
+  Eigen::Vector3d direction_W = Eigen::Vector3d::UnitZ();  ///< unit, world
+  double distance_m = 0;
+  std::string source;  ///< where the direction came from: "up", "mate on_x", "principal axis", ...
+};
+
+/// How one part leaves the assembly: one straight move, or two where no single one is free
+/// (e.g. out along a mate axis, then up), then a lift above what remains.
 struct Removal {
   std::string part;
-  Eigen::Vector3d direction_W = Eigen::Vector3d::UnitZ();  ///< of the straight move
-  double distance_m = 0;                                   ///< of the straight move
-  std::string source;  ///< where the direction came from: "mate on_x", "principal axis", ...
+  std::vector<RemovalMove> moves;  ///< in order, one or two
+  double lift_m = 0;               ///< then straight up by this much, metres (0: none)
+};
+
+/// The grasp taught for a part: the gripper closing on a pair of parallel faces.
+struct TaughtGrasp {
+  std::string part;
+  Eigen::Isometry3d X_PG = Eigen::Isometry3d::Identity();  ///< TCP frame G in the part frame
+  double width_m = 0;                                      ///< between the two faces
+  Eigen::Vector3d closing_W = Eigen::Vector3d::UnitY();    ///< TCP y at the assembled pose
+  Eigen::Vector3d approach_W = -Eigen::Vector3d::UnitZ();  ///< TCP z at the assembled pose
+  int tried = 0;  ///< candidates refused before it, in the order of docs/cli.md
 };
 
 struct TeachResult {
@@ -40,13 +58,19 @@ struct TeachResult {
   /// mate frames turned so that each reference frame is on the part inserted first, and a
   /// workstation seat for the first part and for every part that mates with none before it.
   Scene scene;
-  KeyframeFile keyframes;         ///< one task per part, insertion order
-  std::vector<Removal> removals;  ///< in removal order (the reverse of the insertions)
+  KeyframeFile keyframes;           ///< one task per part, insertion order
+  std::vector<Removal> removals;    ///< in removal order (the reverse of the insertions)
+  std::vector<TaughtGrasp> grasps;  ///< insertion order
 };
 
-/// Teaches `scene` (every part with an assembled pose). Throws asmv::Error when a part has no
-/// assembled pose, or when no part of what remains can leave it: the message names every
-/// remaining part with the directions tried.
+/// Teaches `scene` (every part with an assembled pose). Grasps are tried in the order of
+/// docs/cli.md ("asmv teach auto") and the first whose fingers are clear of the table, of the
+/// part and of the parts inserted before it along the whole path, and whose path the arm
+/// follows by nearest-solution IK (robots::FollowPath over the keyframe motion sampled at the
+/// keyframe rate, without hand noise), is taken. Throws asmv::Error when a part has no
+/// assembled pose; when no part of what remains can leave it (the message names every
+/// remaining part with the directions tried); when a part has no grasp that passes (the
+/// message names it and says what each candidate met); when the robot's URDF cannot be read.
 TeachResult TeachAuto(const Scene& scene, const TeachOptions& options = {});
 
 /// The keyframe file text of `keyframes` (LoadKeyframes reads it back), with `comments`

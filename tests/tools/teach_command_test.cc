@@ -13,6 +13,7 @@
 #include "parts/shapes.h"
 #include "sim/scene.h"
 #include "tests/test_support.h"
+#include "tools/base/constants.h"
 
 namespace asmv {
 namespace {
@@ -69,6 +70,46 @@ TEST(TeachAutoTest, DISABLED_IndustRealGearsAreTaughtBaseFirst) {
   ASSERT_EQ(scene.parts.size(), 4u);
   // reference/assembly_ground_truth.json: base fixed, each gear lowered onto its shaft.
   EXPECT_EQ(scene.parts[0].id, "industreal_gear_base");
+}
+
+// A box of size `size_mm` (x, y, z) with its lower corner at `corner_mm`, in metres.
+parts::TriangleMesh BoxAt(const Eigen::Vector3d& corner_mm, const Eigen::Vector3d& size_mm) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = (corner_mm + size_mm / 2) / kMmPerM;
+  return parts::TransformMesh(X, parts::MakeBox(size_mm / kMmPerM));
+}
+
+TEST(TeachAutoTest, ABlockUnderARoofLeavesSidewaysThenUp) {
+  // A walled tray (walls x -60..-50 and 80..90, y -50..-40 and 40..50, 50 mm high; a floor
+  // 10 mm thick between them) with a roof over its -x end (x -49..-3, z 36..40), its pieces
+  // 1 mm apart, one part of several shells. A block 20 x 22 x 24 mm (x -30..-10, y -11..11,
+  // z 10..34) stands on the floor under the roof: up hits the roof, every other straight move
+  // hits a wall, so it leaves by two moves. Along +x the block is free for 90 mm (its face at
+  // -10 to the wall at 80); less the 1 mm back-off, a quarter of that (22 mm) leaves it under
+  // the roof, half of it (44.5 mm) puts its -x face at 14.5 mm, past the roof's end: then up.
+  // Its grasp: from above and from the robot's side (-y) the fingers hit the roof and the
+  // front wall, from -x the left wall; from +x, closing across its 22 mm, they are clear.
+  const std::string dir = testing::MakeTempDir();
+  parts::TriangleMesh tray = BoxAt({-49, -39, 0}, {128, 78, 10});
+  AppendMesh(BoxAt({-60, -50, 0}, {10, 100, 50}), tray);
+  AppendMesh(BoxAt({80, -50, 0}, {10, 100, 50}), tray);
+  AppendMesh(BoxAt({-49, -50, 0}, {128, 10, 50}), tray);
+  AppendMesh(BoxAt({-49, 40, 0}, {128, 10, 50}), tray);
+  AppendMesh(BoxAt({-49, -39, 36}, {46, 78, 4}), tray);
+  parts::WriteBinaryStl(tray, dir + "/tray.stl");
+  parts::WriteBinaryStl(BoxAt({-30, -11, 10}, {20, 22, 24}), dir + "/block.stl");
+  const auto init = RunAsmv({"scene", "init", dir + "/tray.stl", dir + "/block.stl",
+                             "--assembled", "-o", dir + "/scene.yaml"});
+  ASSERT_EQ(init.exit_code, 0) << init.err;
+  const auto teach = RunAsmv({"teach", "auto", dir + "/scene.yaml"});
+  ASSERT_EQ(teach.exit_code, 0) << teach.err;
+  EXPECT_THAT(teach.out, HasSubstr("taught 2 parts"));
+  EXPECT_THAT(teach.out, HasSubstr(": tray block\n"));
+  EXPECT_THAT(teach.out, HasSubstr("block: leaves along [1, 0, 0] (principal axis) for 0.04"));
+  EXPECT_THAT(teach.out, HasSubstr(" m, then along [0, 0, 1] (up) for "));
+  EXPECT_THAT(teach.out, HasSubstr("block: across 0.022 m, closing along [0, "));
+  EXPECT_THAT(teach.out, HasSubstr("approaching along [-1, 0, 0]"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/keyframes.yaml"));
 }
 
 TEST(TeachAutoTest, InterlockedPartsAreNamedWithTheDirectionsTried) {

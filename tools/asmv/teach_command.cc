@@ -42,9 +42,20 @@ void RunTeachAuto(const TeachArguments& args) {
       "Taught by `asmv teach auto` from the assembled poses (assembly by disassembly).",
       "Removals, last first, reversed into these insertions:"};
   for (auto it = taught.removals.rbegin(); it != taught.removals.rend(); ++it) {
-    comments.push_back("  " + it->part + ": leaves along " + "[" + Trimmed(it->direction_W.x(), 3) + ", " +
-                       Trimmed(it->direction_W.y(), 3) + ", " + Trimmed(it->direction_W.z(), 3) + "] (" +
-                       it->source + ") for " + Significant(it->distance_m, 4) + " m, then up");
+    std::string line = "  " + it->part + ": leaves";
+    for (size_t m = 0; m < it->moves.size(); ++m) {
+      line += std::string(m == 0 ? "" : ", then") + " along " + sim::FormatYamlTriple(it->moves[m].direction_W, 3) +
+              " (" + it->moves[m].source + ") for " + Significant(it->moves[m].distance_m, 4) + " m";
+    }
+    if (it->lift_m > 0) line += ", then up " + Significant(it->lift_m, 4) + " m";
+    comments.push_back(line);
+  }
+  comments.push_back("Grasps, in insertion order:");
+  for (const sim::TaughtGrasp& grasp : taught.grasps) {
+    comments.push_back("  " + grasp.part + ": across " + Significant(grasp.width_m, 4) +
+                       " m, closing along " + sim::FormatYamlTriple(grasp.closing_W, 3) + ", approaching along " +
+                       sim::FormatYamlTriple(grasp.approach_W, 3) + " (" + std::to_string(grasp.tried) +
+                       " candidates refused before it)");
   }
   sim::SceneWriteOptions write;
   write.header_comments = {"Scene taught by `asmv teach auto`: parts in insertion order, robot, mates",
