@@ -11,8 +11,8 @@
 #include <unordered_map>
 
 #include "parts/shapes.h"
-#include "sim/bullet/collision_world.h"
 #include "robots/kinematics.h"
+#include "sim/bullet/collision_world.h"
 #include "sim/replay.h"
 #include "sim/scene_writer.h"
 #include "tools/base/constants.h"
@@ -110,7 +110,6 @@ double ClearDistance(const Bounds& moving, const Bounds& others, const Vector3d&
   }
   return std::max(best, kClearance_m);
 }
-
 
 struct Candidate {
   Vector3d d;
@@ -251,7 +250,8 @@ bool OnFace(const Face& face, const parts::TriangleMesh& mesh_P, const Isometry3
     for (int k = 0; k < 3 && inside; ++k) {
       const Eigen::Vector2d e = q[(k + 1) % 3] - q[k];
       const double cross = e.x() * (p - q[k]).y() - e.y() * (p - q[k]).x();
-      const double area = (q[1] - q[0]).x() * (q[2] - q[0]).y() - (q[1] - q[0]).y() * (q[2] - q[0]).x();
+      const double area =
+          (q[1] - q[0]).x() * (q[2] - q[0]).y() - (q[1] - q[0]).y() * (q[2] - q[0]).x();
       if ((area > 0 ? cross : -cross) < -kOnFace_m * e.norm()) inside = false;
     }
     if (inside) return true;
@@ -261,10 +261,10 @@ bool OnFace(const Face& face, const parts::TriangleMesh& mesh_P, const Isometry3
 
 // A pair of parallel faces, outward normals opposite, `width_m` apart.
 struct FacePair {
-  int a = 0, b = 0;           // faces; `a`'s normal is the closing direction
-  Vector3d n;                 // unit, from face b to face a
+  int a = 0, b = 0;  // faces; `a`'s normal is the closing direction
+  Vector3d n;        // unit, from face b to face a
   double width_m = 0;
-  double mid = 0;             // the middle plane: n . x = mid
+  double mid = 0;  // the middle plane: n . x = mid
   double smaller_area_m2 = 0;
 };
 
@@ -338,7 +338,8 @@ std::vector<GraspCandidate> GraspCandidates(const ScenePart& part, const Vector3
       const double zg = std::min(z_lo + std::min(kGraspDepth_m, kGraspDepthShare * (z_hi - z_lo)),
                                  far - kFingerTip_m - kFingerLift_m);
       // The middle of where the pads overlap the faces.
-      const double pad_lo = std::max(z_lo, zg - kPadBehind_m), pad_hi = std::min(z_hi, zg + kFingerTip_m);
+      const double pad_lo = std::max(z_lo, zg - kPadBehind_m),
+                   pad_hi = std::min(z_hi, zg + kFingerTip_m);
       if (pad_hi <= pad_lo) continue;
       const double zc = (pad_lo + pad_hi) / 2;
       for (double offset : kGraspOffsets) {
@@ -399,11 +400,11 @@ struct GraspRefusals {
 
 std::string DescribeRefusals(const std::string& part, int faces, int pairs, double opening_m,
                              const GraspRefusals& r) {
-  std::string why = "part '" + part + "': no grasp passes: " + std::to_string(faces) +
-                    " planar faces, " + std::to_string(pairs) +
-                    " pairs of parallel faces within the gripper opening (" +
-                    Significant(opening_m, 4) + " m less " + Significant(kOpeningMargin_m, 2) +
-                    " m), " + std::to_string(r.candidates) + " grasp points on both faces of a pair";
+  std::string why =
+      "part '" + part + "': no grasp passes: " + std::to_string(faces) + " planar faces, " +
+      std::to_string(pairs) + " pairs of parallel faces within the gripper opening (" +
+      Significant(opening_m, 4) + " m less " + Significant(kOpeningMargin_m, 2) + " m), " +
+      std::to_string(r.candidates) + " grasp points on both faces of a pair";
   for (const auto& [obstacle, count] : r.fingers_hit) {
     why += "; the fingers hit " + obstacle + " at " + std::to_string(count);
   }
@@ -438,8 +439,10 @@ TeachResult TeachAuto(const Scene& input, const TeachOptions& options) {
       assembly.extend(BoundsOf(part.mesh_P, *part.X_WP_assembled));
     }
     const Vector3d shift(-(assembly.min().x() + assembly.max().x()) / 2,
-                         kAssemblyY_m - (assembly.min().y() + assembly.max().y()) / 2, -assembly.min().z());
-    for (ScenePart& part : scene.parts) part.X_WP_assembled = Translation(shift) * *part.X_WP_assembled;
+                         kAssemblyY_m - (assembly.min().y() + assembly.max().y()) / 2,
+                         -assembly.min().z());
+    for (ScenePart& part : scene.parts)
+      part.X_WP_assembled = Translation(shift) * *part.X_WP_assembled;
   }
   const double opening = scene.robot->gripper_opening_m;
   const ReplayRobot arm = MakeReplayRobot(*scene.robot);
@@ -490,8 +493,9 @@ TeachResult TeachAuto(const Scene& input, const TeachOptions& options) {
           ignore.insert(obstacle[q]);
         }
       }
-      const double travel_z = std::max(others.isEmpty() ? bounds[p].max().z() : others.max().z(),
-                                        bounds[p].max().z()) + kTravelMargin_m;
+      const double travel_z =
+          std::max(others.isEmpty() ? bounds[p].max().z() : others.max().z(), bounds[p].max().z()) +
+          kTravelMargin_m;
       const Isometry3d& X0 = *part.X_WP_assembled;
       // Exported models may overlap a little at the assembled pose: an obstacle the part
       // is in at the start is swept past when the overlap never deepens along the path.
@@ -526,9 +530,10 @@ TeachResult TeachAuto(const Scene& input, const TeachOptions& options) {
           }
         }
         if (swept.hits.empty()) return std::nullopt;
-        return *std::min_element(swept.hits.begin(), swept.hits.end(), [](const auto& x, const auto& y) {
-          return std::make_pair(x.sample, x.fraction) < std::make_pair(y.sample, y.fraction);
-        });
+        return *std::min_element(
+            swept.hits.begin(), swept.hits.end(), [](const auto& x, const auto& y) {
+              return std::make_pair(x.sample, x.fraction) < std::make_pair(y.sample, y.fraction);
+            });
       };
       // The moves from X0 through `moves`, then up to travel above what remains.
       auto path_of = [&](const std::vector<RemovalMove>& moves, double* lift) {
@@ -551,7 +556,8 @@ TeachResult TeachAuto(const Scene& input, const TeachOptions& options) {
       std::optional<Removal> found;
       // One straight move along each direction, until the part is clear of the rest.
       for (const Candidate& c : directions) {
-        const std::vector<RemovalMove> moves = {{c.d, ClearDistance(bounds[p], others, c.d), c.source}};
+        const std::vector<RemovalMove> moves = {
+            {c.d, ClearDistance(bounds[p], others, c.d), c.source}};
         double lift = 0;
         const std::vector<Isometry3d> path = path_of(moves, &lift);
         const std::optional<ObstacleHit> hit = first_hit(path);
@@ -560,8 +566,8 @@ TeachResult TeachAuto(const Scene& input, const TeachOptions& options) {
           removal_path[p] = path;
           break;
         }
-        part_tried += (part_tried.empty() ? "" : ", ") + FormatYamlTriple(c.d, 3) + " (" + c.source +
-                      ": hits " + hit->obstacle_name + ")";
+        part_tried += (part_tried.empty() ? "" : ", ") + FormatYamlTriple(c.d, 3) + " (" +
+                      c.source + ": hits " + hit->obstacle_name + ")";
       }
       // Two: part of the free stretch along one direction, then along another until clear.
       for (size_t i = 0; i < directions.size() && !found; ++i) {
@@ -575,7 +581,8 @@ TeachResult TeachAuto(const Scene& input, const TeachOptions& options) {
           for (const Candidate& c2 : directions) {
             if (std::abs(c2.d.dot(c1.d)) > kSameDirectionCos) continue;
             const std::vector<RemovalMove> moves = {
-                {c1.d, s, c1.source}, {c2.d, ClearDistance(shifted(c1.d * s), others, c2.d), c2.source}};
+                {c1.d, s, c1.source},
+                {c2.d, ClearDistance(shifted(c1.d * s), others, c2.d), c2.source}};
             double lift = 0;
             const std::vector<Isometry3d> path = path_of(moves, &lift);
             if (!first_hit(path)) {
@@ -596,9 +603,11 @@ TeachResult TeachAuto(const Scene& input, const TeachOptions& options) {
       tried += "\n  " + part.id + ": " + part_tried;
     }
     if (!done) {
-      throw Error(scene.path + ": these parts cannot be taken apart by straight moves (each "
+      throw Error(scene.path +
+                  ": these parts cannot be taken apart by straight moves (each "
                   "direction tried, and what it hits; no two of them in turn are free "
-                  "either):" + tried);
+                  "either):" +
+                  tried);
     }
   }
 
@@ -664,7 +673,8 @@ TeachResult TeachAuto(const Scene& input, const TeachOptions& options) {
     const std::vector<Isometry3d>& removal = paths[k];
     const Vector3d high = removal.back().translation();
     const double travel_z = std::max(high.z(), part.X_WP_start.translation().z() + kClearance_m);
-    MoveTo(task, Vector3d(part.X_WP_start.translation().x(), part.X_WP_start.translation().y(), travel_z),
+    MoveTo(task,
+           Vector3d(part.X_WP_start.translation().x(), part.X_WP_start.translation().y(), travel_z),
            kInsertSpeed_m_s);
     MoveTo(task, Vector3d(high.x(), high.y(), travel_z), kTransferSpeed_m_s);
     for (auto it = removal.rbegin(); it != removal.rend(); ++it) {
@@ -675,7 +685,8 @@ TeachResult TeachAuto(const Scene& input, const TeachOptions& options) {
     // assembled pose and of the table and the parts inserted before along the whole path,
     // and whose path the arm follows.
     std::set<ObstacleId> not_there;  // the parts inserted later
-    for (int later = k; later < n; ++later) not_there.insert(obstacle[index_of.at(scene.parts[later].id)]);
+    for (int later = k; later < n; ++later)
+      not_there.insert(obstacle[index_of.at(scene.parts[later].id)]);
     std::set<ObstacleId> only_self;
     for (int other = 0; other < n; ++other) {
       if (other != p) only_self.insert(obstacle[other]);
@@ -688,7 +699,8 @@ TeachResult TeachAuto(const Scene& input, const TeachOptions& options) {
     refusals.candidates = static_cast<int>(candidates.size());
     std::optional<TaughtGrasp> chosen;
     std::map<double, BodyId> fingers_of;  // by width
-    for (int c = 0; c < static_cast<int>(candidates.size()) && c < kMaxGraspCandidates && !chosen; ++c) {
+    for (int c = 0; c < static_cast<int>(candidates.size()) && c < kMaxGraspCandidates && !chosen;
+         ++c) {
       const GraspCandidate& candidate = candidates[c];
       if (!fingers_of.count(candidate.width_m)) {
         fingers_of[candidate.width_m] =
@@ -696,7 +708,8 @@ TeachResult TeachAuto(const Scene& input, const TeachOptions& options) {
       }
       const BodyId fingers = fingers_of.at(candidate.width_m);
       const Isometry3d X_PG = X_WP.inverse() * candidate.X_WG;
-      const std::vector<Penetration> self = world.Penetrations(fingers, candidate.X_WG, only_self, sweep);
+      const std::vector<Penetration> self =
+          world.Penetrations(fingers, candidate.X_WG, only_self, sweep);
       if (!self.empty()) {
         ++refusals.fingers_hit[self.front().obstacle_name];
         continue;
@@ -714,12 +727,17 @@ TeachResult TeachAuto(const Scene& input, const TeachOptions& options) {
       const robots::PathResult followed =
           robots::FollowPath(*arm.chain, TcpPath(task, result.keyframes, arm.X_WR), q);
       if (!followed.all_reachable()) {
-        if (refusals.unreachable++ == 0) refusals.first_unreachable_t_s = followed.unreachable.front().t_s;
+        if (refusals.unreachable++ == 0)
+          refusals.first_unreachable_t_s = followed.unreachable.front().t_s;
         continue;
       }
       q = followed.samples.back().q;
-      chosen = TaughtGrasp{part.id, X_PG, candidate.width_m, candidate.X_WG.linear().col(1),
-                           candidate.X_WG.linear().col(2), c};
+      chosen = TaughtGrasp{part.id,
+                           X_PG,
+                           candidate.width_m,
+                           candidate.X_WG.linear().col(1),
+                           candidate.X_WG.linear().col(2),
+                           c};
     }
     if (!chosen) {
       const std::vector<Face> faces = PlanarFaces(part.mesh_P, X_WP);
@@ -754,8 +772,9 @@ std::string FormatKeyframesYaml(const KeyframeFile& keyframes,
         << "    keyframes:\n";
     for (const Keyframe& k : task.keyframes) {
       out << "      - {t: " << Trimmed(k.t_s, 3)
-          << ", position: " << FormatYamlTriple(k.X_WP.translation(), 6) << ", rpy_deg: "
-          << FormatYamlTriple(RollPitchYawOf(k.X_WP.linear()) * kDegPerRad, 6) << "}\n";
+          << ", position: " << FormatYamlTriple(k.X_WP.translation(), 6)
+          << ", rpy_deg: " << FormatYamlTriple(RollPitchYawOf(k.X_WP.linear()) * kDegPerRad, 6)
+          << "}\n";
     }
   }
   return out.str();

@@ -4,7 +4,8 @@
 // along collision-free straight moves (up, the mate axes, the principal axes; one move, or two
 // where one is not enough; then a lift clear of the assembly), and the reversed removals are
 // the insertions. Each part is then grasped on a pair of parallel faces, checked for finger
-// clearance and for reach by the robot's IK along its whole path. Keyframe format: docs/formats.md, "Keyframe file".
+// clearance and for reach by the robot's IK along its whole path. Keyframe format: docs/formats.md,
+// "Keyframe file".
 //
 // Frames: W world, T table, R robot base, P part, G TCP, F mate frame. Metres, radians.
 

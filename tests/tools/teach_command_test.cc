@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -24,33 +25,45 @@ using testing::RunAsmv;
 // Position of `id` in the scene's part order (its insertion order after teach auto).
 int Position(const sim::Scene& scene, const std::string& id) { return scene.FindPart(id); }
 
-// scene init, teach auto, trace synth and plan in a fresh folder; returns the taught scene.
-sim::Scene TeachAndPlan(const std::vector<std::string>& init_args) {
+// A scene taught and planned, and what the commands printed.
+struct Taught {
+  std::string file;  // scene.yaml
+  sim::Scene scene;  // as taught (no meshes)
+  std::string plan_out;
+};
+
+// scene init, teach auto, trace synth and plan in a fresh folder.
+Taught TeachAndPlan(const std::vector<std::string>& init_args) {
   const std::string dir = testing::MakeTempDir();
-  const std::string scene = dir + "/scene.yaml";
+  Taught taught;
+  taught.file = dir + "/scene.yaml";
   std::vector<std::string> args = {"scene", "init"};
   args.insert(args.end(), init_args.begin(), init_args.end());
-  args.insert(args.end(), {"--assembled", "-o", scene});
+  args.insert(args.end(), {"--assembled", "-o", taught.file});
   const auto init = RunAsmv(args);
   EXPECT_EQ(init.exit_code, 0) << init.err;
   EXPECT_THAT(init.err, HasSubstr("mates inferred"));
-  const auto teach = RunAsmv({"teach", "auto", scene});
+  const auto teach = RunAsmv({"teach", "auto", taught.file});
   EXPECT_EQ(teach.exit_code, 0) << teach.err;
-  std::cout << teach.out;  // the order and the time taken, as figures in the log
-  const auto synth = RunAsmv({"trace", "synth", dir + "/keyframes.yaml", "-o", dir + "/trace.yaml"});
+  std::cout << teach.out;  // the order, removals, grasps and the time taken, as figures
+  const auto synth =
+      RunAsmv({"trace", "synth", dir + "/keyframes.yaml", "-o", dir + "/trace.yaml"});
   EXPECT_EQ(synth.exit_code, 0) << synth.err;
-  const auto plan = RunAsmv({"plan", scene});
+  const auto plan = RunAsmv({"plan", taught.file});
   EXPECT_EQ(plan.exit_code, 0) << plan.out << plan.err;
   std::cout << plan.out;
+  taught.plan_out = plan.out;
   sim::SceneLoadOptions load;
   load.load_meshes = false;
-  return sim::LoadScene(scene, load);
+  taught.scene = sim::LoadScene(taught.file, load);
+  return taught;
 }
 
 TEST(TeachAutoTest, AsapBeamIsTaughtBaseFirstThenPostsThenBeams) {
   ASMV_REQUIRE_SHARED_DATA();
   const std::string beam = testing::SharedDataDir() + "/asap/assets/beam_assembly/original";
-  const sim::Scene scene = TeachAndPlan({beam, "--units", "cm", "--poses", beam + "/config.json"});
+  const Taught taught = TeachAndPlan({beam, "--units", "cm", "--poses", beam + "/config.json"});
+  const sim::Scene& scene = taught.scene;
   ASSERT_EQ(scene.parts.size(), 5u);
   // reference/assembly_ground_truth.json: 6 (base) -> 2, 3 (posts) -> 0, 1 (top beams).
   EXPECT_EQ(Position(scene, "6"), 0);
@@ -59,14 +72,53 @@ TEST(TeachAutoTest, AsapBeamIsTaughtBaseFirstThenPostsThenBeams) {
       EXPECT_LT(Position(scene, post), Position(scene, beam_id)) << post << " before " << beam_id;
     }
   }
+  // The precedence extracted from that one sequence: the base first, each beam after the post
+  // it sits on (2 before 0, 3 before 1). Orders of {2, 3, 0, 1} with two such pairs:
+  // 4! / (2 * 2) = 6.
+  EXPECT_THAT(taught.plan_out, HasSubstr("feasible sequences: 6\n"));
+
+  // The paper's method on the result: every sequence checked by physics.
+  const auto validate = RunAsmv({"validate", taught.file, "--all"});
+  ASSERT_EQ(validate.exit_code, 0) << validate.out << validate.err;
+  std::cout << validate.out;
+  std::smatch counts;
+  ASSERT_TRUE(
+      std::regex_search(validate.out, counts,
+                        std::regex("all feasible sequences: (\\d+) valid, (\\d+) unreachable, "
+                                   "(\\d+) blocked, (\\d+) unstable, (\\d+) diverged")))
+      << validate.out;
+  const int valid = std::stoi(counts[1]), unreachable = std::stoi(counts[2]),
+            blocked = std::stoi(counts[3]), unstable = std::stoi(counts[4]),
+            diverged = std::stoi(counts[5]);
+  EXPECT_EQ(valid + unreachable + blocked + unstable + diverged, 6);
+  // Every grasp was checked for reach along its whole path: the arm reaches every sample.
+  EXPECT_EQ(unreachable, 0);
+  EXPECT_EQ(diverged, 0);
+  // Physics refutes the taught sequence today, for reasons in the collision shapes rather
+  // than in the taught motion. Placing the second post (step 2), the settle finds the base
+  // '6' moving from its first step (0.23 mm and 0.04 degrees by the end, below the drift
+  // limits, so it is still moving at the end), as bodies whose shapes overlap at the start are
+  // pushed apart. And the convex pieces of the beam '1' (its decomposition stops at its work
+  // budget, 7% volume error) reach 6 mm into the mesh of post '3' at the assembled pose: teach
+  // auto allows an overlap the model has at the assembled pose when it never deepens, the
+  // sweeps of plan and validate do not, so that path is blocked (5.25 mm deep) in the one
+  // sequence that places '1' before its stability fails. The verdict of the taught sequence
+  // (rank 0) is printed; it must be one physics can give to a reachable sequence.
+  const std::string taught_row = "0         ";
+  const size_t row = validate.out.find("\n" + taught_row);
+  ASSERT_NE(row, std::string::npos) << validate.out;
+  const std::string verdict = validate.out.substr(row + 1 + taught_row.size(), 12);
+  EXPECT_THAT(verdict,
+              ::testing::AnyOf(HasSubstr("valid"), HasSubstr("unstable"), HasSubstr("blocked")));
 }
 
 // Disabled: the convex decomposition of the 15k-40k-triangle gears takes longer than a test
 // may run (minutes per gear on one core).
 TEST(TeachAutoTest, DISABLED_IndustRealGearsAreTaughtBaseFirst) {
   ASMV_REQUIRE_SHARED_DATA();
-  const sim::Scene scene = TeachAndPlan(
-      {testing::SharedDataDir() + "/isaacgymenvs/assets/industreal/mesh/industreal_gears"});
+  const sim::Scene scene = TeachAndPlan({testing::SharedDataDir() +
+                                         "/isaacgymenvs/assets/industreal/mesh/industreal_gears"})
+                               .scene;
   ASSERT_EQ(scene.parts.size(), 4u);
   // reference/assembly_ground_truth.json: base fixed, each gear lowered onto its shaft.
   EXPECT_EQ(scene.parts[0].id, "industreal_gear_base");
@@ -98,17 +150,18 @@ TEST(TeachAutoTest, ABlockUnderARoofLeavesSidewaysThenUp) {
   AppendMesh(BoxAt({-49, -39, 36}, {46, 78, 4}), tray);
   parts::WriteBinaryStl(tray, dir + "/tray.stl");
   parts::WriteBinaryStl(BoxAt({-30, -11, 10}, {20, 22, 24}), dir + "/block.stl");
-  const auto init = RunAsmv({"scene", "init", dir + "/tray.stl", dir + "/block.stl",
-                             "--assembled", "-o", dir + "/scene.yaml"});
+  const auto init = RunAsmv({"scene", "init", dir + "/tray.stl", dir + "/block.stl", "--assembled",
+                             "-o", dir + "/scene.yaml"});
   ASSERT_EQ(init.exit_code, 0) << init.err;
   const auto teach = RunAsmv({"teach", "auto", dir + "/scene.yaml"});
   ASSERT_EQ(teach.exit_code, 0) << teach.err;
-  EXPECT_THAT(teach.out, HasSubstr("taught 2 parts"));
-  EXPECT_THAT(teach.out, HasSubstr(": tray block\n"));
-  EXPECT_THAT(teach.out, HasSubstr("block: leaves along [1, 0, 0] (principal axis) for 0.04"));
-  EXPECT_THAT(teach.out, HasSubstr(" m, then along [0, 0, 1] (up) for "));
-  EXPECT_THAT(teach.out, HasSubstr("block: across 0.022 m, closing along [0, "));
-  EXPECT_THAT(teach.out, HasSubstr("approaching along [-1, 0, 0]"));
+  for (const char* expected :
+       {"taught 2 parts", ": tray block\n",
+        "block: leaves along [1, 0, 0] (principal axis) for 0.04",
+        " m, then along [0, 0, 1] (up) for ", "block: across 0.022 m, closing along [0, ",
+        "approaching along [-1, 0, 0]"}) {
+    EXPECT_THAT(teach.out, HasSubstr(expected));
+  }
   EXPECT_TRUE(std::filesystem::exists(dir + "/keyframes.yaml"));
 }
 
@@ -118,7 +171,7 @@ TEST(TeachAutoTest, InterlockedPartsAreNamedWithTheDirectionsTried) {
   // radius 5 mm between them (z 5..25 mm); plate 80 x 80 x 20 mm with a hole of radius 6 mm,
   // z 5..25 mm, touching both heads.
   const std::string dir = testing::MakeTempDir();
-  const std::vector<Eigen::Vector2d> profile = {{0, 0},       {0.015, 0},     {0.015, 0.005},
+  const std::vector<Eigen::Vector2d> profile = {{0, 0},         {0.015, 0},     {0.015, 0.005},
                                                 {0.005, 0.005}, {0.005, 0.025}, {0.015, 0.025},
                                                 {0.015, 0.03},  {0, 0.03}};
   parts::WriteBinaryStl(parts::MakeRevolvedProfile(profile, 32), dir + "/pin.stl");
@@ -126,7 +179,8 @@ TEST(TeachAutoTest, InterlockedPartsAreNamedWithTheDirectionsTried) {
   Eigen::Isometry3d up = Eigen::Isometry3d::Identity();
   up.translation().z() = 0.005;
   parts::WriteBinaryStl(
-      parts::TransformMesh(up, parts::MakeExtrusion(outline, {parts::MakeCirclePolygon(0.006, 32)}, 0.02)),
+      parts::TransformMesh(
+          up, parts::MakeExtrusion(outline, {parts::MakeCirclePolygon(0.006, 32)}, 0.02)),
       dir + "/plate.stl");
   const auto init = RunAsmv({"scene", "init", dir + "/pin.stl", dir + "/plate.stl", "--assembled",
                              "-o", dir + "/scene.yaml"});

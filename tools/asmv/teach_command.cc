@@ -29,13 +29,16 @@ void RunTeachAuto(const TeachArguments& args) {
   const auto started = std::chrono::steady_clock::now();
   const sim::Scene scene = sim::LoadScene(sim::SceneFilePath(args.scene));
   sim::TeachOptions options;
-  options.robot_urdf = args.robot.empty() ? std::string(ASMV_SHIPPED_ROBOT) : fs::absolute(args.robot).string();
+  options.robot_urdf =
+      args.robot.empty() ? std::string(ASMV_SHIPPED_ROBOT) : fs::absolute(args.robot).string();
   options.decomposition.cache_dir = CacheDirectory();
   sim::TeachResult taught = sim::TeachAuto(scene, options);
   const fs::path folder = fs::absolute(scene.path).parent_path();
-  const std::string keyframes = args.output.empty() ? (folder / "keyframes.yaml").string() : args.output;
+  const std::string keyframes =
+      args.output.empty() ? (folder / "keyframes.yaml").string() : args.output;
   taught.scene.keyframes_path = fs::absolute(keyframes).string();
-  if (taught.scene.trace_path.empty()) taught.scene.trace_path = fs::absolute(folder / "trace.yaml").string();
+  if (taught.scene.trace_path.empty())
+    taught.scene.trace_path = fs::absolute(folder / "trace.yaml").string();
   taught.scene.directory = fs::absolute(folder).string();
 
   std::vector<std::string> comments = {
@@ -44,8 +47,9 @@ void RunTeachAuto(const TeachArguments& args) {
   for (auto it = taught.removals.rbegin(); it != taught.removals.rend(); ++it) {
     std::string line = "  " + it->part + ": leaves";
     for (size_t m = 0; m < it->moves.size(); ++m) {
-      line += std::string(m == 0 ? "" : ", then") + " along " + sim::FormatYamlTriple(it->moves[m].direction_W, 3) +
-              " (" + it->moves[m].source + ") for " + Significant(it->moves[m].distance_m, 4) + " m";
+      line += std::string(m == 0 ? "" : ", then") + " along " +
+              sim::FormatYamlTriple(it->moves[m].direction_W, 3) + " (" + it->moves[m].source +
+              ") for " + Significant(it->moves[m].distance_m, 4) + " m";
     }
     if (it->lift_m > 0) line += ", then up " + Significant(it->lift_m, 4) + " m";
     comments.push_back(line);
@@ -53,18 +57,20 @@ void RunTeachAuto(const TeachArguments& args) {
   comments.push_back("Grasps, in insertion order:");
   for (const sim::TaughtGrasp& grasp : taught.grasps) {
     comments.push_back("  " + grasp.part + ": across " + Significant(grasp.width_m, 4) +
-                       " m, closing along " + sim::FormatYamlTriple(grasp.closing_W, 3) + ", approaching along " +
-                       sim::FormatYamlTriple(grasp.approach_W, 3) + " (" + std::to_string(grasp.tried) +
-                       " candidates refused before it)");
+                       " m, closing along " + sim::FormatYamlTriple(grasp.closing_W, 3) +
+                       ", approaching along " + sim::FormatYamlTriple(grasp.approach_W, 3) + " (" +
+                       std::to_string(grasp.tried) + " candidates refused before it)");
   }
   sim::SceneWriteOptions write;
-  write.header_comments = {"Scene taught by `asmv teach auto`: parts in insertion order, robot, mates",
-                           "turned so that each part mates onto parts inserted before it."};
+  write.header_comments = {
+      "Scene taught by `asmv teach auto`: parts in insertion order, robot, mates",
+      "turned so that each part mates onto parts inserted before it."};
   WriteFilesAtomically({{keyframes, sim::FormatKeyframesYaml(taught.keyframes, comments)},
                         {scene.path, sim::FormatSceneYaml(taught.scene, write)}});
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  std::cout << "taught " << taught.keyframes.tasks.size() << " parts in " << Fixed(seconds, 1) << " s:";
+  std::cout << "taught " << taught.keyframes.tasks.size() << " parts in " << Fixed(seconds, 1)
+            << " s:";
   for (const sim::KeyframeTask& task : taught.keyframes.tasks) std::cout << " " << task.part;
   std::cout << "\n";
   for (size_t k = 2; k < comments.size(); ++k) std::cout << comments[k] << "\n";
