@@ -162,7 +162,12 @@ TEST(TeachAutoTest, ABlockUnderARoofLeavesSidewaysThenUp) {
         "approaching along [-1, 0, 0]"}) {
     EXPECT_THAT(teach.out, HasSubstr(expected));
   }
-  EXPECT_TRUE(std::filesystem::exists(dir + "/keyframes.yaml"));
+  // The replay follows it: every sample reached, the block released onto the tray.
+  const auto synth = RunAsmv({"trace", "synth", dir + "/keyframes.yaml", "-o", dir + "/trace.yaml"});
+  ASSERT_EQ(synth.exit_code, 0) << synth.err;
+  const auto plan = RunAsmv({"plan", dir + "/scene.yaml"});
+  EXPECT_EQ(plan.exit_code, 0) << plan.out << plan.err;
+  EXPECT_THAT(plan.out, HasSubstr("block.on_tray -> tray.mate_block"));
 }
 
 TEST(TeachAutoTest, InterlockedPartsAreNamedWithTheDirectionsTried) {
