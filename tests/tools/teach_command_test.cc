@@ -112,8 +112,10 @@ TEST(TeachAutoTest, AsapBeamIsTaughtBaseFirstThenPostsThenBeams) {
               ::testing::AnyOf(HasSubstr("valid"), HasSubstr("unstable"), HasSubstr("blocked")));
 }
 
-// Disabled: the convex decomposition of the 15k-40k-triangle gears takes longer than a test
-// may run (minutes per gear on one core).
+// Disabled: teach auto sweeps each part with its convex pieces, and the decomposition of the
+// 15k-40k-triangle gears takes 26-164 s a part on one idle core (the set did not finish in
+// 20 minutes on two loaded cores), longer than a test may run. Run it with
+// --gtest_also_run_disabled_tests; enable it once the decomposition is faster.
 TEST(TeachAutoTest, DISABLED_IndustRealGearsAreTaughtBaseFirst) {
   ASMV_REQUIRE_SHARED_DATA();
   const sim::Scene scene = TeachAndPlan({testing::SharedDataDir() +
@@ -163,7 +165,8 @@ TEST(TeachAutoTest, ABlockUnderARoofLeavesSidewaysThenUp) {
     EXPECT_THAT(teach.out, HasSubstr(expected));
   }
   // The replay follows it: every sample reached, the block released onto the tray.
-  const auto synth = RunAsmv({"trace", "synth", dir + "/keyframes.yaml", "-o", dir + "/trace.yaml"});
+  const auto synth =
+      RunAsmv({"trace", "synth", dir + "/keyframes.yaml", "-o", dir + "/trace.yaml"});
   ASSERT_EQ(synth.exit_code, 0) << synth.err;
   const auto plan = RunAsmv({"plan", dir + "/scene.yaml"});
   EXPECT_EQ(plan.exit_code, 0) << plan.out << plan.err;
