@@ -113,9 +113,12 @@ TEST(TeachAutoTest, AsapBeamIsTaughtBaseFirstThenPostsThenBeams) {
 }
 
 // Disabled: teach auto sweeps each part with its convex pieces, and the decomposition of the
-// 15k-40k-triangle gears takes 26-164 s a part on one idle core (the set did not finish in
-// 20 minutes on two loaded cores), longer than a test may run. Run it with
-// --gtest_also_run_disabled_tests; enable it once the decomposition is faster.
+// 15k-40k-triangle gears takes 26-164 s a part on one idle core (the set took 45 minutes on
+// two loaded cores), longer than a test may run. With the pieces cached, teach auto takes the
+// set apart but refuses industreal_gear_small: it has 3 planar faces of 25 mm^2 or more, 2
+// pairs within the opening, and at all 28 grasp points on them the fingers hit the base under
+// it (8) or the gear itself (20); a round part needs a grasp on its cylinder, which teach
+// auto does not make. Run it with --gtest_also_run_disabled_tests.
 TEST(TeachAutoTest, DISABLED_IndustRealGearsAreTaughtBaseFirst) {
   ASMV_REQUIRE_SHARED_DATA();
   const sim::Scene scene = TeachAndPlan({testing::SharedDataDir() +
