@@ -240,10 +240,21 @@ void SequenceValidator::Adopt(const PartSet& parts, std::shared_ptr<const Stabil
   settled_[parts.words()] = std::move(result);
 }
 
+void SequenceValidator::AdoptCheck(const PartSet& before, planner::Vertex part,
+                                   PlacementCheck check) {
+  adopted_checks_[std::make_pair(before.words(), part.value())] = std::move(check);
+}
+
 const PlacementCheck& SequenceValidator::Check(const PartSet& before, planner::Vertex vertex) {
   const int part = vertex.value();
   auto key = std::make_pair(before.words(), part);
   if (const auto it = checks_.find(key); it != checks_.end()) return it->second;
+  if (const auto it = adopted_checks_.find(key); it != adopted_checks_.end()) {
+    PlacementCheck adopted = std::move(it->second);
+    adopted_checks_.erase(it);
+    return checks_.emplace(std::move(key), std::move(adopted)).first->second;
+  }
+  ++stats_.placements_judged;
   PlacementCheck check;
   const TaskReplay& task = replay_->tasks[part];
   // Reach first: it does not depend on the order, and without it there is no motion to check.

@@ -140,6 +140,7 @@ struct ValidationStats {
   size_t subassemblies_settled = 0;
   long casts = 0;  ///< convex casts of the pair sweeps
   int sweeps = 0;  ///< paths swept
+  size_t placements_judged = 0;  ///< placements judged here (not adopted)
 };
 
 /// Judges placements and sequences of a replayed scene. Sweeps every task against every
@@ -183,6 +184,11 @@ class SequenceValidator {
   /// Makes `result` the settle of `parts` (results kept from an earlier run).
   void Adopt(const planner::PartSet& parts, std::shared_ptr<const StabilityResult> result);
 
+  /// Keeps `check` as the judgement of placing `part` onto `before` (judged elsewhere, with
+  /// `check.stability` the settle of before + part when unstable or diverged): Check() takes
+  /// it instead of judging, and only then is it among checks().
+  void AdoptCheck(const planner::PartSet& before, planner::Vertex part, PlacementCheck check);
+
   /// Every placement judged so far, by (the subassembly's parts' bits, the part).
   const std::map<std::pair<std::vector<uint64_t>, int>, PlacementCheck>& checks() const {
     return checks_;
@@ -202,6 +208,7 @@ class SequenceValidator {
   PairSweeps hits_;
   std::map<std::vector<uint64_t>, std::shared_ptr<const StabilityResult>> settled_;
   std::map<std::pair<std::vector<uint64_t>, int>, PlacementCheck> checks_;
+  std::map<std::pair<std::vector<uint64_t>, int>, PlacementCheck> adopted_checks_;
   ValidationStats stats_;
 };
 

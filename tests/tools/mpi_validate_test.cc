@@ -106,6 +106,52 @@ TEST_P(MpiValidateTest, RanksMakeTheFilesOfOneProcess) {
 
 INSTANTIATE_TEST_SUITE_P(Scenes, MpiValidateTest, ::testing::Values("die-set", "bridge"));
 
+// Five ranks, where rank 0 only hands out and gathers (ChunkOptions::root_settles_up_to is
+// 4): the four others settle every subassembly and judge every placement into the ones they
+// settle, rank 0 judges none itself, and the files are the bytes of one process with
+// --jobs 1; also past a list limit (3 of the die-set's 10 sequences), and for candidates.
+TEST(MpiValidateTest, FiveRanksSpreadSettlesAndPlacements) {
+  ASMV_REQUIRE_MPI();
+  const std::string scene = testing::SourceDir() + "/scenes/die-set";
+  const std::string dir = testing::MakeTempDir();
+  testing::WriteFile(dir + "/candidates.txt",
+                     "die_holder guidepost_b guidepost_a punch_holder punch metal_strip\n"
+                     "metal_strip punch die_holder guidepost_a punch_holder guidepost_b\n");
+  const std::vector<std::vector<std::string>> selections = {
+      {}, {"--list-limit", "3"}, {"--sequences", dir + "/candidates.txt"}};
+  for (size_t k = 0; k < selections.size(); ++k) {
+    const std::string one = dir + "/one" + std::to_string(k);
+    const std::string out = dir + "/ranks" + std::to_string(k);
+    std::vector<std::string> args = {"validate", scene};
+    args.insert(args.end(), selections[k].begin(), selections[k].end());
+    std::vector<std::string> alone = args;
+    alone.insert(alone.end(), {"--jobs", "1", "--out", one});
+    const auto r1 = testing::RunAsmv(alone);
+    ASSERT_EQ(r1.exit_code, 0) << r1.err;
+    args.insert(args.end(), {"--out", out});
+    const auto r5 = RunRanks(5, args);
+    ASSERT_EQ(r5.exit_code, 0) << r5.err;
+    ExpectSameResults(one, out);
+    const nlohmann::json run = nlohmann::json::parse(testing::ReadFile(out + "/run.json"));
+    const nlohmann::json& distribution = run["distribution"];
+    ASSERT_EQ(distribution["settled_by_rank"].size(), 5u);
+    EXPECT_EQ(distribution["settled_by_rank"][0], 0);
+    EXPECT_EQ(distribution["judged_by_rank"][0], 0);
+    EXPECT_EQ(run["settled_this_run"], 0);
+    EXPECT_EQ(run["placements_judged"], 0) << "rank 0 judged placements itself";
+    size_t judged = 0;
+    for (const auto& count : distribution["judged_by_rank"]) judged += count.get<size_t>();
+    // Over the lattice every placement is judged once; along candidates the ranks judge every
+    // step, one process only up to each candidate's first failure.
+    const nlohmann::json alone_run = nlohmann::json::parse(testing::ReadFile(one + "/run.json"));
+    if (selections[k].empty() || selections[k][0] != "--sequences") {
+      EXPECT_EQ(judged, alone_run["placements_judged"].get<size_t>());
+    } else {
+      EXPECT_GE(judged, alone_run["placements_judged"].get<size_t>());
+    }
+  }
+}
+
 // Rank 1 is killed (SIGKILL) on receiving its second chunk, holding chunks it has not
 // settled; mpirun ends the job. Nothing looks finished, rank 0's journal keeps every settle
 // it adopted, and --resume (on 2 ranks) makes the files of a run never interrupted,

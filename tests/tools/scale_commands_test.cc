@@ -66,6 +66,48 @@ TEST(ShardMergeTest, ThreeShardsMergedEqualOneRun) {
             one.out.substr(0, one.out.find("\nresults in")));
 }
 
+// Past the list limit (5 of the bridge's 12 sequences): two shards merged with the same
+// limit give the files of one unlisted run (no rows, the exact counts of
+// scenes/bridge/README.md), and a batch with it reports the scene ok and not listed.
+TEST(ShardMergeTest, PastTheListLimitMergeAndBatchCountWithoutRows) {
+  const std::string dir = testing::MakeTempDir();
+  const auto one =
+      RunAsmv({"validate", Scene("bridge"), "--list-limit", "5", "--out", dir + "/one"});
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  std::vector<std::string> args = {"merge"};
+  for (int k = 0; k < 2; ++k) {
+    const std::string shard = dir + "/shard" + std::to_string(k);
+    const auto r =
+        RunAsmv({"validate", Scene("bridge"), "--shard", std::to_string(k) + "/2", "--out", shard});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    args.push_back(shard);
+  }
+  args.insert(args.end(), {"--list-limit", "5", "--out", dir + "/merged"});
+  const auto merged = RunAsmv(args);
+  ASSERT_EQ(merged.exit_code, 0) << merged.err;
+  for (const char* file : kComparedFiles) {
+    EXPECT_EQ(testing::ReadFile(dir + "/one/" + file), testing::ReadFile(dir + "/merged/" + file))
+        << file;
+  }
+  EXPECT_EQ(testing::ReadFile(dir + "/merged/sequences.jsonl"), "");
+  const nlohmann::json summary = ReadJson(dir + "/merged/summary.json");
+  EXPECT_EQ(summary["all_feasible_counts"]["valid"], "5");
+  EXPECT_EQ(summary["all_feasible_counts"]["unstable"], "4");
+  EXPECT_EQ(summary["all_feasible_counts"]["blocked"], "3");
+  EXPECT_THAT(summary["not_listed"].get<std::string>(), HasSubstr("12 feasible sequences"));
+  EXPECT_THAT(merged.out, HasSubstr("not listed: "));
+
+  const auto batch =
+      RunAsmv({"batch", Scene("bridge"), "--list-limit", "5", "--out", dir + "/batch"});
+  ASSERT_EQ(batch.exit_code, 0) << batch.err;
+  const nlohmann::json row = ReadJson(dir + "/batch/summary.json")["scenes"][0];
+  EXPECT_EQ(row["status"], "ok");
+  EXPECT_EQ(row["sequences_listed"], false);
+  EXPECT_EQ(row["all_feasible_counts"], summary["all_feasible_counts"]);
+  EXPECT_EQ(testing::ReadFile(dir + "/batch/bridge/summary.json"),
+            testing::ReadFile(dir + "/one/summary.json"));
+}
+
 TEST(ShardMergeTest, IncompleteOrMixedShardsAreRefused) {
   const std::string dir = testing::MakeTempDir();
   for (int k = 0; k < 2; ++k) {

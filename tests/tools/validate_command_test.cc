@@ -187,6 +187,50 @@ TEST(ValidateCommandTest, CandidatesAreCheckedAndNameTheBrokenConstraint) {
   EXPECT_EQ(out["sequences"][1]["violates"], nlohmann::json::array({"post_a before beam"}));
 }
 
+// The pendulum's 840 sequences (the paper's Table 2) past a list limit of 100: no rows, but
+// every subassembly settled and every placement judged, so the exact counts by verdict and
+// lattice.jsonl are those of the listed run, whose rows, tallied one by one, give the same
+// counts (enumeration against the lattice's dynamic programming). Summary and terminal say
+// the rows were not listed.
+TEST(ValidateCommandTest, PastTheListLimitTheCountsStayExactWithoutRows) {
+  const std::string dir = testing::MakeTempDir();
+  const std::string pendulum = testing::SourceDir() + "/scenes/pendulum";
+  const auto listed = RunAsmv({"validate", pendulum, "--jobs", "2", "--out", dir + "/listed"});
+  ASSERT_EQ(listed.exit_code, 0) << listed.err;
+  const auto unlisted = RunAsmv(
+      {"validate", pendulum, "--jobs", "2", "--list-limit", "100", "--out", dir + "/unlisted"});
+  ASSERT_EQ(unlisted.exit_code, 0) << unlisted.err;
+
+  const auto rows = Rows(dir + "/listed/sequences.jsonl");
+  ASSERT_EQ(rows.size(), 840u);
+  std::map<std::string, long> tally;
+  for (const nlohmann::json& row : rows) ++tally[row["verdict"].get<std::string>()];
+  const nlohmann::json summary =
+      nlohmann::json::parse(testing::ReadFile(dir + "/listed/summary.json"));
+  EXPECT_FALSE(summary.contains("not_listed"));
+  for (const auto& [verdict, count] : summary["all_feasible_counts"].items()) {
+    EXPECT_EQ(count.get<std::string>(), std::to_string(tally[verdict])) << verdict;
+  }
+
+  EXPECT_EQ(testing::ReadFile(dir + "/unlisted/sequences.jsonl"), "");
+  EXPECT_EQ(testing::ReadFile(dir + "/listed/lattice.jsonl"),
+            testing::ReadFile(dir + "/unlisted/lattice.jsonl"));
+  const nlohmann::json counted =
+      nlohmann::json::parse(testing::ReadFile(dir + "/unlisted/summary.json"));
+  EXPECT_EQ(counted["all_feasible_counts"], summary["all_feasible_counts"]);
+  EXPECT_EQ(counted["lattice_transitions"], summary["lattice_transitions"]);
+  EXPECT_EQ(counted["subassemblies_settled"], summary["subassemblies_settled"]);
+  EXPECT_EQ(counted["taught"], summary["taught"]);
+  EXPECT_EQ(counted["sequences_checked"], 0);
+  EXPECT_EQ(counted["list_limit"], 100);
+  EXPECT_THAT(counted["not_listed"].get<std::string>(),
+              HasSubstr("840 feasible sequences are more than the list limit of 100"));
+  EXPECT_THAT(counted["not_listed"].get<std::string>(), HasSubstr("exact over all 840"));
+  EXPECT_THAT(unlisted.out, HasSubstr("not listed: 840 feasible sequences"));
+  EXPECT_THAT(unlisted.out, HasSubstr("sequences.jsonl has no rows"));
+  EXPECT_THAT(unlisted.out, ::testing::Not(HasSubstr("rank      verdict")));
+}
+
 TEST(ValidateCommandTest, BadInputIsRefusedWithThePlace) {
   const std::string dir = testing::MakeTempDir();
   const auto expect_error = [](const std::vector<std::string>& args, const std::string& text) {
@@ -206,7 +250,9 @@ TEST(ValidateCommandTest, BadInputIsRefusedWithThePlace) {
   for (const auto& [args, text] : std::vector<std::pair<std::vector<std::string>, std::string>>{
            {{"validate", Bridge(), "--all", "--sample", "3"}, "choose one of"},
            {{"validate", Bridge(), "--resume"}, "--resume needs --out"},
-           {{"validate", Bridge(), "--sample", "0"}, "--sample: must be more than 0, got 0"}}) {
+           {{"validate", Bridge(), "--sample", "0"}, "--sample: must be more than 0, got 0"},
+           {{"validate", Bridge(), "--list-limit", "-1"},
+            "--list-limit: must be 0 or more, got -1"}}) {
     const auto r = RunAsmv(args);
     EXPECT_EQ(r.exit_code, 2) << r.err;
     EXPECT_THAT(r.err, HasSubstr(text));

@@ -29,6 +29,7 @@ struct MergeArguments {
   int jobs = 1;
   bool json = false;
   int show = 20;
+  uint64_t list_limit = run::kDefaultListLimit;
 };
 
 void RunMerge(const MergeArguments& args) {
@@ -36,6 +37,7 @@ void RunMerge(const MergeArguments& args) {
   request.out_dir = args.out;
   request.jobs = args.jobs;
   request.cache_dir = CacheDirectory();
+  request.list_limit = args.list_limit;
   const run::ValidationOutputs outputs = run::MergeShards(args.shards, request);
   run::WriteValidationOutputs(args.out, outputs);
   PrintValidation(outputs, {args.json, args.show, args.out});
@@ -45,6 +47,7 @@ struct BatchArguments {
   std::vector<std::string> scenes;
   std::string out;
   int jobs = 1;
+  uint64_t list_limit = run::kDefaultListLimit;
 };
 
 // The folder of `scene` in the batch's output: the scene folder's name (the folder of a
@@ -60,7 +63,7 @@ std::string FolderName(const std::string& scene, std::map<std::string, int>& use
 
 // One scene of a batch, validated (every feasible sequence) into `dir`: its summary row.
 Json ValidateOne(const std::string& scene, const std::string& folder, const std::string& dir,
-                 int jobs) {
+                 int jobs, uint64_t list_limit) {
   Json row;
   row["scene"] = scene;
   row["folder"] = folder;
@@ -71,6 +74,7 @@ Json ValidateOne(const std::string& scene, const std::string& folder, const std:
     request.jobs = jobs;
     request.out_dir = dir;
     request.cache_dir = CacheDirectory();
+    request.list_limit = list_limit;
     run::ValidationRun validation(request);
     validation.Settle(validation.Unsettled());
     const run::ValidationOutputs outputs = validation.Finish();
@@ -79,6 +83,7 @@ Json ValidateOne(const std::string& scene, const std::string& folder, const std:
     row["status"] = "ok";
     row["feasible_sequences"] = summary["feasible_sequences"];
     row["all_feasible_counts"] = summary["all_feasible_counts"];
+    row["sequences_listed"] = !summary.contains("not_listed");
     row["subassemblies_settled"] = summary["subassemblies_settled"];
     row["taught"] = summary["taught"]["verdict"];
     row["error"] = nullptr;
@@ -125,7 +130,8 @@ void RunBatch(const BatchArguments& args) {
     const std::string& scene = args.scenes[k];
     const std::string folder = FolderName(scene, used);
     std::cerr << "asmv: batch " << k + 1 << "/" << args.scenes.size() << ": " << scene << '\n';
-    rows.push_back(ValidateOne(scene, folder, (fs::path(args.out) / folder).string(), args.jobs));
+    rows.push_back(ValidateOne(scene, folder, (fs::path(args.out) / folder).string(), args.jobs,
+                               args.list_limit));
     if (rows.back()["status"] == "failed") ++failed;
   }
   Json summary;
@@ -159,6 +165,12 @@ void AddScaleCommands(CLI::App& app) {
   merge->add_option("--jobs", merge_args->jobs, "Worker threads; results do not depend on it")
       ->capture_default_str()
       ->check(Positive());
+  merge
+      ->add_option("--list-limit", merge_args->list_limit,
+                   "With --all: list sequences in sequences.jsonl up to this many; past it none "
+                   "(the counts stay exact)")
+      ->capture_default_str()
+      ->check(NonNegative());
   merge->add_flag("--json", merge_args->json, "Print the summary and every row as JSON");
   merge->add_option("--show", merge_args->show, "Rows of the terminal table (0: all)")
       ->capture_default_str()
@@ -178,6 +190,12 @@ void AddScaleCommands(CLI::App& app) {
                    "Worker threads per scene; results do not depend on it")
       ->capture_default_str()
       ->check(Positive());
+  batch
+      ->add_option("--list-limit", batch_args->list_limit,
+                   "List each scene's sequences up to this many; past it none (the counts stay "
+                   "exact)")
+      ->capture_default_str()
+      ->check(NonNegative());
   batch->callback([batch_args] { RunBatch(*batch_args); });
 }
 

@@ -41,6 +41,7 @@ struct ValidateArguments {
   bool json = false;
   int show = 20;
   std::string shard;
+  uint64_t list_limit = run::kDefaultListLimit;
 };
 
 run::SequenceSelection SelectionOf(const ValidateArguments& args) {
@@ -73,6 +74,7 @@ run::ValidationRequest RequestOf(const ValidateArguments& args) {
   request.out_dir = args.out;
   request.resume = args.resume;
   request.cache_dir = CacheDirectory();
+  request.list_limit = args.list_limit;
   return request;
 }
 
@@ -193,6 +195,14 @@ void PrintValidation(const run::ValidationOutputs& outputs, const PrintOptions& 
               << summary["lattice_subassemblies"].get<size_t>() << " subassemblies, "
               << summary["lattice_transitions"].get<size_t>() << " placements)\n";
   }
+  if (summary.contains("not_listed")) {
+    // Every sequence judged through the lattice, none listed: no table.
+    std::cout << "not listed: " << summary["not_listed"].get<std::string>() << '\n';
+    if (!options.out_dir.empty())
+      std::cout << "\nresults in " << options.out_dir
+                << "/ (summary.json, lattice.jsonl, run.json; sequences.jsonl has no rows)\n";
+    return;
+  }
   std::cout << "checked " << rows.size() << ":";
   for (const auto& [verdict, count] : summary["counts"].items()) {
     if (count != "0") std::cout << " " << count.get<std::string>() << " " << verdict;
@@ -248,6 +258,12 @@ void AddValidateCommand(CLI::App& app) {
   validate->add_flag("--resume", args->resume, "Carry on an interrupted run in --out, reusing every finished settle");
   validate->add_option("--shard", args->shard,
                        "Settle only shard I of N (I/N) into --out; asmv merge joins the shards");
+  validate
+      ->add_option("--list-limit", args->list_limit,
+                   "With --all: list sequences in sequences.jsonl up to this many; past it none "
+                   "(the counts stay exact)")
+      ->capture_default_str()
+      ->check(NonNegative());
   validate->add_flag("--json", args->json, "Print the summary and every row as JSON");
   validate->add_option("--show", args->show, "Rows of the terminal table (0: all)")
       ->capture_default_str()

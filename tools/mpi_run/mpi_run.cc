@@ -24,7 +24,9 @@ using run::Json;
 // Rank 0 to a rank: a chunk, a JSON array of subassemblies (each an array of vertex
 // indices); the empty array says stop. Messages between two ranks arrive in order.
 constexpr int kChunkTag = 1;
-// A rank to rank 0: {"seconds": wall time of the chunk, "settles": [settle records]}.
+// A rank to rank 0: {"seconds": wall time of the chunk, "settles": [settle records],
+// "placements": [the records of every placement that builds one of the chunk's
+// subassemblies, judged there]}.
 constexpr int kResultTag = 2;
 // How long a rank sleeps when it has nothing to settle and no message waits: short next to
 // a settle, long enough that waiting costs no core.
@@ -125,6 +127,7 @@ DistributionStats SettleAcrossRanks(const Session& session, run::ValidationRun& 
   DistributionStats stats;
   stats.settled_by_rank.assign(ranks, 0);
   stats.chunks_by_rank.assign(ranks, 0);
+  stats.judged_by_rank.assign(ranks, 0);
   size_t next = 0, done = 0;
   double measured_s = 0;
   size_t measured = 0;
@@ -177,13 +180,16 @@ DistributionStats SettleAcrossRanks(const Session& session, run::ValidationRun& 
         throw Error(where + ": not JSON");
       }
       if (!reply.contains("settles") || !reply["settles"].is_array() ||
+          !reply.contains("placements") || !reply["placements"].is_array() ||
           !reply.contains("seconds")) {
-        throw Error(where + ": expected {\"seconds\", \"settles\"}");
+        throw Error(where + ": expected {\"seconds\", \"settles\", \"placements\"}");
       }
       for (const Json& line : reply["settles"]) {
         auto [parts, result] = run.ReadSettleRecord(line, where);
         run.Adopt(parts, std::move(result));
       }
+      for (const Json& line : reply["placements"]) run.AdoptPlacementRecord(line, where);
+      stats.judged_by_rank[from] += reply["placements"].size();
       record(from, reply["settles"].size(), reply["seconds"].get<double>());
       if (next < total) send_chunk(from);
       continue;
@@ -231,9 +237,15 @@ void ServeSettles(const Session& session, run::ValidationRun& run) {
     const auto start = std::chrono::steady_clock::now();
     run.Settle(sets);
     Json reply;
-    reply["seconds"] = SecondsSince(start);
     reply["settles"] = Json::array();
-    for (const PartSet& parts : sets) reply["settles"].push_back(run.SettleRecord(parts));
+    reply["placements"] = Json::array();
+    for (const PartSet& parts : sets) {
+      reply["settles"].push_back(run.SettleRecord(parts));
+      for (Json& placement : run.PlacementRecords(parts)) {
+        reply["placements"].push_back(std::move(placement));
+      }
+    }
+    reply["seconds"] = SecondsSince(start);
     mailbox.Send(reply.dump(), 0, kResultTag);
   }
   mailbox.Flush();
@@ -244,6 +256,7 @@ Json DistributionJson(const DistributionStats& stats) {
   json["ranks"] = stats.settled_by_rank.size();
   json["settled_by_rank"] = stats.settled_by_rank;
   json["chunks_by_rank"] = stats.chunks_by_rank;
+  json["judged_by_rank"] = stats.judged_by_rank;
   json["mean_settle_s"] = stats.mean_settle_s;
   json["wall_s"] = stats.wall_s;
   return json;

@@ -161,7 +161,13 @@ void Summary(const HtmlReportInput& in, std::ostream& out) {
   line("parts", std::to_string(in.plan["parts"].size()));
   line("feasible sequences", Escaped(summary["feasible_sequences"]));
   line("selection", Escaped(summary["selection"]));
-  line("sequences checked", Escaped(summary["sequences_checked"]));
+  if (summary.contains("not_listed")) {
+    line("sequences checked", Escaped(summary["feasible_sequences"]) +
+                                  ", every one through the lattice, not listed (" +
+                                  Escaped(summary["not_listed"]) + ")");
+  } else {
+    line("sequences checked", Escaped(summary["sequences_checked"]));
+  }
   std::string counts;
   for (const auto& [verdict, count] : summary["counts"].items()) {
     counts += (counts.empty() ? "" : ", ") + Escaped(count) + " " + HtmlEscape(verdict);

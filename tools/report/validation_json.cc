@@ -192,6 +192,19 @@ Json SequenceRowJson(const std::optional<std::string>& rank, const std::vector<p
   return row;
 }
 
+Json PlacementJson(const planner::PartSet& before, planner::Vertex part,
+                   const sim::PlacementCheck& check, const std::vector<std::string>& part_ids) {
+  Json ids = Json::array();
+  for (planner::Vertex v : before.Members()) ids.push_back(part_ids[v.value()]);
+  Json row;
+  row["placement"] = {
+      {"onto", std::move(ids)},
+      {"part", part_ids[part.value()]},
+      {"verdict", sim::VerdictName(check.verdict)},
+      {"cause", check.verdict == sim::Verdict::kValid ? Json() : Json(check.cause)}};
+  return row;
+}
+
 Json SubassemblyJson(const planner::PartSet& parts, const sim::StabilityResult& result,
                      const std::vector<std::string>& part_ids) {
   Json ids = Json::array();

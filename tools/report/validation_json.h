@@ -36,6 +36,11 @@ Json SequenceRowJson(const std::optional<std::string>& rank, const std::vector<p
                      const sim::SequenceVerdict& verdict, const std::vector<std::string>& part_ids,
                      const std::optional<std::vector<std::string>>& violates);
 
+/// One placement row of lattice.jsonl: `{"placement": {"onto": [ids of before], "part",
+/// "verdict", "cause"}}` (cause null when valid).
+Json PlacementJson(const planner::PartSet& before, planner::Vertex part,
+                   const sim::PlacementCheck& check, const std::vector<std::string>& part_ids);
+
 /// One line of the settle journal and of lattice.jsonl's subassembly rows: the parts (ids)
 /// and the settle.
 Json SubassemblyJson(const planner::PartSet& parts, const sim::StabilityResult& result,

@@ -1,5 +1,6 @@
 #include "tools/validation_run/validation_run.h"
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <utility>
@@ -72,7 +73,7 @@ std::vector<SelectedSequence> SelectSequences(const SequenceSelection& selection
                                               const planner::SequenceIndex& index,
                                               const planner::AssemblyTree& tree,
                                               const std::vector<std::string>& part_ids,
-                                              const std::string& scene_path) {
+                                              uint64_t list_limit) {
   using Kind = SequenceSelection::Kind;
   std::vector<SelectedSequence> selected;
   switch (selection.kind) {
@@ -104,11 +105,8 @@ std::vector<SelectedSequence> SelectSequences(const SequenceSelection& selection
       }
       break;
     case Kind::kAll: {
-      if (index.total() > kMaxListedSequences) {
-        throw Error(scene_path + ": " + index.total().get_str() +
-                    " feasible sequences are too many to list one by one; use --range K:M or "
-                    "--sample N");
-      }
+      if (index.total() > mpz_class(static_cast<unsigned long>(list_limit)))
+        break;  // counted, not listed
       auto cursor = tree.Begin();
       for (mpz_class rank = 0; !cursor.done(); ++rank) {
         selected.push_back({rank, {cursor.sequence().begin(), cursor.sequence().end()}});
@@ -144,8 +142,28 @@ ValidationRun::ValidationRun(ValidationRequest request) : request_(std::move(req
     request_.selection.kind = SequenceSelection::Kind::kSample;
     request_.selection.sample = static_cast<int>(request_.sample_above);
   }
-  selected_ = SelectSequences(request_.selection, *index_, *tree_, plan_->parts, plan_->scene->path);
-  if (request_.selection.kind == SequenceSelection::Kind::kAll) {
+  const bool all = request_.selection.kind == SequenceSelection::Kind::kAll;
+  listed_ = !all || index_->total() <= mpz_class(static_cast<unsigned long>(request_.list_limit));
+  selected_ =
+      SelectSequences(request_.selection, *index_, *tree_, plan_->parts, request_.list_limit);
+  for (size_t k = 0; k < plan_->parts.size(); ++k)
+    part_index_[plan_->parts[k]] = static_cast<int>(k);
+  if (!all) {
+    std::vector<std::vector<Vertex>> sequences;
+    for (const SelectedSequence& s : selected_) sequences.push_back(s.parts);
+    sequences.push_back(TaughtOrder(static_cast<int>(plan_->parts.size())));
+    for (const std::vector<Vertex>& sequence : sequences) {
+      PartSet placed(static_cast<int>(plan_->parts.size()));
+      for (Vertex part : sequence) {
+        placed.insert(part);
+        std::vector<int>& parts = placements_into_[placed.words()];
+        if (std::find(parts.begin(), parts.end(), part.value()) == parts.end()) {
+          parts.insert(std::upper_bound(parts.begin(), parts.end(), part.value()), part.value());
+        }
+      }
+    }
+  }
+  if (all) {
     lattice_ = planner::SubassemblyLattice::Build(plan_->graph);
     if (!lattice_) {
       throw Error(plan_->scene->path + ": the lattice of subassemblies does not fit in memory");
@@ -227,6 +245,69 @@ std::pair<PartSet, sim::StabilityResult> ValidationRun::ReadSettleRecord(
   return report::SubassemblyFromJson(record, plan_->parts, where);
 }
 
+std::vector<Json> ValidationRun::PlacementRecords(const PartSet& after) {
+  std::vector<int> parts;
+  if (lattice_) {
+    for (Vertex p : after.Members()) {
+      PartSet before = after;
+      before.erase(p);
+      if (lattice_->Find(before)) parts.push_back(p.value());
+    }
+  } else if (const auto it = placements_into_.find(after.words()); it != placements_into_.end()) {
+    parts = it->second;
+  }
+  std::vector<Json> records;
+  for (int part : parts) {
+    PartSet before = after;
+    before.erase(Vertex(part));
+    const sim::PlacementCheck& check = validator_->Check(before, Vertex(part));
+    Json record = report::PlacementJson(before, Vertex(part), check, plan_->parts);
+    record["placement"]["evidence"] = check.contact ? report::EvidenceJson(check) : Json();
+    records.push_back(std::move(record));
+  }
+  return records;
+}
+
+void ValidationRun::AdoptPlacementRecord(const Json& record, const std::string& where) {
+  if (!record.is_object() || !record.contains("placement") || !record["placement"].is_object()) {
+    throw Error(where + ": not a placement record");
+  }
+  const Json& row = record["placement"];
+  const int n = validator_->part_count();
+  const auto vertex = [&](const Json& id) {
+    const auto it = id.is_string() ? part_index_.find(id.get<std::string>()) : part_index_.end();
+    if (it == part_index_.end())
+      throw Error(where + ": " + id.dump() + " is not a part of the scene");
+    return Vertex(it->second);
+  };
+  if (!row.contains("onto") || !row["onto"].is_array() || !row.contains("part") ||
+      !row.contains("verdict")) {
+    throw Error(where + ": a placement record needs onto, part and verdict");
+  }
+  PartSet before(n);
+  for (const Json& id : row["onto"]) before.insert(vertex(id));
+  const Vertex part = vertex(row["part"]);
+  sim::PlacementCheck check;
+  if (row["verdict"] != sim::VerdictName(sim::Verdict::kValid)) {
+    check = report::FailingCheckFromRow(row, where);
+  }
+  PartSet after = before;
+  after.insert(part);
+  if (check.verdict == sim::Verdict::kUnreachable) {
+    check.unreachable = plan_->replay.tasks[part.value()].unreachable;
+  } else if (check.verdict == sim::Verdict::kUnstable || check.verdict == sim::Verdict::kDiverged ||
+             check.verdict == sim::Verdict::kValid) {
+    // A placement judged stable or not says so of a settle this run has too.
+    check.stability = validator_->Settled(after);
+    if (!check.stability) {
+      throw Error(where + ": the placement of " + plan_->parts[part.value()] +
+                  " onto a subassembly that is not settled here");
+    }
+    if (check.verdict == sim::Verdict::kValid) check.stability = nullptr;
+  }
+  validator_->AdoptCheck(before, part, std::move(check));
+}
+
 ValidationOutputs ValidationRun::Finish() {
   sim::PhaseClock phases(timings_);
   const std::vector<std::string>& part_ids = plan_->parts;
@@ -271,6 +352,14 @@ ValidationOutputs ValidationRun::Finish() {
   }
   summary["counts"] = counts;
   summary["feasible_sequences"] = index.total().get_str();
+  if (!listed_) {
+    summary["list_limit"] = request_.list_limit;
+    summary["not_listed"] =
+        index.total().get_str() + " feasible sequences are more than the list limit of " +
+        std::to_string(request_.list_limit) +
+        ": no rows in sequences.jsonl; all_feasible_counts are exact over all " +
+        index.total().get_str();
+  }
   if (all_counts) {
     Json all = Json::object();
     all["valid"] = all_counts->succeeded.get_str();
@@ -303,15 +392,8 @@ ValidationOutputs ValidationRun::Finish() {
     outputs.lattice_rows.push_back(report::SubassemblyJson(SetOfWords(words, n), *result, part_ids));
   }
   for (const auto& [key, check] : validator_->checks()) {
-    Json ids = Json::array();
-    for (Vertex v : SetOfWords(key.first, n).Members()) ids.push_back(part_ids[v.value()]);
-    Json row;
-    row["placement"] = {
-        {"onto", ids},
-        {"part", part_ids[key.second]},
-        {"verdict", sim::VerdictName(check.verdict)},
-        {"cause", check.verdict == sim::Verdict::kValid ? Json() : Json(check.cause)}};
-    outputs.lattice_rows.push_back(std::move(row));
+    outputs.lattice_rows.push_back(
+        report::PlacementJson(SetOfWords(key.first, n), Vertex(key.second), check, part_ids));
   }
 
   Json& run = outputs.run;
@@ -319,6 +401,7 @@ ValidationOutputs ValidationRun::Finish() {
   run["jobs"] = request_.jobs;
   run["resumed_subassemblies"] = resumed_;
   run["settled_this_run"] = validator_->stats().subassemblies_settled;
+  run["placements_judged"] = validator_->stats().placements_judged;
   run["sweeps"] = validator_->stats().sweeps;
   run["casts"] = validator_->stats().casts;
   return outputs;

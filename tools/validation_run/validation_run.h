@@ -14,6 +14,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -52,19 +53,19 @@ struct SelectedSequence {
   std::vector<planner::Vertex> parts;
 };
 
-/// --all lists every sequence; past this many a run needs a range or a sample (the counts by
-/// verdict stay exact either way).
-inline constexpr double kMaxListedSequences = 1e7;
+/// --all lists every sequence in sequences.jsonl up to this many feasible sequences; past it
+/// no row is listed, and the counts by verdict over the lattice stay exact.
+inline constexpr uint64_t kDefaultListLimit = 10'000'000;
 
 /// The sequences `selection` names among the feasible ones of a precedence graph, given its
-/// `index` and `tree` (part ids in taught order). Throws asmv::Error naming `scene_path`, the file and line or the option for an
-/// unknown part, a part twice or missing, an empty candidates file, a range outside the
-/// count, too many sequences for kAll.
+/// `index` and `tree` (part ids in taught order); for kAll none past `list_limit` feasible
+/// sequences. Throws asmv::Error naming the file and line or the option for an unknown part,
+/// a part twice or missing, an empty candidates file, a range outside the count.
 std::vector<SelectedSequence> SelectSequences(const SequenceSelection& selection,
                                               const planner::SequenceIndex& index,
                                               const planner::AssemblyTree& tree,
                                               const std::vector<std::string>& part_ids,
-                                              const std::string& scene_path);
+                                              uint64_t list_limit = kDefaultListLimit);
 
 struct ValidationRequest {
   std::string scene_path;  ///< folder or scene.yaml
@@ -83,6 +84,10 @@ struct ValidationRequest {
   /// With SequenceSelection::Kind::kAll: past this many feasible sequences, check a sample
   /// of this many instead, drawn with `selection.seed` (0: never).
   size_t sample_above = 0;
+  /// With SequenceSelection::Kind::kAll: past this many feasible sequences sequences.jsonl
+  /// gets no rows; every subassembly is still settled and every placement judged, and the
+  /// counts by verdict over all of them stay exact (summary.json says so in `not_listed`).
+  uint64_t list_limit = kDefaultListLimit;
 };
 
 /// The plan a run makes of its scene (the pipeline's options from `request`), for whoever
@@ -112,6 +117,9 @@ class ValidationRun {
   const std::vector<SelectedSequence>& selected() const { return selected_; }
   /// Settles read back from an earlier run.
   size_t resumed() const { return resumed_; }
+  /// False for --all past ValidationRequest::list_limit feasible sequences: no row per
+  /// sequence, only the exact counts over the lattice.
+  bool listed() const { return listed_; }
 
   /// The subassemblies the selection (and the taught sequence) passes through that are not
   /// settled yet, in a fixed order (sorted by their bits).
@@ -129,6 +137,17 @@ class ValidationRun {
   std::pair<planner::PartSet, sim::StabilityResult> ReadSettleRecord(
       const Json& record, const std::string& where) const;
 
+  /// Judges here every placement the run needs that builds `after` (each (after - p, p) of
+  /// the lattice with --all, of the selected and taught sequences otherwise), and returns
+  /// each as one record for the run that adopts them: its lattice.jsonl placement row with
+  /// the blocking contact as `evidence`. `after` should be settled already (else it is
+  /// settled here). Records come by increasing part.
+  std::vector<Json> PlacementRecords(const planner::PartSet& after);
+  /// Takes a PlacementRecords record made elsewhere as the judgement of its placement; the
+  /// subassembly it builds must be settled or adopted first. Throws asmv::Error naming
+  /// `where` for a record that is not one, or one whose subassembly is not settled.
+  void AdoptPlacementRecord(const Json& record, const std::string& where);
+
   /// Judges every selected sequence and the taught one, settling on demand whatever is still
   /// unsettled; with --all, counts every feasible sequence by first failure on the lattice.
   ValidationOutputs Finish();
@@ -143,7 +162,12 @@ class ValidationRun {
   std::optional<planner::SubassemblyLattice> lattice_;
   std::optional<SettleJournal> journal_;
   std::unique_ptr<sim::SequenceValidator> validator_;
+  // Without a lattice: the parts placed last onto each subassembly along the selected and
+  // taught sequences, by the subassembly's bits after the placement.
+  std::map<std::vector<uint64_t>, std::vector<int>> placements_into_;
+  std::map<std::string, int> part_index_;  // vertex of each part id
   size_t resumed_ = 0;
+  bool listed_ = true;
 };
 
 /// Removes the result files and the journal of a run from `out_dir`, if there (nothing

@@ -1,0 +1,147 @@
+// The cost of a validation run's two kinds of work on the pendulum's lattice (the paper's
+// Table 2: 840 sequences), for sizing distributed runs (docs/cli.md, "On many ranks").
+//
+// The *_per_* counters are wall time per unit of work.
+//
+// BM_SettleLattice: every subassembly of the lattice settled once, one thread, as
+//   `asmv validate` settles them. ms_per_settle: wall time per subassembly.
+// BM_JudgeLattice: every transition of the lattice judged (SequenceValidator::Outcomes on a
+//   validator whose subassemblies are all settled, so no settle is timed).
+//   us_per_transition: wall time per placement judged.
+// BM_PlacementRecords: what a rank other than 0 adds per transition under mpirun: the
+//   judgement and its record (ValidationRun::PlacementRecords). us_per_transition.
+// BM_AdoptPlacementRecords: what rank 0 spends per transition another rank judged: reading
+//   the record back and keeping it (ValidationRun::AdoptPlacementRecord). us_per_transition.
+// BM_Finish: rank 0's own work once everything is settled and judged: counting by first
+//   failure, the rows of the 840 sequences and lattice.jsonl (ValidationRun::Finish).
+//   us_per_transition: its wall time over the transitions.
+
+#include <benchmark/benchmark.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "planner/subassembly_lattice.h"
+#include "sim/plan_pipeline.h"
+#include "sim/validation.h"
+#include "tools/validation_run/validation_run.h"
+
+namespace {
+
+using asmv::planner::PartSet;
+using asmv::planner::SubassemblyLattice;
+
+std::string Pendulum() { return std::string(ASMV_SOURCE_DIR) + "/scenes/pendulum"; }
+
+// One validation run of the pendulum with every subassembly settled, made once.
+asmv::run::ValidationRun& SettledRun() {
+  static asmv::run::ValidationRun* run = [] {
+    asmv::run::ValidationRequest request;
+    request.scene_path = Pendulum();
+    auto* made = new asmv::run::ValidationRun(request);
+    made->Settle(made->Unsettled());
+    return made;
+  }();
+  return *run;
+}
+
+const SubassemblyLattice& Lattice() {
+  static const SubassemblyLattice lattice = *SubassemblyLattice::Build(SettledRun().plan().graph);
+  return lattice;
+}
+
+std::vector<PartSet> Nodes() {
+  std::vector<PartSet> nodes;
+  for (SubassemblyLattice::NodeId node = 1; node < Lattice().size(); ++node) {
+    nodes.push_back(Lattice().Parts(node));
+  }
+  return nodes;
+}
+
+void BM_SettleLattice(benchmark::State& state) {
+  const asmv::sim::PlanResult& plan = SettledRun().plan();
+  const std::shared_ptr<const asmv::sim::ReplayResult> replay(
+      std::shared_ptr<const asmv::sim::PlanResult>(), &plan.replay);
+  const std::vector<PartSet> nodes = Nodes();
+  for (auto _ : state) {
+    state.PauseTiming();  // the sweeps of construction are not settles
+    asmv::sim::SequenceValidator validator(plan.scene, replay, plan.graph);
+    state.ResumeTiming();
+    validator.Settle(nodes);
+  }
+  state.counters["ms_per_settle"] = benchmark::Counter(
+      static_cast<double>(nodes.size()) / 1e3,
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["settles"] = static_cast<double>(nodes.size());
+}
+
+void BM_JudgeLattice(benchmark::State& state) {
+  const asmv::sim::PlanResult& plan = SettledRun().plan();
+  const std::shared_ptr<const asmv::sim::ReplayResult> replay(
+      std::shared_ptr<const asmv::sim::PlanResult>(), &plan.replay);
+  asmv::sim::SequenceValidator settled(plan.scene, replay, plan.graph);
+  settled.Settle(Nodes());
+  for (auto _ : state) {
+    state.PauseTiming();
+    asmv::sim::SequenceValidator validator = settled;  // nothing judged yet
+    state.ResumeTiming();
+    benchmark::DoNotOptimize(validator.Outcomes(Lattice()));
+  }
+  state.counters["us_per_transition"] = benchmark::Counter(
+      static_cast<double>(Lattice().transition_count()) / 1e6,
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["transitions"] = static_cast<double>(Lattice().transition_count());
+}
+
+// Every placement record of the lattice, judged in `run`.
+std::vector<asmv::run::Json> AllRecords(asmv::run::ValidationRun& run) {
+  std::vector<asmv::run::Json> records;
+  for (const PartSet& after : Nodes()) {
+    for (asmv::run::Json& record : run.PlacementRecords(after))
+      records.push_back(std::move(record));
+  }
+  return records;
+}
+
+void BM_PlacementRecords(benchmark::State& state) {
+  size_t count = 0;
+  for (auto _ : state) {
+    // The run keeps its judgements: after the first pass this times the records alone, so
+    // the figure is the judgement's (BM_JudgeLattice) plus this.
+    count = AllRecords(SettledRun()).size();
+  }
+  state.counters["us_per_transition"] = benchmark::Counter(
+      static_cast<double>(count) / 1e6,
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+void BM_AdoptPlacementRecords(benchmark::State& state) {
+  const std::vector<asmv::run::Json> records = AllRecords(SettledRun());
+  for (auto _ : state) {
+    for (const asmv::run::Json& record : records) {
+      SettledRun().AdoptPlacementRecord(record, "benchmark");
+    }
+  }
+  state.counters["us_per_transition"] = benchmark::Counter(
+      static_cast<double>(records.size()) / 1e6,
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+void BM_Finish(benchmark::State& state) {
+  SettledRun().Finish();  // judges everything once
+  for (auto _ : state) benchmark::DoNotOptimize(SettledRun().Finish());
+  state.counters["us_per_transition"] = benchmark::Counter(
+      static_cast<double>(Lattice().transition_count()) / 1e6,
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+BENCHMARK(BM_SettleLattice)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_JudgeLattice)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PlacementRecords)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AdoptPlacementRecords)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Finish)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
