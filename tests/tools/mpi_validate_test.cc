@@ -69,7 +69,9 @@ int Lines(const std::string& path) {
 void ExpectSameResults(const std::string& expected_dir, const std::string& dir) {
   for (const char* file : kComparedFiles) {
     const std::string expected = testing::ReadFile(expected_dir + "/" + file);
-    ASSERT_FALSE(expected.empty()) << expected_dir << "/" << file;
+    // sequences.jsonl is empty past the list limit; the file is there all the same.
+    ASSERT_TRUE(fs::exists(expected_dir + "/" + file)) << expected_dir << "/" << file;
+    ASSERT_TRUE(std::string(file) == "sequences.jsonl" || !expected.empty()) << file;
     EXPECT_EQ(expected, testing::ReadFile(dir + "/" + file)) << dir << "/" << file;
   }
 }
