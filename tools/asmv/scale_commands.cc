@@ -165,12 +165,9 @@ void AddScaleCommands(CLI::App& app) {
   merge->add_option("--jobs", merge_args->jobs, "Worker threads; results do not depend on it")
       ->capture_default_str()
       ->check(Positive());
-  merge
-      ->add_option("--list-limit", merge_args->list_limit,
-                   "With --all: list sequences in sequences.jsonl up to this many; past it none "
-                   "(the counts stay exact)")
-      ->capture_default_str()
-      ->check(NonNegative());
+  AddListLimitOption(merge, merge_args->list_limit,
+                     "With --all: list sequences in sequences.jsonl up to this many; past it "
+                     "none (the counts stay exact)");
   merge->add_flag("--json", merge_args->json, "Print the summary and every row as JSON");
   merge->add_option("--show", merge_args->show, "Rows of the terminal table (0: all)")
       ->capture_default_str()
@@ -190,12 +187,9 @@ void AddScaleCommands(CLI::App& app) {
                    "Worker threads per scene; results do not depend on it")
       ->capture_default_str()
       ->check(Positive());
-  batch
-      ->add_option("--list-limit", batch_args->list_limit,
-                   "List each scene's sequences up to this many; past it none (the counts stay "
-                   "exact)")
-      ->capture_default_str()
-      ->check(NonNegative());
+  AddListLimitOption(batch, batch_args->list_limit,
+                     "List each scene's sequences up to this many; past it none (the counts "
+                     "stay exact)");
   batch->callback([batch_args] { RunBatch(*batch_args); });
 }
 

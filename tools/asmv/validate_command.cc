@@ -236,6 +236,10 @@ void PrintValidation(const run::ValidationOutputs& outputs, const PrintOptions& 
               << "/ (sequences.jsonl, summary.json, lattice.jsonl, run.json)\n";
 }
 
+void AddListLimitOption(CLI::App* command, uint64_t& list_limit, const std::string& help) {
+  command->add_option("--list-limit", list_limit, help)->capture_default_str()->check(NonNegative());
+}
+
 void AddValidateCommand(CLI::App& app) {
   auto args = std::make_shared<ValidateArguments>();
   CLI::App* validate = app.add_subcommand(
@@ -258,12 +262,9 @@ void AddValidateCommand(CLI::App& app) {
   validate->add_flag("--resume", args->resume, "Carry on an interrupted run in --out, reusing every finished settle");
   validate->add_option("--shard", args->shard,
                        "Settle only shard I of N (I/N) into --out; asmv merge joins the shards");
-  validate
-      ->add_option("--list-limit", args->list_limit,
-                   "With --all: list sequences in sequences.jsonl up to this many; past it none "
-                   "(the counts stay exact)")
-      ->capture_default_str()
-      ->check(NonNegative());
+  AddListLimitOption(validate, args->list_limit,
+                     "With --all: list sequences in sequences.jsonl up to this many; past it "
+                     "none (the counts stay exact)");
   validate->add_flag("--json", args->json, "Print the summary and every row as JSON");
   validate->add_option("--show", args->show, "Rows of the terminal table (0: all)")
       ->capture_default_str()
