@@ -1,20 +1,20 @@
 // The cost of a validation run's two kinds of work on the pendulum's lattice (the paper's
 // Table 2: 840 sequences), for sizing distributed runs (docs/cli.md, "On many ranks").
 //
-// The *_per_* counters are wall time per unit of work.
+// The s_per_* counters are the process's CPU seconds per unit of work.
 //
 // BM_SettleLattice: every subassembly of the lattice settled once, one thread, as
-//   `asmv validate` settles them. ms_per_settle: wall time per subassembly.
+//   `asmv validate` settles them. s_per_settle: CPU time per subassembly.
 // BM_JudgeLattice: every transition of the lattice judged (SequenceValidator::Outcomes on a
 //   validator whose subassemblies are all settled, so no settle is timed).
-//   us_per_transition: wall time per placement judged.
+//   s_per_transition: CPU time per placement judged.
 // BM_PlacementRecords: what a rank other than 0 adds per transition under mpirun: the
-//   judgement and its record (ValidationRun::PlacementRecords). us_per_transition.
+//   judgement and its record (ValidationRun::PlacementRecords). s_per_transition.
 // BM_AdoptPlacementRecords: what rank 0 spends per transition another rank judged: reading
-//   the record back and keeping it (ValidationRun::AdoptPlacementRecord). us_per_transition.
+//   the record back and keeping it (ValidationRun::AdoptPlacementRecord). s_per_transition.
 // BM_Finish: rank 0's own work once everything is settled and judged: counting by first
 //   failure, the rows of the 840 sequences and lattice.jsonl (ValidationRun::Finish).
-//   us_per_transition: its wall time over the transitions.
+//   s_per_transition: its CPU time over the transitions.
 
 #include <benchmark/benchmark.h>
 
@@ -39,6 +39,7 @@ asmv::run::ValidationRun& SettledRun() {
   static asmv::run::ValidationRun* run = [] {
     asmv::run::ValidationRequest request;
     request.scene_path = Pendulum();
+    request.jobs = 2;  // the same settles for any number of threads
     auto* made = new asmv::run::ValidationRun(request);
     made->Settle(made->Unsettled());
     return made;
@@ -70,8 +71,8 @@ void BM_SettleLattice(benchmark::State& state) {
     state.ResumeTiming();
     validator.Settle(nodes);
   }
-  state.counters["ms_per_settle"] = benchmark::Counter(
-      static_cast<double>(nodes.size()) / 1e3,
+  state.counters["s_per_settle"] = benchmark::Counter(
+      static_cast<double>(nodes.size()),
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.counters["settles"] = static_cast<double>(nodes.size());
 }
@@ -81,15 +82,19 @@ void BM_JudgeLattice(benchmark::State& state) {
   const std::shared_ptr<const asmv::sim::ReplayResult> replay(
       std::shared_ptr<const asmv::sim::PlanResult>(), &plan.replay);
   asmv::sim::SequenceValidator settled(plan.scene, replay, plan.graph);
-  settled.Settle(Nodes());
+  for (const PartSet& node : Nodes()) {
+    auto [parts, result] =
+        SettledRun().ReadSettleRecord(SettledRun().SettleRecord(node), "benchmark");
+    settled.Adopt(parts, std::make_shared<const asmv::sim::StabilityResult>(std::move(result)));
+  }
   for (auto _ : state) {
     state.PauseTiming();
     asmv::sim::SequenceValidator validator = settled;  // nothing judged yet
     state.ResumeTiming();
     benchmark::DoNotOptimize(validator.Outcomes(Lattice()));
   }
-  state.counters["us_per_transition"] = benchmark::Counter(
-      static_cast<double>(Lattice().transition_count()) / 1e6,
+  state.counters["s_per_transition"] = benchmark::Counter(
+      static_cast<double>(Lattice().transition_count()),
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.counters["transitions"] = static_cast<double>(Lattice().transition_count());
 }
@@ -111,8 +116,8 @@ void BM_PlacementRecords(benchmark::State& state) {
     // the figure is the judgement's (BM_JudgeLattice) plus this.
     count = AllRecords(SettledRun()).size();
   }
-  state.counters["us_per_transition"] = benchmark::Counter(
-      static_cast<double>(count) / 1e6,
+  state.counters["s_per_transition"] = benchmark::Counter(
+      static_cast<double>(count),
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
@@ -123,24 +128,26 @@ void BM_AdoptPlacementRecords(benchmark::State& state) {
       SettledRun().AdoptPlacementRecord(record, "benchmark");
     }
   }
-  state.counters["us_per_transition"] = benchmark::Counter(
-      static_cast<double>(records.size()) / 1e6,
+  state.counters["s_per_transition"] = benchmark::Counter(
+      static_cast<double>(records.size()),
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 void BM_Finish(benchmark::State& state) {
   SettledRun().Finish();  // judges everything once
   for (auto _ : state) benchmark::DoNotOptimize(SettledRun().Finish());
-  state.counters["us_per_transition"] = benchmark::Counter(
-      static_cast<double>(Lattice().transition_count()) / 1e6,
+  state.counters["s_per_transition"] = benchmark::Counter(
+      static_cast<double>(Lattice().transition_count()),
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
-BENCHMARK(BM_SettleLattice)->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK(BM_JudgeLattice)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_PlacementRecords)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_AdoptPlacementRecords)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Finish)->Unit(benchmark::kMillisecond);
+// Settles run on a worker thread: CPU time is the process's, so that the figures hold on a
+// loaded machine too.
+BENCHMARK(BM_SettleLattice)->Unit(benchmark::kMillisecond)->Iterations(1)->MeasureProcessCPUTime();
+BENCHMARK(BM_JudgeLattice)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
+BENCHMARK(BM_PlacementRecords)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
+BENCHMARK(BM_AdoptPlacementRecords)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
+BENCHMARK(BM_Finish)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 
 }  // namespace
 
