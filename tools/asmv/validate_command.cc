@@ -237,7 +237,9 @@ void PrintValidation(const run::ValidationOutputs& outputs, const PrintOptions& 
 }
 
 void AddListLimitOption(CLI::App* command, uint64_t& list_limit, const std::string& help) {
-  command->add_option("--list-limit", list_limit, help)->capture_default_str()->check(NonNegative());
+  command->add_option("--list-limit", list_limit, help)
+      ->capture_default_str()
+      ->check(NonNegative());
 }
 
 void AddValidateCommand(CLI::App& app) {
