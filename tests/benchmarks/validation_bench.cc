@@ -10,10 +10,11 @@
 //   s_per_transition: CPU time per placement judged.
 // BM_PlacementRecords: what a rank other than 0 adds per transition under mpirun: the
 //   judgement and its record (ValidationRun::PlacementRecords). s_per_transition.
-// BM_AdoptPlacementRecords: what rank 0 spends per transition another rank judged: reading
-//   the record back and keeping it (ValidationRun::AdoptPlacementRecord). s_per_transition.
-// BM_Finish: rank 0's own work once everything is settled and judged: counting by first
-//   failure, the rows of the 840 sequences and lattice.jsonl (ValidationRun::Finish).
+// BM_AdoptPlacementRecords: what rank 0 spends per transition another rank judged: parsing
+//   the record's text and keeping it (ValidationRun::AdoptPlacementRecord). s_per_transition.
+// BM_Finish: rank 0's own work once everything is settled and judged, for --all past the
+//   list limit: counting by first failure, summary.json and the rows of lattice.jsonl
+//   (ValidationRun::Finish).
 //   s_per_transition: its CPU time over the transitions.
 
 #include <benchmark/benchmark.h>
@@ -40,6 +41,7 @@ asmv::run::ValidationRun& SettledRun() {
     asmv::run::ValidationRequest request;
     request.scene_path = Pendulum();
     request.jobs = 2;  // the same settles for any number of threads
+    request.list_limit = 0;  // no row per sequence: Finish() is the lattice's work alone
     auto* made = new asmv::run::ValidationRun(request);
     made->Settle(made->Unsettled());
     return made;
@@ -122,10 +124,11 @@ void BM_PlacementRecords(benchmark::State& state) {
 }
 
 void BM_AdoptPlacementRecords(benchmark::State& state) {
-  const std::vector<asmv::run::Json> records = AllRecords(SettledRun());
+  std::vector<std::string> records;  // as they cross the wire
+  for (const asmv::run::Json& record : AllRecords(SettledRun())) records.push_back(record.dump());
   for (auto _ : state) {
-    for (const asmv::run::Json& record : records) {
-      SettledRun().AdoptPlacementRecord(record, "benchmark");
+    for (const std::string& record : records) {
+      SettledRun().AdoptPlacementRecord(asmv::run::Json::parse(record), "benchmark");
     }
   }
   state.counters["s_per_transition"] = benchmark::Counter(
