@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <filesystem>
 #include <random>
 #include <set>
 
@@ -162,8 +163,20 @@ TraceTask SynthesizeTask(const KeyframeTask& task, double rate_hz, const HandNoi
 
 }  // namespace
 
+namespace {
+KeyframeFile KeyframesFromYaml(const YamlFile& file, const std::string& path);
+}  // namespace
+
 KeyframeFile LoadKeyframes(const std::string& path) {
-  const YamlFile file = YamlFile::Load(path);
+  return KeyframesFromYaml(YamlFile::Load(path), path);
+}
+
+KeyframeFile ParseKeyframes(std::string_view text, const std::string& path) {
+  return KeyframesFromYaml(YamlFile::Parse(text, path), path);
+}
+
+namespace {
+KeyframeFile KeyframesFromYaml(const YamlFile& file, const std::string& path) {
   const YAML::Node& root = file.root();
   file.RejectUnknownKeys(root, {"version", "rate_hz", "seed", "noise", "tasks"});
   KeyframeFile result;
@@ -210,6 +223,7 @@ KeyframeFile LoadKeyframes(const std::string& path) {
   }
   return result;
 }
+}  // namespace
 
 Trace SynthesizeTrace(const KeyframeFile& keyframes, const SynthOptions& options) {
   const double rate_hz = options.rate_hz.value_or(keyframes.rate_hz);
@@ -232,6 +246,19 @@ Trace SynthesizeTrace(const KeyframeFile& keyframes, const SynthOptions& options
                                          options.csv_prefix + task.part + ".csv"));
   }
   return trace;
+}
+
+std::vector<std::pair<std::string, std::string>> SynthesizedTraceFiles(
+    const KeyframeFile& keyframes, SynthOptions options, const std::string& trace_path) {
+  const std::filesystem::path output(trace_path);
+  options.csv_prefix = output.stem().string() + "_";
+  const Trace trace = SynthesizeTrace(keyframes, options);
+  std::vector<std::pair<std::string, std::string>> files;
+  for (const TraceTask& task : trace.tasks) {
+    files.emplace_back((output.parent_path() / task.samples_file).string(), FormatTraceCsv(task));
+  }
+  files.emplace_back(trace_path, FormatTraceYaml(trace));
+  return files;
 }
 
 }  // namespace asmv::sim

@@ -9,6 +9,8 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "sim/trace.h"
@@ -58,6 +60,9 @@ struct KeyframeFile {
 /// missing task field, fewer than 2 keyframes, times not increasing, a non-positive rate, a
 /// negative noise amplitude, a part listed twice.
 KeyframeFile LoadKeyframes(const std::string& path);
+/// A keyframe file's `text`, read as LoadKeyframes reads the file at `path` (which names it
+/// in messages and is the result's path).
+KeyframeFile ParseKeyframes(std::string_view text, const std::string& path);
 
 /// Command-line overrides of the file's settings.
 struct SynthOptions {
@@ -78,5 +83,12 @@ struct SynthOptions {
 /// trace, to the bit. Throws asmv::Error naming the keyframe file when the trace would have
 /// more than `options.max_samples` samples.
 Trace SynthesizeTrace(const KeyframeFile& keyframes, const SynthOptions& options = {});
+
+/// The files of the trace of `keyframes` to be written at `trace_path`, as (path, bytes): its
+/// CSVs beside it, named after it (trace.yaml -> trace_<part>.csv; `options.csv_prefix` is
+/// replaced by that), then the YAML that points at them, last, so that WriteFilesAtomically
+/// leaves an earlier trace and its CSVs as they were when it fails. Throws as SynthesizeTrace.
+std::vector<std::pair<std::string, std::string>> SynthesizedTraceFiles(
+    const KeyframeFile& keyframes, SynthOptions options, const std::string& trace_path);
 
 }  // namespace asmv::sim

@@ -32,7 +32,7 @@ struct Taught {
   std::string plan_out;
 };
 
-// scene init, teach auto, trace synth and plan in a fresh folder.
+// scene init, teach auto (which writes the trace too) and plan in a fresh folder.
 Taught TeachAndPlan(const std::vector<std::string>& init_args) {
   const std::string dir = testing::MakeTempDir();
   Taught taught;
@@ -46,9 +46,6 @@ Taught TeachAndPlan(const std::vector<std::string>& init_args) {
   const auto teach = RunAsmv({"teach", "auto", taught.file});
   EXPECT_EQ(teach.exit_code, 0) << teach.err;
   std::cout << teach.out;  // the order, removals, grasps and the time taken, as figures
-  const auto synth =
-      RunAsmv({"trace", "synth", dir + "/keyframes.yaml", "-o", dir + "/trace.yaml"});
-  EXPECT_EQ(synth.exit_code, 0) << synth.err;
   const auto plan = RunAsmv({"plan", taught.file});
   EXPECT_EQ(plan.exit_code, 0) << plan.out << plan.err;
   std::cout << plan.out;
@@ -167,10 +164,15 @@ TEST(TeachAutoTest, ABlockUnderARoofLeavesSidewaysThenUp) {
         "approaching along [-1, 0, 0]"}) {
     EXPECT_THAT(teach.out, HasSubstr(expected));
   }
-  // The replay follows it: every sample reached, the block released onto the tray.
+  // teach auto wrote the trace: the one `trace synth` makes from the keyframe file.
+  const std::string taught_yaml = testing::ReadFile(dir + "/trace.yaml");
+  const std::string taught_csv = testing::ReadFile(dir + "/trace_block.csv");
   const auto synth =
       RunAsmv({"trace", "synth", dir + "/keyframes.yaml", "-o", dir + "/trace.yaml"});
   ASSERT_EQ(synth.exit_code, 0) << synth.err;
+  EXPECT_EQ(testing::ReadFile(dir + "/trace.yaml"), taught_yaml);
+  EXPECT_EQ(testing::ReadFile(dir + "/trace_block.csv"), taught_csv);
+  // The replay follows it: every sample reached, the block released onto the tray.
   const auto plan = RunAsmv({"plan", dir + "/scene.yaml"});
   EXPECT_EQ(plan.exit_code, 0) << plan.out << plan.err;
   EXPECT_THAT(plan.out, HasSubstr("block.on_tray -> tray.mate_block"));

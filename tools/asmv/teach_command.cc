@@ -5,10 +5,13 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "sim/scene.h"
 #include "sim/scene_writer.h"
 #include "sim/teach_auto.h"
+#include "sim/trace_synth.h"
 #include "tools/asmv/cache_dir.h"
 #include "tools/asmv/commands.h"
 #include "tools/base/atomic_file.h"
@@ -65,8 +68,15 @@ void RunTeachAuto(const TeachArguments& args) {
   write.header_comments = {
       "Scene taught by `asmv teach auto`: parts in insertion order, robot, mates",
       "turned so that each part mates onto parts inserted before it."};
-  WriteFilesAtomically({{keyframes, sim::FormatKeyframesYaml(taught.keyframes, comments)},
-                        {scene.path, sim::FormatSceneYaml(taught.scene, write)}});
+  // The trace a demonstration of these keyframes would give, as `asmv trace synth` makes it
+  // from the keyframe file (read back, so the numbers are the file's to the bit), so that
+  // `asmv plan` and `asmv run` can follow at once. The scene file last: it points at the rest.
+  const std::string keyframes_yaml = sim::FormatKeyframesYaml(taught.keyframes, comments);
+  std::vector<std::pair<std::string, std::string>> files = sim::SynthesizedTraceFiles(
+      sim::ParseKeyframes(keyframes_yaml, keyframes), {}, taught.scene.trace_path);
+  files.insert(files.begin(), {keyframes, keyframes_yaml});
+  files.emplace_back(scene.path, sim::FormatSceneYaml(taught.scene, write));
+  WriteFilesAtomically(files);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   std::cout << "taught " << taught.keyframes.tasks.size() << " parts in " << Fixed(seconds, 1)
@@ -74,7 +84,8 @@ void RunTeachAuto(const TeachArguments& args) {
   for (const sim::KeyframeTask& task : taught.keyframes.tasks) std::cout << " " << task.part;
   std::cout << "\n";
   for (size_t k = 2; k < comments.size(); ++k) std::cout << comments[k] << "\n";
-  std::cout << "wrote " << keyframes << " and " << scene.path << "\n";
+  std::cout << "wrote " << keyframes << ", " << taught.scene.trace_path << " (with its CSVs) and "
+            << scene.path << "\n";
 }
 
 }  // namespace

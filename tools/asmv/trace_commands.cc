@@ -31,19 +31,8 @@ void RunSynth(const SynthArguments& args) {
   options.seed = args.seed;
   options.rate_hz = args.rate_hz;
   options.max_samples = args.max_samples;
-  const std::filesystem::path output(args.output);
-  // CSVs beside the trace, named after it: trace.yaml -> trace_<part>.csv.
-  options.csv_prefix = output.stem().string() + "_";
-  const sim::Trace trace = sim::SynthesizeTrace(keyframes, options);
-  const std::filesystem::path folder = output.parent_path();
-  // All or nothing, the YAML that points at the CSVs last: a failed run leaves the earlier
-  // trace and its CSVs as they were.
-  std::vector<std::pair<std::string, std::string>> files;
-  for (const sim::TraceTask& task : trace.tasks) {
-    files.emplace_back((folder / task.samples_file).string(), sim::FormatTraceCsv(task));
-  }
-  files.emplace_back(args.output, sim::FormatTraceYaml(trace));
-  WriteFilesAtomically(files);
+  // All or nothing: a failed run leaves the earlier trace and its CSVs as they were.
+  WriteFilesAtomically(sim::SynthesizedTraceFiles(keyframes, options, args.output));
 }
 
 }  // namespace
