@@ -1,18 +1,16 @@
 #include "tools/validation_run/settle_journal.h"
 
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 
 #include "tools/base/error.h"
+#include "tools/base/file_read.h"
 
 namespace asmv::run {
 
 std::vector<std::pair<planner::PartSet, sim::StabilityResult>> ReadSettles(
     const std::string& path, const std::vector<std::string>& part_ids) {
   std::vector<std::pair<planner::PartSet, sim::StabilityResult>> settles;
-  std::ifstream in(path, std::ios::binary);
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string text = ReadFileBytes(path).value_or("");  // no journal: nothing settled
   int line = 0;
   for (size_t begin = 0, end; (end = text.find('\n', begin)) != std::string::npos; begin = end + 1) {
     const std::string where = path + ":" + std::to_string(++line);
@@ -38,8 +36,7 @@ void SettleJournal::Append(const report::Json& record) {
     // A line cut short by a kill would run into the next record: cut it off first.
     std::error_code missing;
     if (std::filesystem::file_size(path_, missing) > 0 && !missing) {
-      std::ifstream in(path_, std::ios::binary);
-      const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      const std::string text = ReadFileBytes(path_).value_or("");
       const size_t whole = text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1;
       std::error_code error;
       if (whole < text.size()) std::filesystem::resize_file(path_, whole, error);
