@@ -150,15 +150,11 @@ TEST(StabilityTest, FactoryRoundPegRestsInItsHole) {
   }
 }
 
-// A plate of many convex pieces with a slot through it (like the die-set's die holder), and
-// a thin strip lying across the slot: both are at rest where they are set down, so both fall
-// asleep once they have been slow for the sleeping time (0.1 s), a few steps after the start.
-// Every piece's top face is an octagon: under the strip, more equally deep corners than a
-// patch keeps.
 // The same beam on a plate of 10 slabs across it (a body of many pieces, whose contact
 // points with the beam and with the table are merged into one patch per normal): the beam
-// rests on five slabs, and the patch must span all of them out to the plate's edge at
-// x = 0. It rests with its centre of mass 2 mm inside the edge and tips 2 mm past it.
+// rests on six slabs (the last by 2 mm when inside the edge), and the patch must span them
+// out to the plate's edge at x = 0. It rests with its centre of mass 2 mm inside the edge
+// and tips 2 mm past it.
 class BeamOnManyPiecesTest : public ::testing::TestWithParam<double> {};
 
 TEST_P(BeamOnManyPiecesTest, TipsExactlyWhenTheCentreOfMassIsPastThePlateEdge) {
@@ -195,6 +191,11 @@ TEST_P(BeamOnManyPiecesTest, TipsExactlyWhenTheCentreOfMassIsPastThePlateEdge) {
 INSTANTIATE_TEST_SUITE_P(InsideAndPastTheEdge, BeamOnManyPiecesTest,
                          ::testing::Values(-0.002, 0.002));
 
+// A plate of many convex pieces with a slot through it (like the die-set's die holder), and
+// a thin strip lying across the slot: both are at rest where they are set down, so both fall
+// asleep once they have been slow for the sleeping time (0.1 s), a few steps after the start.
+// Every piece's top face is an octagon: under the strip, more equally deep corners than a
+// patch keeps.
 TEST(StabilityTest, StripAcrossASlottedPlateOfManyPiecesFallsAsleep) {
   const double kSlotHalf = 0.015, kPlateHalfX = 0.12, kPlateY = 0.15, kPlateZ = 0.03;
   DynamicBodySpec plate =

@@ -69,9 +69,14 @@ int Lines(const std::string& path) {
 void ExpectSameResults(const std::string& expected_dir, const std::string& dir) {
   for (const char* file : kComparedFiles) {
     const std::string expected = testing::ReadFile(expected_dir + "/" + file);
-    // sequences.jsonl is empty past the list limit; the file is there all the same.
+    // sequences.jsonl is empty only past the list limit (the summary says so); the file is
+    // there all the same.
     ASSERT_TRUE(fs::exists(expected_dir + "/" + file)) << expected_dir << "/" << file;
-    ASSERT_TRUE(std::string(file) == "sequences.jsonl" || !expected.empty()) << file;
+    const bool not_listed =
+        testing::ReadFile(expected_dir + "/summary.json").find("\"not_listed\"") !=
+        std::string::npos;
+    ASSERT_TRUE((std::string(file) == "sequences.jsonl" && not_listed) || !expected.empty())
+        << file;
     EXPECT_EQ(expected, testing::ReadFile(dir + "/" + file)) << dir << "/" << file;
   }
 }

@@ -76,6 +76,7 @@ void RunTeachAuto(const TeachArguments& args) {
       sim::ParseKeyframes(keyframes_yaml, keyframes), {}, taught.scene.trace_path);
   files.insert(files.begin(), {keyframes, keyframes_yaml});
   files.emplace_back(scene.path, sim::FormatSceneYaml(taught.scene, write));
+  const bool replaces_trace = fs::exists(taught.scene.trace_path);
   WriteFilesAtomically(files);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -86,6 +87,10 @@ void RunTeachAuto(const TeachArguments& args) {
   for (size_t k = 2; k < comments.size(); ++k) std::cout << comments[k] << "\n";
   std::cout << "wrote " << keyframes << ", " << taught.scene.trace_path << " (with its CSVs) and "
             << scene.path << "\n";
+  if (replaces_trace) {
+    std::cout << "the scene's earlier trace " << taught.scene.trace_path
+              << " is replaced by the taught one\n";
+  }
 }
 
 }  // namespace

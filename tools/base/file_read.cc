@@ -2,7 +2,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 namespace asmv {
 
@@ -11,10 +10,15 @@ std::optional<std::string> ReadFileBytes(const std::string& path) {
   if (std::filesystem::is_directory(path, error)) return std::nullopt;
   std::ifstream in(path, std::ios::binary);
   if (!in) return std::nullopt;
-  std::ostringstream bytes;
-  bytes << in.rdbuf();  // an empty file sets failbit on `bytes`, not an error
+  std::string bytes;
+  char buffer[1 << 16];
+  // read() sets failbit (with eofbit) at the end of the file and badbit on a read error.
+  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
+    bytes.append(buffer, static_cast<size_t>(in.gcount()));
+    if (in.eof() || in.bad()) break;
+  }
   if (in.bad()) return std::nullopt;
-  return std::move(bytes).str();
+  return bytes;
 }
 
 }  // namespace asmv

@@ -71,7 +71,7 @@ struct DistributionStats {
   /// Placements judged by each rank and adopted by rank 0 (rank 0's own: 0; it judges what
   /// is left when it finishes, run.json's placements_judged).
   std::vector<size_t> judged_by_rank;
-  double mean_settle_s = 0;             ///< measured mean wall time of one settle (s)
+  double mean_settle_s = 0;  ///< measured mean wall time of one settle and its placements (s)
   double wall_s = 0;                    ///< wall time from the first chunk to the last result (s)
 };
 
