@@ -149,10 +149,12 @@ TEST(InferMatesTest, ShaftInABoreWithClearanceIsACoaxialFit) {
   const Vector3d z = mate.X_AF.linear().col(2);
   constexpr double kFitAxisTolerance = 1e-6;  // least-squares fits over 64-gons
   EXPECT_NEAR(z.z(), 1, kFitAxisTolerance);
-  EXPECT_NEAR(mate.X_AF.translation().x(), 0, 1e-6);
-  EXPECT_NEAR(mate.X_AF.translation().y(), 0, 1e-6);
+  constexpr double kFitCentreTolerance_m = 1e-6;  // the same fits, over a 10 mm radius
+  EXPECT_NEAR(mate.X_AF.translation().x(), 0, kFitCentreTolerance_m);
+  EXPECT_NEAR(mate.X_AF.translation().y(), 0, kFitCentreTolerance_m);
   // On the axis half-way up the bore (z 0..30 mm), to within a sampling spacing.
-  EXPECT_NEAR(mate.X_AF.translation().z(), 0.015, 5e-4);
+  constexpr double kSamplingSpacing_m = 5e-4;
+  EXPECT_NEAR(mate.X_AF.translation().z(), 0.015, kSamplingSpacing_m);
   // Every sample of a 64-gon's facets lies between its apothem, R cos(pi/64), and R from the
   // axis: the radii within R (1 - cos(pi/64)) = 0.012 mm of 9.75 and 10 mm, the clearance
   // within the larger of the two, 0.012 mm, of 0.25 mm.

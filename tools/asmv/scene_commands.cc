@@ -94,8 +94,13 @@ struct UnitChoice {
 // none is, the one nearest to plausible (by ratio). The volume changes a thousandfold from mm
 // to cm and a millionfold from cm to m while the plausible range spans a millionfold, so at
 // most two readings are plausible (mm and cm, or m and cm at the range's edge); a 20 mm cube
-// is then read in mm, not as a 20 cm one, and ASAP's beams (30 cubic units) in cm.
+// is then read in mm, not as a 20 cm one, and ASAP's parts (11 to 34 cubic units) in cm.
 UnitChoice InferUnit(double volume) {
+  if (!(volume > 0)) {
+    return {sim::LengthUnit::kMillimetre,
+            "the parts' vertices span no volume (every mesh is flat), so their size says "
+            "nothing: mm, what CAD systems export"};
+  }
   const sim::LengthUnit order[] = {sim::LengthUnit::kMillimetre, sim::LengthUnit::kMetre,
                                    sim::LengthUnit::kCentimetre};
   sim::LengthUnit unit = order[0];
