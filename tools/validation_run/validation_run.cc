@@ -69,6 +69,13 @@ const char* SelectionName(SequenceSelection::Kind kind) {
   return "?";
 }
 
+namespace {
+// Whether `total` sequences are few enough to list one by one under `list_limit`.
+bool Listable(const mpz_class& total, uint64_t list_limit) {
+  return total <= mpz_class(static_cast<unsigned long>(list_limit));
+}
+}  // namespace
+
 std::vector<SelectedSequence> SelectSequences(const SequenceSelection& selection,
                                               const planner::SequenceIndex& index,
                                               const planner::AssemblyTree& tree,
@@ -105,8 +112,7 @@ std::vector<SelectedSequence> SelectSequences(const SequenceSelection& selection
       }
       break;
     case Kind::kAll: {
-      if (index.total() > mpz_class(static_cast<unsigned long>(list_limit)))
-        break;  // counted, not listed
+      if (!Listable(index.total(), list_limit)) break;  // counted, not listed
       auto cursor = tree.Begin();
       for (mpz_class rank = 0; !cursor.done(); ++rank) {
         selected.push_back({rank, {cursor.sequence().begin(), cursor.sequence().end()}});
@@ -143,7 +149,7 @@ ValidationRun::ValidationRun(ValidationRequest request) : request_(std::move(req
     request_.selection.sample = static_cast<int>(request_.sample_above);
   }
   const bool all = request_.selection.kind == SequenceSelection::Kind::kAll;
-  listed_ = !all || index_->total() <= mpz_class(static_cast<unsigned long>(request_.list_limit));
+  listed_ = !all || Listable(index_->total(), request_.list_limit);
   selected_ =
       SelectSequences(request_.selection, *index_, *tree_, plan_->parts, request_.list_limit);
   for (size_t k = 0; k < plan_->parts.size(); ++k)
