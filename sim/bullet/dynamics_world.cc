@@ -16,6 +16,7 @@
 #include <array>
 #include <cmath>
 #include <initializer_list>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <memory>
@@ -728,6 +729,25 @@ class MergingSolver : public btSequentialImpulseConstraintSolver {
     return residual;
   }
 
+  // Forgets the points held for body pairs that no longer touch (no point of theirs within
+  // the contact processing threshold in any of `dispatcher`'s manifolds), after a step.
+  void ForgetApart(const btCollisionDispatcher& dispatcher) {
+    if (held_.empty()) return;
+    std::set<std::pair<int, int>> touching;
+    for (int i = 0; i < dispatcher.getNumManifolds(); ++i) {
+      const btPersistentManifold* m = dispatcher.getManifoldByIndexInternal(i);
+      for (int k = 0; k < m->getNumContacts(); ++k) {
+        if (m->getContactPoint(k).getDistance() <= m->getContactProcessingThreshold()) {
+          touching.insert({m->getBody0()->getUserIndex(), m->getBody1()->getUserIndex()});
+          break;
+        }
+      }
+    }
+    for (auto it = held_.begin(); it != held_.end();) {
+      it = touching.count(it->first) ? std::next(it) : held_.erase(it);
+    }
+  }
+
  private:
   // A point a merged patch keeps, on body 1 (its Bullet frame, mm; the normal as a unit
   // vector in that frame).
@@ -741,17 +761,25 @@ class MergingSolver : public btSequentialImpulseConstraintSolver {
     solved_.clear();
     copies_.clear();
     left_out_.clear();
-    // Manifolds by body pair, the pairs in the order they first appear.
-    std::vector<std::vector<btPersistentManifold*>> pairs;
-    std::map<std::pair<const btCollisionObject*, const btCollisionObject*>, size_t> index;
+    // Manifolds by body pair, the pairs in the order they first appear (an island has few
+    // body pairs: a linear search).
+    size_t num_pairs = 0;
     for (int i = 0; i < num_manifolds; ++i) {
       btPersistentManifold* m = manifolds[i];
-      const auto [it, added] = index.try_emplace({m->getBody0(), m->getBody1()}, pairs.size());
-      if (added) pairs.emplace_back();
-      pairs[it->second].push_back(m);
+      size_t p = 0;
+      while (p < num_pairs && (pairs_[p][0]->getBody0() != m->getBody0() ||
+                               pairs_[p][0]->getBody1() != m->getBody1())) {
+        ++p;
+      }
+      if (p == num_pairs) {
+        if (num_pairs == pairs_.size()) pairs_.emplace_back();
+        pairs_[num_pairs++].clear();
+      }
+      pairs_[p].push_back(m);
     }
     size_t used = 0;
-    for (const std::vector<btPersistentManifold*>& pair : pairs) {
+    for (size_t p = 0; p < num_pairs; ++p) {
+      const std::vector<btPersistentManifold*>& pair = pairs_[p];
       if (pair.size() == 1 || !MergePair(pair, used)) {
         solved_.insert(solved_.end(), pair.begin(), pair.end());
       }
@@ -837,6 +865,7 @@ class MergingSolver : public btSequentialImpulseConstraintSolver {
     return true;
   }
 
+  std::vector<std::vector<btPersistentManifold*>> pairs_;  // manifolds by body pair, reused
   std::vector<btPersistentManifold*> solved_;                          // what the solver gets
   std::vector<std::unique_ptr<btPersistentManifold>> pool_;            // merged patches, reused
   std::vector<std::pair<btManifoldPoint*, btManifoldPoint*>> copies_;  // source, merged
@@ -1152,6 +1181,7 @@ void DynamicsWorld::Step() {
   // maxSubSteps 0: exactly one step of exactly time_step_s (no accumulator, no
   // interpolation of motion states).
   impl_->world.stepSimulation(impl_->settings.time_step_s, 0);
+  impl_->solver.ForgetApart(impl_->dispatcher);
   ++impl_->steps;
   impl_->UpdateSleeping();
 }
