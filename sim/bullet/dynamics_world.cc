@@ -108,12 +108,17 @@ constexpr bool kDeterministicOverlappingPairs = true;
 // body trembling above the sleeping speed. A patch is recomputed only when the pair has moved
 // relative to each other by more than kPatchReuseMm or turned by more than kPatchReuseRad
 // since it was made; until then its points, tracked on both bodies, stand (Bullet refreshes
-// their positions and depths every step). The distance is a tenth of the linear slop: no
-// point enters or leaves the contact breaking threshold unnoticed by more than that.
+// their positions and depths every step). The distance is the linear slop: no point enters
+// the contact unnoticed by more than the penetration the solver leaves alone anyway, and a
+// point that was beyond the breaking threshold (20 times that) cannot reach the surface
+// before the patch is made again; the turn moves a point 10 mm from a piece's centre as far.
+// A tenth of both (0.1 um, 1e-5 rad) recomputed the patches of a body still above the
+// sleeping speed (0.2 um per 2 ms step) at nearly every step, and the pendulum's settles
+// took twice the CPU time for the same verdicts.
 constexpr double kPatchHoldSpan = 0.99;
 constexpr double kPatchHoldDepthMm = 1e-4;
-constexpr double kPatchReuseMm = 1e-4;
-constexpr double kPatchReuseRad = 1e-5;
+constexpr double kPatchReuseMm = 1e-3;
+constexpr double kPatchReuseRad = 1e-4;
 // Merged patches (MergingSolver). The contact points of a body pair, over all its pairs of
 // pieces, are grouped by normal and each group of more than kMergedPatchPoints is reduced to
 // that many for the solver. Normals within kMergeNormalRad (0.57 degree) are one group: the
