@@ -514,11 +514,24 @@ struct Motion {
   double distance_mm = 0;
   double turn = 0;
 };
-Motion MotionBetween(const btTransform& X_01_then, const btTransform& X_01_now,
-                     const btConvexShape& s1) {
+// The bounding sphere of a shape in its own frame (mm), found once per shape.
+struct BoundingSphere {
+  const btCollisionShape* of = nullptr;
   btVector3 centre;
-  btScalar radius;
-  s1.getBoundingSphere(centre, radius);
+  btScalar radius = 0;
+
+  const BoundingSphere& For(const btCollisionShape& shape) {
+    if (of != &shape) {
+      shape.getBoundingSphere(centre, radius);
+      of = &shape;
+    }
+    return *this;
+  }
+};
+Motion MotionBetween(const btTransform& X_01_then, const btTransform& X_01_now,
+                     const BoundingSphere& sphere1) {
+  const btVector3& centre = sphere1.centre;
+  const btScalar radius = sphere1.radius;
   const btMatrix3x3 dR = X_01_now.getBasis() - X_01_then.getBasis();
   double frobenius2 = 0;
   for (int r = 0; r < 3; ++r) frobenius2 += dR[r].length2();
@@ -531,12 +544,13 @@ Motion MotionBetween(const btTransform& X_01_then, const btTransform& X_01_now,
 
 class Separation {
  public:
-  // True when the shapes at X_W0 and X_W1 are provably more than `reach` mm apart.
+  // True when the shapes at X_W0 and X_W1 are provably more than `reach` mm apart (`sphere1`:
+  // shape 1's bounding sphere).
   bool Apart(const btConvexShape& s0, const btTransform& X_W0, const btConvexShape& s1,
-             const btTransform& X_W1, double reach) {
+             const btTransform& X_W1, const BoundingSphere& sphere1, double reach) {
     if (!known_) return false;
     const btTransform X_01 = X_W0.inverseTimes(X_W1);
-    if (gap_ - MotionBetween(X_01_, X_01, s1).distance_mm > reach) return true;
+    if (gap_ - MotionBetween(X_01_, X_01, sphere1).distance_mm > reach) return true;
     const double gap = Gap(s0, X_W0, s1, X_W1, X_W0.getBasis() * axis0_);
     if (gap > reach) {
       gap_ = gap;
@@ -619,14 +633,15 @@ class PatchAlgorithm : public btCollisionAlgorithm {
              s0.getMargin() + s1.getMargin() + kRoundingMm;
     };
     if (manifold_ && manifold_->getNumContacts() == 0 &&
-        separation_.Apart(s0, b0->getWorldTransform(), s1, b1->getWorldTransform(), reach())) {
+        separation_.Apart(s0, b0->getWorldTransform(), s1, b1->getWorldTransform(),
+                          sphere1_.For(s1), reach())) {
       return;
     }
     const btTransform X_01 = b0->getWorldTransform().inverseTimes(b1->getWorldTransform());
     // A patch the pair has barely moved from stands (kPatchReuseMm): its points are only
     // refreshed. One that lost a point to the refresh is recomputed.
     if (manifold_ && patch_points_ > 0 && manifold_->getNumContacts() == patch_points_) {
-      const Motion motion = MotionBetween(patch_X_01_, X_01, s1);
+      const Motion motion = MotionBetween(patch_X_01_, X_01, sphere1_.For(s1));
       if (motion.distance_mm < kPatchReuseMm && motion.turn < kPatchReuseRad) {
         out->setPersistentManifold(manifold_);
         out->refreshContactPoints();
@@ -673,6 +688,7 @@ class PatchAlgorithm : public btCollisionAlgorithm {
   int patch_points_ = 0;                      // points of the last patch computed
   btTransform patch_X_01_;                    // the relative pose it was computed at
   Separation separation_;
+  BoundingSphere sphere1_;  // of shape 1
 };
 
 // Gives every contact manifold the same breaking threshold (Bullet's is relative to the
@@ -798,9 +814,9 @@ class MergingSolver : public btSequentialImpulseConstraintSolver {
     const btCollisionObject* body1 = pair[0]->getBody1();
     const std::pair<int, int> key{body0->getUserIndex(), body1->getUserIndex()};
     // The points the solver would use (Bullet's condition), grouped by normal.
-    std::vector<btManifoldPoint*> sources;
-    std::vector<std::vector<int>> groups;
-    std::vector<std::vector<PatchPoint>> group_points;
+    std::vector<btManifoldPoint*>& sources = sources_;
+    sources.clear();
+    size_t num_groups = 0;  // groups_[0, num_groups) and group_points_ alike are in use
     bool reduce = false;
     for (btPersistentManifold* m : pair) {
       for (int k = 0; k < m->getNumContacts(); ++k) {
@@ -809,18 +825,23 @@ class MergingSolver : public btSequentialImpulseConstraintSolver {
         const int i = static_cast<int>(sources.size());
         sources.push_back(&cp);
         size_t g = 0;
-        while (g < groups.size() && group_points[g][0].normal_on_b.dot(cp.m_normalWorldOnB) <
-                                        std::cos(kMergeNormalRad)) {
+        while (g < num_groups && group_points_[g][0].normal_on_b.dot(cp.m_normalWorldOnB) <
+                                     std::cos(kMergeNormalRad)) {
           ++g;
         }
-        if (g == groups.size()) {
-          groups.emplace_back();
-          group_points.emplace_back();
+        if (g == num_groups) {
+          if (num_groups == groups_.size()) {
+            groups_.emplace_back();
+            group_points_.emplace_back();
+          }
+          groups_[g].clear();
+          group_points_[g].clear();
+          ++num_groups;
         }
-        groups[g].push_back(i);
-        group_points[g].push_back(
+        groups_[g].push_back(i);
+        group_points_[g].push_back(
             {cp.m_normalWorldOnB, cp.getPositionWorldOnB(), cp.getDistance()});
-        reduce = reduce || groups[g].size() > kMergedPatchPoints;
+        reduce = reduce || groups_[g].size() > kMergedPatchPoints;
       }
     }
     if (!reduce) {
@@ -834,8 +855,8 @@ class MergingSolver : public btSequentialImpulseConstraintSolver {
     std::vector<Kept>& kept = held_[key];
     kept.clear();
     std::vector<bool> chosen(sources.size(), false);
-    for (size_t g = 0; g < groups.size(); ++g) {
-      const std::vector<PatchPoint>& points = group_points[g];
+    for (size_t g = 0; g < num_groups; ++g) {
+      const std::vector<PatchPoint>& points = group_points_[g];
       std::vector<int> keep;
       if (points.size() <= kMergedPatchPoints) {
         for (int k = 0; k < static_cast<int>(points.size()); ++k) keep.push_back(k);
@@ -855,8 +876,8 @@ class MergingSolver : public btSequentialImpulseConstraintSolver {
       merged.setContactBreakingThreshold(pair[0]->getContactBreakingThreshold());
       merged.setContactProcessingThreshold(pair[0]->getContactProcessingThreshold());
       for (int k : keep) {
-        btManifoldPoint* source = sources[groups[g][k]];
-        chosen[groups[g][k]] = true;
+        btManifoldPoint* source = sources[groups_[g][k]];
+        chosen[groups_[g][k]] = true;
         const int slot = merged.addManifoldPoint(*source, /*isPredictive=*/true);
         copies_.emplace_back(source, &merged.getContactPoint(slot));
         kept.push_back({X_WB.invXform(points[k].point_on_b),
@@ -870,7 +891,12 @@ class MergingSolver : public btSequentialImpulseConstraintSolver {
     return true;
   }
 
-  std::vector<std::vector<btPersistentManifold*>> pairs_;  // manifolds by body pair, reused
+  // Lists reused from call to call: manifolds by body pair, and one pair's points the solver
+  // would use, their groups (indices into sources_) and the groups' points.
+  std::vector<std::vector<btPersistentManifold*>> pairs_;
+  std::vector<btManifoldPoint*> sources_;
+  std::vector<std::vector<int>> groups_;
+  std::vector<std::vector<PatchPoint>> group_points_;
   std::vector<btPersistentManifold*> solved_;                          // what the solver gets
   std::vector<std::unique_ptr<btPersistentManifold>> pool_;            // merged patches, reused
   std::vector<std::pair<btManifoldPoint*, btManifoldPoint*>> copies_;  // source, merged
