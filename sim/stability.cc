@@ -40,6 +40,31 @@ Eigen::AlignedBox3d DefaultWorkspace(const DynamicsWorld& world, const Stability
 
 std::string Quoted(const std::string& name) { return "'" + name + "'"; }
 
+// Collision shapes that overlap deeper than this at the start of a settle are named in the
+// cause of its verdict: a convex decomposition's pieces reach into free space by at most
+// its concavity threshold (0.05 mm by default), and exact contacts overlap by rounding only
+// (the shipped scenes' parts by at most 0.0004 mm), so a deeper overlap is the collision
+// model's, and the solver pushes it apart from the first step.
+constexpr double kNotedStartOverlapM = 0.05e-3;
+
+// The deepest overlap of each body with another one after the first step of a settle (the
+// overlaps it started with), and with which body.
+struct StartOverlap {
+  double depth_m = 0;
+  RigidBodyId with = -1;
+};
+
+std::vector<StartOverlap> StartOverlaps(const DynamicsWorld& world) {
+  std::vector<StartOverlap> overlaps(world.BodyCount());
+  for (const BodyContact& contact : world.Contacts()) {
+    const double depth = contact.points.front().depth_m;
+    for (const auto& [body, other] : {std::pair{contact.a, contact.b}, {contact.b, contact.a}}) {
+      if (depth > overlaps[body].depth_m) overlaps[body] = {depth, other};
+    }
+  }
+  return overlaps;
+}
+
 // How fast a body may seem to move over a rest window of `window_s` and still be at rest:
 // a body at rest at the window's start that accelerates uniformly at a shows a mean speed
 // of a window_s / 2 between the window's halves, and in the `remaining_s` from the window's
@@ -100,6 +125,18 @@ bool RestsOverWindow(const std::vector<RigidBodyState>& ring, size_t steps, doub
                               remaining_s, window_s) &&
          angular_speed <= AtRestSpeed((options.max_tilt_deg - b.max_tilt_deg) * kRadPerDeg,
                                       options.rest_angular_speed_rad_s, remaining_s, window_s);
+}
+
+// "; its collision shapes started 1.855 mm deep in those of '2', which the settle pushes
+// apart" for `body`'s start overlap (its shapes called `shapes`), or nothing when it is
+// shallower than kNotedStartOverlapM.
+std::string StartOverlapNote(const DynamicsWorld& world, const std::vector<StartOverlap>& overlaps,
+                             RigidBodyId body, const std::string& shapes) {
+  const StartOverlap& overlap = overlaps[body];
+  if (!(overlap.depth_m > kNotedStartOverlapM)) return "";
+  return "; " + shapes + " started " + Fixed(overlap.depth_m * kMmPerM, 3) +
+         " mm deep in those of " + Quoted(world.Name(overlap.with)) +
+         ", which the settle pushes apart";
 }
 
 }  // namespace
@@ -175,10 +212,12 @@ StabilityResult SettleWorld(DynamicsWorld& world, const StabilityOptions& option
       static_cast<size_t>(std::max<std::int64_t>(1, std::llround(options.rest_window_s / dt)));
   const double full_window_s = static_cast<double>(window_steps) * dt;
   std::vector<std::vector<RigidBodyState>> window(result.bodies.size());
+  std::vector<StartOverlap> start_overlaps;
   for (size_t i = 0; i < result.bodies.size(); ++i) window[i].assign(window_steps + 1, start[i]);
   for (std::int64_t k = 0; k < steps; ++k) {
     world.Step();
     ++result.steps;
+    if (result.steps == 1) start_overlaps = StartOverlaps(world);
     if ((result.divergence = world.CheckDivergence(limits))) break;
     if (watch.after_step) watch.after_step(world);
     for (size_t i = 0; i < result.bodies.size(); ++i) {
@@ -245,6 +284,12 @@ StabilityResult SettleWorld(DynamicsWorld& world, const StabilityOptions& option
     result.verdict = StabilityVerdict::kDiverged;
     result.cause = "the simulation diverged" + at + " (time step " + Shortest(result.time_step_s) +
                    " s): " + result.divergence->description;
+    RigidBodyId deepest = 0;
+    for (RigidBodyId id = 0; id < world.BodyCount(); ++id) {
+      if (start_overlaps[id].depth_m > start_overlaps[deepest].depth_m) deepest = id;
+    }
+    result.cause += StartOverlapNote(world, start_overlaps, deepest,
+                                     "the collision shapes of " + Quoted(world.Name(deepest)));
   } else if (result.first_moved >= 0) {
     const BodyDrift& b = result.bodies[result.first_moved];
     result.verdict = StabilityVerdict::kUnstable;
@@ -252,6 +297,7 @@ StabilityResult SettleWorld(DynamicsWorld& world, const StabilityOptions& option
                    " s, and ended " + Fixed(b.drift_m * kMmPerM, 3) + " mm and " +
                    Fixed(b.tilt_deg, 3) + " deg from its " +
                    (referenced[result.first_moved] ? watch.reference_name : std::string("start"));
+    result.cause += StartOverlapNote(world, start_overlaps, b.body, "its collision shapes");
   } else if (still_moving) {
     result.verdict = StabilityVerdict::kUnstable;
     result.cause = "the motion had not died out" + at + ": speeds up to " +

@@ -7,6 +7,7 @@
 #include <mutex>
 #include <thread>
 
+#include "sim/bullet/collision_world.h"
 #include "tools/base/error.h"
 #include "tools/base/number_format.h"
 
@@ -25,6 +26,29 @@ std::string StabilityCause(const StabilityResult& result) {
            ", time step " + Shortest(result.time_step_s) + " s)";
   }
   return result.cause;
+}
+
+// "; at their assembled poses the collision shapes of 1 reach 5.99 mm into the mesh of 3"
+// when the collision shapes of task `moving`'s part, at its assembled (final) pose, reach
+// into the mesh of task `obstacle`'s part there deeper than the scene's touch tolerance:
+// then the sweep met the collision model, not the taught path. Nothing when they do not, or
+// when the meshes are not loaded.
+std::string AssembledOverlapNote(const Scene& scene, const ReplayResult& replay, int moving,
+                                 int obstacle) {
+  const TaskReplay& p = replay.tasks[moving];
+  const TaskReplay& q = replay.tasks[obstacle];
+  const parts::TriangleMesh& mesh_Q = scene.parts[q.scene_part].mesh_P;
+  const auto& shapes_P = replay.part_shapes[p.scene_part];
+  if (mesh_Q.triangles.empty() || shapes_P.empty()) return "";
+  CollisionWorld world;
+  world.AddObstacle(q.part, mesh_Q, q.X_WP_final);
+  const BodyId body = world.AddMovingBody(p.part, shapes_P);
+  SweepOptions options;
+  options.touch_tolerance_m = scene.physics.touch_tolerance_m;
+  const std::vector<Penetration> overlaps = world.Penetrations(body, p.X_WP_final, {}, options);
+  if (overlaps.empty()) return "";
+  return "; at their assembled poses the collision shapes of " + p.part + " reach " +
+         Mm(overlaps.front().depth_m) + " into the mesh of " + q.part;
 }
 
 }  // namespace
@@ -300,6 +324,7 @@ const PlacementCheck& SequenceValidator::Check(const PartSet& before, planner::V
                          : task.part + "'s taught path") +
                   " runs into " + contact.obstacle + " at sample " +
                   std::to_string(contact.sample) + " (" + Mm(contact.depth_m) + " deep)";
+    if (!robot) check.cause += AssembledOverlapNote(*scene_, *replay_, part, obstacle);
     check.contact = std::move(contact);
     return checks_.emplace(std::move(key), std::move(check)).first->second;
   }

@@ -20,6 +20,7 @@ namespace {
 
 using namespace ::asmv::sim::testing;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 const double kDt = DynamicsSettings{}.time_step_s;
 
@@ -264,6 +265,39 @@ TEST(StabilityTest, HugeInitialOverlapDiverges) {
   ASSERT_TRUE(r.divergence);
   EXPECT_EQ(r.divergence->kind, DivergenceKind::kEnergyGrowth);
   EXPECT_THAT(r.cause, HasSubstr("energy"));
+  // The overlap the two started with is named (the lower id of the pair, equally deep in
+  // each other; Bullet's contact points of an overlap this deep are not its exact depth).
+  EXPECT_THAT(r.cause, HasSubstr("; the collision shapes of 'box0' started "));
+  EXPECT_THAT(r.cause, HasSubstr(" mm deep in those of 'box1', which the settle pushes apart"));
+}
+
+// A 10 mm steel cube sunk 1.5 mm into the top of a 200 x 200 x 40 mm slab on the table: the
+// solver pushes the overlap apart, lifting the cube 1.5 mm, past the 1 mm drift threshold, and
+// the cause says where that came from, with the overlap's depth (the clipped faces' exact
+// 1.5 mm). The energy gained, 7.85 g x g x 1.5 mm, is far below the allowance of lifting both
+// bodies 1 mm (12.57 kg x g x 1 mm), so the settle does not diverge. Resting on the slab
+// instead, the cube is stable and the cause empty; a cube in the air falls with no overlap
+// to name.
+TEST(StabilityTest, AnOverlapAtTheStartIsNamedInTheCause) {
+  const auto settle = [](double cube_bottom_z) {
+    return Settle({Table()},
+                  {BoxBody("slab", {0.2, 0.2, 0.04}, Translation(0, 0, 0.02)),
+                   BoxBody("cube", {0.01, 0.01, 0.01}, Translation(0, 0, cube_bottom_z + 0.005))});
+  };
+  const StabilityResult sunk = settle(0.04 - 0.0015);
+  ASSERT_EQ(sunk.verdict, StabilityVerdict::kUnstable) << sunk.cause;
+  ASSERT_GE(sunk.first_moved, 0);
+  EXPECT_EQ(sunk.bodies[sunk.first_moved].name, "cube");
+  EXPECT_THAT(sunk.cause, HasSubstr("'cube' moved first"));
+  EXPECT_THAT(sunk.cause,
+              HasSubstr("; its collision shapes started 1.500 mm deep in those of 'slab', which "
+                        "the settle pushes apart"));
+  const StabilityResult resting = settle(0.04);
+  EXPECT_EQ(resting.verdict, StabilityVerdict::kStable) << resting.cause;
+  EXPECT_EQ(resting.cause, "");
+  const StabilityResult falling = settle(0.06);
+  EXPECT_EQ(falling.verdict, StabilityVerdict::kUnstable);
+  EXPECT_THAT(falling.cause, Not(HasSubstr("collision shapes")));
 }
 
 // Two boxes resting on the table, one 3 mm beside its reference pose (pushed there before

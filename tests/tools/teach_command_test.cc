@@ -91,16 +91,46 @@ TEST(TeachAutoTest, AsapBeamIsTaughtBaseFirstThenPostsThenBeams) {
   // Every grasp was checked for reach along its whole path: the arm reaches every sample.
   EXPECT_EQ(unreachable, 0);
   EXPECT_EQ(diverged, 0);
-  // Physics refutes the taught sequence today, for reasons in the collision shapes rather
-  // than in the taught motion. Placing the second post (step 2), the settle finds the base
-  // '6' moving from its first step (0.23 mm and 0.04 degrees by the end, below the drift
-  // limits, so it is still moving at the end), as bodies whose shapes overlap at the start are
-  // pushed apart. And the convex pieces of the beam '1' (its decomposition stops at its work
-  // budget, 7% volume error) reach 6 mm into the mesh of post '3' at the assembled pose: teach
-  // auto allows an overlap the model has at the assembled pose when it never deepens, the
-  // sweeps of plan and validate do not, so that path is blocked (5.25 mm deep) in the one
-  // sequence that places '1' before its stability fails. The counts are not pinned until the
-  // collision shapes are.
+  // By hand, the product stands in every one of these orders: each post stands on the table
+  // through the base's seat (a 12.7 mm square foot, its centre of mass over it), and each beam
+  // (76.2 mm long) sits centred on its post's top, its centre of mass over the post's axis,
+  // not a cantilever. Physics refutes the orders for reasons in the collision shapes, measured
+  // at the assembled poses (docs/physics.md, "Overlaps at the start"):
+  // - the base '6' misses its decomposition's concavity threshold (0.52% volume error, also
+  //   at a 0.2 mm threshold), and two of its pieces reach 0.55 and 1.20 mm into the mesh of
+  //   post '2' in the seat at the post's foot; the pieces of '6' and '2' overlap 1.855 mm
+  //   there (those of '6' and '3', 0.0002 mm). The settle pushes that apart from its first
+  //   step: post '2' is lifted 1.4 mm, the base tilts 1.4 degrees, and each of the 5
+  //   sequences that places '2' before the beam '1' is unstable where '2' is placed.
+  //   A base held fixed would not stand it either: with the base 1000 times as heavy, '2' is
+  //   pushed 2.9 mm in the first step.
+  // - the beam '1' stops at its decomposition's work budget (7.05% volume error), and its
+  //   pieces reach 5.99 mm into the mesh of post '3' at the assembled pose: the one sequence
+  //   that places '1' before '2' (6 3 1 2 0) is blocked placing '1', by '3'.
+  // Snapping is exact (each part released 0.015 um and 1e-6 degree from its assembled pose),
+  // and exact contacts are not pushed (overlaps of 0.0002-0.0003 mm, under the 1 um slop).
+  EXPECT_EQ(valid, 0);
+  EXPECT_EQ(unstable, 5);
+  EXPECT_EQ(blocked, 1);
+  const std::regex row(R"(\n\d+\s+(\w+)\s+(\d+)\s+(\S+)\s+([^\n]*))");
+  int rows = 0;
+  for (std::sregex_iterator it(validate.out.begin(), validate.out.end(), row), end; it != end;
+       ++it, ++rows) {
+    const std::string verdict = (*it)[1], part = (*it)[3], cause = (*it)[4];
+    if (verdict == "unstable") {
+      EXPECT_EQ(part, "2") << cause;
+      EXPECT_THAT(cause, HasSubstr(" mm deep in those of '")) << cause;
+      EXPECT_THAT(cause,
+                  ::testing::AnyOf(HasSubstr("'2' moved first"), HasSubstr("'6' moved first")));
+    } else {
+      EXPECT_EQ(verdict, "blocked");
+      EXPECT_EQ(part, "1");
+      EXPECT_THAT(cause, HasSubstr("1's taught path runs into 3"));
+      EXPECT_THAT(cause, HasSubstr("at their assembled poses the collision shapes of 1 reach"));
+      EXPECT_THAT(cause, HasSubstr("into the mesh of 3"));
+    }
+  }
+  EXPECT_EQ(rows, 6) << validate.out;
 }
 
 // Disabled: teach auto sweeps each part with its convex pieces, and the decomposition of the
