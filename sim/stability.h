@@ -92,7 +92,10 @@ struct BodyDrift {
 /// What a settle found.
 struct StabilityResult {
   StabilityVerdict verdict = StabilityVerdict::kStable;
-  /// One sentence: why the verdict (for unstable and diverged), empty for stable.
+  /// One sentence: why the verdict (for unstable and diverged), empty for stable. When the
+  /// body that moved first (for diverged, the body overlapping deepest) started overlapping
+  /// another body deeper than 0.05 mm, the sentence names that overlap: the collision model's,
+  /// which the solver pushes apart (docs/physics.md, "Overlaps at the start").
   std::string cause;
   /// The dynamic bodies in id order.
   std::vector<BodyDrift> bodies;

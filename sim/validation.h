@@ -59,7 +59,10 @@ struct BlockingContact {
 /// The judgement of one placement of a part onto a subassembly.
 struct PlacementCheck {
   Verdict verdict = Verdict::kValid;
-  std::string cause;  ///< one sentence, empty when valid
+  /// One sentence, empty when valid. A placement blocked by its part's path also says how
+  /// deep the part's collision shapes reach into the obstacle's mesh at their assembled poses,
+  /// when deeper than the touch tolerance (the collision model's overlap, not the path's).
+  std::string cause;
   std::optional<BlockingContact> contact;      ///< kBlocked
   std::vector<robots::PathEvent> unreachable;  ///< kUnreachable: trace samples
   /// kUnstable, kDiverged: the settle of before + part (shared with other placements that

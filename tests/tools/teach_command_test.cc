@@ -100,7 +100,7 @@ TEST(TeachAutoTest, AsapBeamIsTaughtBaseFirstThenPostsThenBeams) {
   //   at a 0.2 mm threshold), and two of its pieces reach 0.55 and 1.20 mm into the mesh of
   //   post '2' in the seat at the post's foot; the pieces of '6' and '2' overlap 1.855 mm
   //   there (those of '6' and '3', 0.0002 mm). The settle pushes that apart from its first
-  //   step: post '2' is lifted 1.4 mm, the base tilts 1.4 degrees, and each of the 5
+  //   step: post '2' moves 1.4 mm, the base tilts 1.4 degrees, and each of the 5
   //   sequences that places '2' before the beam '1' is unstable where '2' is placed.
   //   A base held fixed would not stand it either: with the base 1000 times as heavy, '2' is
   //   pushed 2.9 mm in the first step.
