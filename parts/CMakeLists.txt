@@ -12,6 +12,7 @@ asmv_add_library(parts
     mesh_import.cc
     mesh_repair.cc
     repair_mesh.cc
+    round_features.cc
     polygon_triangulation.cc
     shapes.cc
     surface_distance.cc

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "parts/mass_properties.h"
+#include "parts/round_features.h"
 #include "parts/surface_distance.h"
 
 namespace asmv::parts {
@@ -40,13 +41,6 @@ constexpr double kMinConsistentShare = 0.9;
 constexpr double kBesideEdge = 1e-3;
 // A normal within 45 degrees of z makes a contact "horizontal": the part below carries.
 constexpr double kHorizontalCos = 0.7071067811865476;
-// Clearance fit: each band's samples lie within this share of its mean radius of the axis
-// (the facets of a 10-gon and finer; a gear's teeth spread over more), and cover at least
-// kMinCoveredSectors of kSectors equal sectors around it (a bore all round, a shaft in a
-// split bearing; not the few teeth where two gears mesh).
-constexpr double kMaxRadiusSpread = 0.05;
-constexpr int kSectors = 12;
-constexpr int kMinCoveredSectors = 9;
 
 struct Box {
   Vector3d lo = Vector3d::Constant(1e300), hi = Vector3d::Constant(-1e300);
@@ -181,77 +175,12 @@ Matrix3d NormalDirections(const std::vector<Sample>& samples) {
   return Eigen::SelfAdjointEigenSolver<Matrix3d>(M).eigenvectors();
 }
 
-// A unit vector normal to `z`: A's x projected, or its y when x lies too close to z.
-Matrix3d FrameAxes(const Vector3d& z) {
-  Vector3d x = Vector3d::UnitX() - z * z.x();
-  if (x.norm() < 0.1) x = Vector3d::UnitY() - z * z.y();
-  x.normalize();
-  Matrix3d R;
-  R.col(0) = x;
-  R.col(1) = z.cross(x);
-  R.col(2) = z;
-  return R;
-}
-
-// The point of the plane through the origin normal to `R`'s z nearest, in least squares, to
-// the lines along the samples' normals (projected into that plane), in the plane's (x, y).
-// `spread`, if given, gets the smaller eigenvalue of the normals' in-plane scatter per unit of
-// the samples' area (0 when they all point one way: the point is then not fixed).
-Eigen::Vector2d AxisPoint(const std::vector<Sample>& band, const Matrix3d& R,
-                          double* spread = nullptr) {
-  Eigen::Matrix2d lhs = Eigen::Matrix2d::Zero();
-  Eigen::Vector2d rhs = Eigen::Vector2d::Zero();
-  double area = 0;
-  for (const Sample& s : band) {
-    Eigen::Vector2d n2(s.n.dot(R.col(0)), s.n.dot(R.col(1)));
-    n2.normalize();
-    const Eigen::Vector2d p2(s.p.dot(R.col(0)), s.p.dot(R.col(1)));
-    const Eigen::Matrix2d P = Eigen::Matrix2d::Identity() - n2 * n2.transpose();
-    lhs += s.w * P;
-    rhs += s.w * P * p2;
-    area += s.w;
-  }
-  if (spread) {
-    *spread = area > 0 ? Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(lhs).eigenvalues()(0) / area
-                       : 0.0;
-  }
-  return lhs.ldlt().solve(rhs);
-}
-
-// One part's band of a clearance fit, about the axis through `c` (plane coordinates of R).
-struct Cylinder {
-  double radius = 0;
-  int outward = 0;  // +1: the normals point away from the axis (the shaft), -1: towards it
-};
-
-std::optional<Cylinder> MeasureCylinder(const std::vector<Sample>& band, const Matrix3d& R,
-                                        const Eigen::Vector2d& c, double cos_limit) {
-  double area = 0, radius = 0;
-  for (const Sample& s : band) {
-    const Eigen::Vector2d p2(s.p.dot(R.col(0)), s.p.dot(R.col(1)));
-    radius += s.w * (p2 - c).norm();
-    area += s.w;
-  }
-  radius /= area;
-  if (!(radius > 0)) return std::nullopt;
-  double away = 0, towards = 0, off_radius = 0;
-  std::vector<bool> covered(kSectors, false);
-  for (const Sample& s : band) {
-    const Eigen::Vector2d d = Eigen::Vector2d(s.p.dot(R.col(0)), s.p.dot(R.col(1))) - c;
-    const Eigen::Vector2d n2 = Eigen::Vector2d(s.n.dot(R.col(0)), s.n.dot(R.col(1))).normalized();
-    const double r = d.norm();
-    if (std::abs(r - radius) > kMaxRadiusSpread * radius) off_radius += s.w;
-    const double radial = r > 0 ? n2.dot(d / r) : 0;
-    if (radial >= cos_limit) away += s.w;
-    if (radial <= -cos_limit) towards += s.w;
-    const double angle = std::atan2(d.y(), d.x()) + kPi;  // 0 .. 2 pi
-    covered[std::min(kSectors - 1, static_cast<int>(angle / (2 * kPi) * kSectors))] = true;
-  }
-  if (off_radius > (1 - kMinConsistentShare) * area) return std::nullopt;
-  if (std::count(covered.begin(), covered.end(), true) < kMinCoveredSectors) return std::nullopt;
-  if (away >= kMinConsistentShare * area) return Cylinder{radius, +1};
-  if (towards >= kMinConsistentShare * area) return Cylinder{radius, -1};
-  return std::nullopt;
+// The samples as surface samples (their gaps left out).
+std::vector<SurfaceSample> Surface(const std::vector<Sample>& samples) {
+  std::vector<SurfaceSample> out;
+  out.reserve(samples.size());
+  for (const Sample& s : samples) out.push_back({s.p, s.n, s.w});
+  return out;
 }
 
 struct ClearanceFit {
@@ -281,23 +210,23 @@ std::optional<ClearanceFit> FindClearanceFit(const std::vector<Sample>& side_i,
     }
     const double area = std::min(Area(band_i), Area(band_j));
     if (area <= min_area || (best && area <= best->area)) continue;
-    const Matrix3d R = FrameAxes(axis);
+    const Matrix3d R = FrameAxesAbout(axis);
     const std::vector<Sample> both = Balanced(band_i, band_j);
     double spread_i = 0, spread_j = 0;
-    const Eigen::Vector2d c = AxisPoint(both, R);
-    const Eigen::Vector2d c_i = AxisPoint(band_i, R, &spread_i);
-    const Eigen::Vector2d c_j = AxisPoint(band_j, R, &spread_j);
+    const Eigen::Vector2d c = FitAxisPoint(Surface(both), R);
+    const Eigen::Vector2d c_i = FitAxisPoint(Surface(band_i), R, &spread_i);
+    const Eigen::Vector2d c_j = FitAxisPoint(Surface(band_j), R, &spread_j);
     if (spread_i < kMinSpread || spread_j < kMinSpread) continue;
-    const std::optional<Cylinder> cyl_i = MeasureCylinder(band_i, R, c, cos_limit);
-    const std::optional<Cylinder> cyl_j = MeasureCylinder(band_j, R, c, cos_limit);
+    const std::optional<CylinderBand> cyl_i = MeasureCylinderBand(Surface(band_i), R, c, cos_limit);
+    const std::optional<CylinderBand> cyl_j = MeasureCylinderBand(Surface(band_j), R, c, cos_limit);
     // Normals are part i's outward ones on both sides: both point away from the axis when i
     // is the shaft, towards it when i holds the bore.
     if (!cyl_i || !cyl_j || cyl_i->outward != cyl_j->outward) continue;
     const bool i_inside = cyl_i->outward > 0;
-    if (i_inside != (cyl_i->radius < cyl_j->radius)) continue;
+    if (i_inside != (cyl_i->radius_m < cyl_j->radius_m)) continue;
     ClearanceFit fit;
-    fit.inner_radius = std::min(cyl_i->radius, cyl_j->radius);
-    fit.outer_radius = std::max(cyl_i->radius, cyl_j->radius);
+    fit.inner_radius = std::min(cyl_i->radius_m, cyl_j->radius_m);
+    fit.outer_radius = std::max(cyl_i->radius_m, cyl_j->radius_m);
     fit.axis_offset = (c_i - c_j).norm();
     if (fit.outer_radius - fit.inner_radius > options.max_fit_clearance_m ||
         fit.axis_offset > options.max_fit_clearance_m) {
@@ -397,7 +326,7 @@ std::vector<InferredMate> InferMates(const std::vector<TriangleMesh>& meshes_A,
         if (coaxial) {
           // The axis line: the point of the plane normal to it (through the contact's
           // centroid) nearest, in least squares, to every sample's normal line.
-          const Matrix3d R = FrameAxes(axis);
+          const Matrix3d R = FrameAxesAbout(axis);
           std::vector<Sample> around;
           double side_w = 0;
           for (const Sample& s : all) {
@@ -408,7 +337,7 @@ std::vector<InferredMate> InferMates(const std::vector<TriangleMesh>& meshes_A,
           Vector3d centroid = Vector3d::Zero();
           for (const Sample& s : around) centroid += s.w * s.p;
           centroid /= side_w;
-          const Eigen::Vector2d c2 = AxisPoint(around, R);
+          const Eigen::Vector2d c2 = FitAxisPoint(Surface(around), R);
           origin = R.col(0) * c2.x() + R.col(1) * c2.y() + axis * centroid.dot(axis);
           double radius = 0;
           for (const Sample& s : around) {
@@ -474,7 +403,7 @@ std::vector<InferredMate> InferMates(const std::vector<TriangleMesh>& meshes_A,
         const double along = (info[mate.placed].centroid - info[mate.carrier].centroid).dot(z);
         if (along < -1e-6 * size || (std::abs(along) <= 1e-6 * size && z.z() < 0)) z = -z;
       }
-      mate.X_AF.linear() = FrameAxes(z);
+      mate.X_AF.linear() = FrameAxesAbout(z);
       mate.X_AF.translation() = origin;
       mates.push_back(mate);
     }

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "parts/round_features.h"
 #include "parts/shapes.h"
 #include "robots/kinematics.h"
 #include "sim/bullet/collision_world.h"
@@ -72,8 +73,15 @@ constexpr double kMinFaceArea_m2 = 25e-6;
 constexpr double kParallelCos = 0.99939;
 constexpr double kSquareSin = 0.0872;
 constexpr double kOnFace_m = 1e-4;
-// Grasp candidates tried per part at most (each is swept and followed by IK).
+// Grasp candidates tried per part at most, of each kind (planar, round; each is swept and
+// followed by IK).
 constexpr int kMaxGraspCandidates = 200;
+// Round grasps: a pad holds where the part's surface is within 30 degrees of square to the
+// closing direction (a cylinder's line of contact; a gear's tooth tips and the flanks beside
+// them). Closing directions tried about an axis the TCP approaches along, from the first
+// (horizontal, or the robot's left), in degrees.
+constexpr double kRoundHoldCos = 0.866;
+constexpr double kRoundClosingAngles_deg[] = {0, 90, 45, 135};
 // Two-move removals: the first move goes this share, 1/4 to 4/4, of its free stretch (less a
 // 1 mm back-off so that it ends clear), and a stretch shorter than 5 mm is not tried.
 constexpr int kFirstMoveSteps = 4;
@@ -295,7 +303,18 @@ std::vector<FacePair> FacePairs(const std::vector<Face>& faces, double opening_m
 struct GraspCandidate {
   Isometry3d X_WG;
   double width_m = 0;
+  double radius_m = 0;  // across a round feature of this radius; 0: on planar faces
 };
+
+// The approaches of the TCP tried for a part at its assembled pose, in order: from above,
+// then horizontally from the robot's side, from its left, from its right, from the far side.
+std::vector<Vector3d> Approaches(const Isometry3d& X_WP, const Vector3d& p_WR) {
+  Vector3d toward = X_WP.translation() - p_WR;
+  toward.z() = 0;
+  toward = toward.norm() > 1e-9 ? toward.normalized() : Vector3d::UnitY();
+  const Vector3d left = Vector3d::UnitZ().cross(toward);
+  return {-Vector3d::UnitZ(), toward, -left, left, -toward};
+}
 
 // The grasp candidates of `part` at its assembled pose, in the order tried: for each
 // approach (from above, then horizontally from the robot's side, from its left, from its
@@ -309,13 +328,8 @@ std::vector<GraspCandidate> GraspCandidates(const ScenePart& part, const Vector3
   const Isometry3d& X_WP = *part.X_WP_assembled;
   const std::vector<Face> faces = PlanarFaces(part.mesh_P, X_WP);
   const std::vector<FacePair> pairs = FacePairs(faces, opening_m);
-  Vector3d toward = X_WP.translation() - p_WR;
-  toward.z() = 0;
-  toward = toward.norm() > 1e-9 ? toward.normalized() : Vector3d::UnitY();
-  const Vector3d left = Vector3d::UnitZ().cross(toward);
-  const Vector3d approaches[] = {-Vector3d::UnitZ(), toward, -left, left, -toward};
   std::vector<GraspCandidate> out;
-  for (const Vector3d& a : approaches) {
+  for (const Vector3d& a : Approaches(X_WP, p_WR)) {
     for (const FacePair& pair : pairs) {
       if (std::abs(pair.n.dot(a)) > kSquareSin) continue;
       const Vector3d z = (a - a.dot(pair.n) * pair.n).normalized();
@@ -362,6 +376,113 @@ std::vector<GraspCandidate> GraspCandidates(const ScenePart& part, const Vector3
   return out;
 }
 
+// The axes a part's round features are looked for about, in P: its mate frames' z axes (a
+// shaft's, a bore's), then its principal axes.
+std::vector<Vector3d> RoundAxes(const ScenePart& part) {
+  std::vector<Vector3d> axes;
+  for (const parts::MateFrame& f : part.frames) axes.push_back(f.X_PF.linear().col(2));
+  const Eigen::SelfAdjointEigenSolver<Matrix3d> inertia(part.mass.I_Cm_P);
+  for (int k = 0; k < 3; ++k) axes.push_back(inertia.eigenvectors().col(k));
+  return axes;
+}
+
+// The round features of `part` (parts::FindRoundFeatures about RoundAxes), in W at its
+// assembled pose, the largest area first.
+std::vector<parts::RoundFeature> RoundFeaturesW(const ScenePart& part) {
+  const Isometry3d& X_WP = *part.X_WP_assembled;
+  std::vector<parts::RoundFeature> features = parts::FindRoundFeatures(part.mesh_P, RoundAxes(part));
+  for (parts::RoundFeature& f : features) {
+    f.point = X_WP * f.point;  // the extent, measured from it, moves with it
+    f.axis = X_WP.linear() * f.axis;
+  }
+  std::stable_sort(features.begin(), features.end(),
+                   [](const parts::RoundFeature& x, const parts::RoundFeature& y) {
+                     return x.area_m2 > y.area_m2;
+                   });
+  return features;
+}
+
+// The grasp candidates across the round features of `part` at its assembled pose (`mesh_W`:
+// its mesh there), in the order tried: for each approach (as for planar faces), each feature,
+// the largest area first. Approaching along its axis (within 5 degrees), the TCP goes on the
+// axis kGraspDepth_m past the feature's near end (at most kGraspDepthShare of its length,
+// the fingertips kept short of the part's far side) and the fingers close along each of
+// kRoundClosingAngles_deg about it; approaching across its axis, the fingers close across
+// it, the pads over the axis, at the middle of the feature's length, then at 40% and 70% of
+// the way to either end. The width is measured through the part along the closing line
+// through the axis at the middle of the pads' overlap with the feature: where it enters and
+// leaves the mesh, both surfaces square to the closing direction within kRoundHoldCos.
+std::vector<GraspCandidate> RoundGraspCandidates(const ScenePart& part,
+                                                 const parts::TriangleMesh& mesh_W,
+                                                 const std::vector<parts::RoundFeature>& features,
+                                                 const Vector3d& p_WR, double opening_m) {
+  const Isometry3d& X_WP = *part.X_WP_assembled;
+  const std::vector<Vector3d> approaches = Approaches(X_WP, p_WR);
+  const Vector3d left = -approaches[2];
+  std::vector<GraspCandidate> out;
+  // The candidate with the TCP `zg` along z from the closing line's origin `o_W` (the line
+  // crossing at zc), if the line through the part holds a grasp within the opening.
+  auto add = [&](const Vector3d& o_W, const Vector3d& y, const Vector3d& z, double shift_z,
+                 double radius_m) {
+    const std::optional<parts::LineCrossing> crossing = parts::CrossMesh(mesh_W, o_W, y);
+    if (!crossing) return;
+    const double width = crossing->t_max - crossing->t_min;
+    if (width < kMinGraspWidth_m || width > opening_m - kOpeningMargin_m) return;
+    if (crossing->n_min.dot(-y) < kRoundHoldCos || crossing->n_max.dot(y) < kRoundHoldCos) return;
+    GraspCandidate c;
+    c.X_WG.setIdentity();
+    c.X_WG.linear().col(0) = y.cross(z);
+    c.X_WG.linear().col(1) = y;
+    c.X_WG.linear().col(2) = z;
+    c.X_WG.translation() = o_W + y * (crossing->t_min + crossing->t_max) / 2 + z * shift_z;
+    c.width_m = width;
+    c.radius_m = radius_m;
+    out.push_back(c);
+  };
+  for (const Vector3d& a : approaches) {
+    // The fingertips stay short of the part's far side (the table under it at the start).
+    double far = -1e300;
+    for (const Vector3d& v : mesh_W.vertices) far = std::max(far, v.dot(a));
+    for (const parts::RoundFeature& f : features) {
+      const double along = f.axis.dot(a);
+      if (std::abs(along) >= std::sqrt(1 - kSquareSin * kSquareSin)) {
+        const Vector3d z = along > 0 ? f.axis : Vector3d(-f.axis);
+        const double end_a = (f.point + f.lo_m * f.axis).dot(z),
+                     end_b = (f.point + f.hi_m * f.axis).dot(z);
+        const double z_lo = std::min(end_a, end_b), z_hi = std::max(end_a, end_b);
+        const double zg = std::min(z_lo + std::min(kGraspDepth_m, kGraspDepthShare * (z_hi - z_lo)),
+                                   far - kFingerTip_m - kFingerLift_m);
+        const double pad_lo = std::max(z_lo, zg - kPadBehind_m),
+                     pad_hi = std::min(z_hi, zg + kFingerTip_m);
+        if (pad_hi <= pad_lo) continue;
+        const double zc = (pad_lo + pad_hi) / 2;
+        const Vector3d o_W = f.point + z * (zc - f.point.dot(z));
+        Vector3d e1 = Vector3d::UnitZ().cross(z);
+        if (e1.norm() < 0.1) e1 = left - z * z.dot(left);
+        e1.normalize();
+        const Vector3d e2 = z.cross(e1);
+        for (double angle_deg : kRoundClosingAngles_deg) {
+          const double angle = angle_deg * kRadPerDeg;
+          add(o_W, std::cos(angle) * e1 + std::sin(angle) * e2, z, zg - zc, f.radius_m);
+        }
+      } else if (std::abs(along) <= kSquareSin) {
+        const Vector3d z = (a - along * f.axis).normalized();
+        const Vector3d y = z.cross(f.axis).normalized();
+        // The pads over the axis: the TCP on it, or short of it by what keeps the fingertips
+        // clear of the far side.
+        const double zc = f.point.dot(z);
+        const double zg = std::min(zc, far - kFingerTip_m - kFingerLift_m);
+        if (zg + kFingerTip_m <= zc || zg - kPadBehind_m >= zc) continue;
+        for (double offset : kGraspOffsets) {
+          const double t = (f.lo_m + f.hi_m) / 2 + offset * (f.hi_m - f.lo_m) / 2;
+          add(f.point + t * f.axis, y, z, zg - zc, f.radius_m);
+        }
+      }
+    }
+  }
+  return out;
+}
+
 // The two fingers (robots/ur5e/ur5e_gripper.urdf: boxes 20 x 15 x 60 mm, from 45 mm behind
 // the TCP to 15 mm past it along its z) closed on a part `width_m` wide, in the TCP frame G,
 // each kFingerLift_m off its face.
@@ -392,19 +513,22 @@ std::vector<robots::TimedPose> TcpPath(const KeyframeTask& task, const KeyframeF
 
 // Counts of what the refused grasp candidates of a part met, for the message naming it.
 struct GraspRefusals {
-  int candidates = 0;
+  int candidates = 0;        // on planar faces
+  int round_candidates = 0;  // across round features
   std::map<std::string, int> fingers_hit;  // by obstacle
   int unreachable = 0;
   double first_unreachable_t_s = 0;
 };
 
-std::string DescribeRefusals(const std::string& part, int faces, int pairs, double opening_m,
-                             const GraspRefusals& r) {
+std::string DescribeRefusals(const std::string& part, int faces, int pairs, int round_features,
+                             double opening_m, const GraspRefusals& r) {
   std::string why =
       "part '" + part + "': no grasp passes: " + std::to_string(faces) + " planar faces, " +
       std::to_string(pairs) + " pairs of parallel faces within the gripper opening (" +
       Significant(opening_m, 4) + " m less " + Significant(kOpeningMargin_m, 2) + " m), " +
-      std::to_string(r.candidates) + " grasp points on both faces of a pair";
+      std::to_string(r.candidates) + " grasp points on both faces of a pair; " +
+      std::to_string(round_features) + " round features (outward cylinders), " +
+      std::to_string(r.round_candidates) + " grasp points across them within the opening";
   for (const auto& [obstacle, count] : r.fingers_hit) {
     why += "; the fingers hit " + obstacle + " at " + std::to_string(count);
   }
@@ -693,14 +817,23 @@ TeachResult TeachAuto(const Scene& input, const TeachOptions& options) {
     }
     only_self.insert(table);
     const Isometry3d& X_WP = *part.X_WP_assembled;
-    const std::vector<GraspCandidate> candidates =
+    // Planar faces first (a pad on a face holds over an area, on a cylinder along a line),
+    // then across round features; at most kMaxGraspCandidates of each.
+    std::vector<GraspCandidate> candidates =
         GraspCandidates(part, scene.robot->X_WR.translation(), opening);
+    const parts::TriangleMesh mesh_W = parts::TransformMesh(X_WP, part.mesh_P);
+    const std::vector<parts::RoundFeature> round = RoundFeaturesW(part);
+    const std::vector<GraspCandidate> across =
+        RoundGraspCandidates(part, mesh_W, round, scene.robot->X_WR.translation(), opening);
     GraspRefusals refusals;
     refusals.candidates = static_cast<int>(candidates.size());
+    refusals.round_candidates = static_cast<int>(across.size());
+    if (candidates.size() > kMaxGraspCandidates) candidates.resize(kMaxGraspCandidates);
+    candidates.insert(candidates.end(), across.begin(),
+                      across.begin() + std::min<size_t>(across.size(), kMaxGraspCandidates));
     std::optional<TaughtGrasp> chosen;
     std::map<double, BodyId> fingers_of;  // by width
-    for (int c = 0; c < static_cast<int>(candidates.size()) && c < kMaxGraspCandidates && !chosen;
-         ++c) {
+    for (int c = 0; c < static_cast<int>(candidates.size()) && !chosen; ++c) {
       const GraspCandidate& candidate = candidates[c];
       if (!fingers_of.count(candidate.width_m)) {
         fingers_of[candidate.width_m] =
@@ -737,16 +870,17 @@ TeachResult TeachAuto(const Scene& input, const TeachOptions& options) {
                            candidate.width_m,
                            candidate.X_WG.linear().col(1),
                            candidate.X_WG.linear().col(2),
-                           c};
+                           c,
+                           candidate.radius_m};
     }
     if (!chosen) {
       const std::vector<Face> faces = PlanarFaces(part.mesh_P, X_WP);
       throw Error(scene.path + ": " +
                   DescribeRefusals(part.id, static_cast<int>(faces.size()),
-                                   static_cast<int>(FacePairs(faces, opening).size()), opening,
-                                   refusals) +
-                  (refusals.candidates > kMaxGraspCandidates
-                       ? " (the first " + std::to_string(kMaxGraspCandidates) + " tried)"
+                                   static_cast<int>(FacePairs(faces, opening).size()),
+                                   static_cast<int>(round.size()), opening, refusals) +
+                  (std::max(refusals.candidates, refusals.round_candidates) > kMaxGraspCandidates
+                       ? " (the first " + std::to_string(kMaxGraspCandidates) + " of each tried)"
                        : std::string()));
     }
     task.X_PG = chosen->X_PG;

@@ -3,8 +3,9 @@
 // poses alone, by assembly-by-disassembly. Parts are taken off the assembly one at a time
 // along collision-free straight moves (up, the mate axes, the principal axes; one move, or two
 // where one is not enough; then a lift clear of the assembly), and the reversed removals are
-// the insertions. Each part is then grasped on a pair of parallel faces, checked for finger
-// clearance and for reach by the robot's IK along its whole path. Keyframe format: docs/formats.md,
+// the insertions. Each part is then grasped on a pair of parallel faces or, failing those,
+// across a cylinder (parts/round_features.h) along a diameter, checked for finger clearance
+// and for reach by the robot's IK along its whole path. Keyframe format: docs/formats.md,
 // "Keyframe file".
 //
 // Frames: W world, T table, R robot base, P part, G TCP, F mate frame. Metres, radians.
@@ -43,7 +44,8 @@ struct Removal {
   double lift_m = 0;               ///< then straight up by this much, metres (0: none)
 };
 
-/// The grasp taught for a part: the gripper closing on a pair of parallel faces.
+/// The grasp taught for a part: the gripper closing on a pair of parallel faces, or across a
+/// round feature along a diameter.
 struct TaughtGrasp {
   std::string part;
   Eigen::Isometry3d X_PG = Eigen::Isometry3d::Identity();  ///< TCP frame G in the part frame
@@ -51,6 +53,9 @@ struct TaughtGrasp {
   Eigen::Vector3d closing_W = Eigen::Vector3d::UnitY();    ///< TCP y at the assembled pose
   Eigen::Vector3d approach_W = -Eigen::Vector3d::UnitZ();  ///< TCP z at the assembled pose
   int tried = 0;  ///< candidates refused before it, in the order of docs/cli.md
+  /// Across a round feature (an outward cylinder) of this radius, metres; 0: on a pair of
+  /// parallel planar faces.
+  double radius_m = 0;
 };
 
 struct TeachResult {

@@ -172,6 +172,62 @@ TEST(TeachAutoTest, ABlockUnderARoofLeavesSidewaysThenUp) {
   EXPECT_THAT(plan.out, HasSubstr("block.on_tray -> tray.mate_block"));
 }
 
+TEST(TeachAutoTest, ARingOnAShaftIsGraspedAcrossItsCylinder) {
+  // A ring (outer radius 20 mm, bore 5 mm, 10 mm high, 64 facets round) on a shaft of radius
+  // 4.5 mm standing on a 100 x 100 x 10 mm base: the ring's planar faces are its top and
+  // bottom (its facets, 10 x 1.96 mm = 19.6 mm^2, are under the 25 mm^2 a pad needs); closing on them from above is not square to the approach, from the side the
+  // lower finger goes into the base. Across its cylinder from above: the closing line along
+  // x (the robot's left, [-1, 0, 0]) passes through the 64-gon's vertices at angles 0 and
+  // 180 degrees, so the width is the diameter, 2 x 20 = 40 mm. The cylinder's radius is the
+  // mean distance of its side triangles' centroids, (2 v_k + v_k+1) / 3 and the like:
+  // 20 mm x sqrt(5 + 4 cos(2 pi / 64)) / 3 = 19.979 mm.
+  const std::string dir = testing::MakeTempDir();
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  parts::TriangleMesh base = BoxAt({-50, -50, 0}, {100, 100, 10});
+  X.translation() = Eigen::Vector3d(0, 0, 0.02);
+  AppendMesh(parts::TransformMesh(X, parts::MakeCylinder(0.0045, 0.02, 32)), base);
+  parts::WriteBinaryStl(base, dir + "/base.stl");
+  X.translation() = Eigen::Vector3d(0, 0, 0.015);
+  parts::WriteBinaryStl(parts::TransformMesh(X, parts::MakeTube(0.005, 0.02, 0.01, 64)),
+                        dir + "/ring.stl");
+  const auto init = RunAsmv({"scene", "init", dir + "/base.stl", dir + "/ring.stl",
+                             "--assembled", "-o", dir + "/scene.yaml"});
+  ASSERT_EQ(init.exit_code, 0) << init.err;
+  const auto teach = RunAsmv({"teach", "auto", dir + "/scene.yaml"});
+  ASSERT_EQ(teach.exit_code, 0) << teach.err;
+  for (const char* expected :
+       {": base ring\n", "ring: leaves along [0, 0, 1] (up)",
+        "ring: across 0.04 m (a cylinder of radius 0.01998 m), closing along [-1, 0, 0], "
+        "approaching along [0, 0, -1]"}) {
+    EXPECT_THAT(teach.out, HasSubstr(expected));
+  }
+  const auto plan = RunAsmv({"plan", dir + "/scene.yaml"});
+  EXPECT_EQ(plan.exit_code, 0) << plan.out << plan.err;
+}
+
+TEST(TeachAutoTest, APartWithNoGraspIsNamedWithWhatWasTried) {
+  // A disc of radius 100 mm, 10 mm thick, alone on the table: its one pair of planar faces
+  // (top and bottom, 10 mm apart) is not square to an approach from above, and from the side
+  // the lower finger goes into the table; across its cylinder it is 200 mm, wider than the
+  // 160 mm opening less 10 mm, so no grasp point across it.
+  const std::string dir = testing::MakeTempDir();
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(0, 0, 0.005);
+  parts::WriteBinaryStl(parts::TransformMesh(X, parts::MakeCylinder(0.1, 0.01, 64)),
+                        dir + "/disc.stl");
+  const auto init =
+      RunAsmv({"scene", "init", dir + "/disc.stl", "--assembled", "-o", dir + "/scene.yaml"});
+  ASSERT_EQ(init.exit_code, 0) << init.err;
+  const auto teach = RunAsmv({"teach", "auto", dir + "/scene.yaml"});
+  EXPECT_EQ(teach.exit_code, 1);
+  // Its 64 facets (9.8 x 10 mm) are planar faces too, each pair 199.8 mm apart.
+  EXPECT_THAT(teach.err, HasSubstr("part 'disc': no grasp passes: 66 planar faces, 1 pairs"));
+  EXPECT_THAT(teach.err, HasSubstr("; 1 round features (outward cylinders), 0 grasp points "
+                                   "across them within the opening"));
+  EXPECT_THAT(teach.err, HasSubstr("the fingers hit workstation"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/keyframes.yaml"));
+}
+
 TEST(TeachAutoTest, InterlockedPartsAreNamedWithTheDirectionsTried) {
   // A plate held between the two heads of a pin through its hole (an axle with two collars):
   // neither can leave by a straight move. Pin: heads of radius 15 mm, 5 mm thick, shank of

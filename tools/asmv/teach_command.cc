@@ -59,8 +59,11 @@ void RunTeachAuto(const TeachArguments& args) {
   }
   comments.push_back("Grasps, in insertion order:");
   for (const sim::TaughtGrasp& grasp : taught.grasps) {
-    comments.push_back("  " + grasp.part + ": across " + Significant(grasp.width_m, 4) +
-                       " m, closing along " + sim::FormatYamlTriple(grasp.closing_W, 3) +
+    comments.push_back("  " + grasp.part + ": across " + Significant(grasp.width_m, 4) + " m" +
+                       (grasp.radius_m > 0
+                            ? " (a cylinder of radius " + Significant(grasp.radius_m, 4) + " m)"
+                            : std::string()) +
+                       ", closing along " + sim::FormatYamlTriple(grasp.closing_W, 3) +
                        ", approaching along " + sim::FormatYamlTriple(grasp.approach_W, 3) + " (" +
                        std::to_string(grasp.tried) + " candidates refused before it)");
   }
