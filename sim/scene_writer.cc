@@ -77,7 +77,12 @@ class SceneYamlWriter {
     return Pose(X_PS);
   }
   std::string Path(const std::string& path) const {
-    const fs::path relative = fs::path(path).lexically_relative(scene_.directory);
+    // A relative path (resolved against a relative scene folder: "dir/../mesh.stl") is made
+    // absolute when the folder is, or no relative path would join them.
+    fs::path p(path);
+    const fs::path folder(scene_.directory);
+    if (!p.empty() && p.is_relative() && folder.is_absolute()) p = fs::absolute(p);
+    const fs::path relative = p.lexically_normal().lexically_relative(folder.lexically_normal());
     return relative.empty() ? path : relative.string();
   }
 

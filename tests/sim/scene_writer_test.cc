@@ -82,6 +82,16 @@ TEST(SceneWriterTest, WritesTheDocumentedFormatAndLeavesDefaultsOut) {
             "0]}}\n");
 }
 
+TEST(SceneWriterTest, MeshPathsResolvedAgainstARelativeFolderAreWrittenRelativeToTheScene) {
+  // A scene loaded as "t1/scene.yaml" resolves "../../data/cube.stl" to
+  // "t1/../../data/cube.stl" (relative to the working directory); written to the absolute
+  // folder <cwd>/t1 it is still "../../data/cube.stl" from there.
+  const fs::path cwd = fs::current_path();
+  Scene scene = CubeScene((cwd / "t1").string(), LengthUnit::kMetre);
+  scene.parts[0].mesh_path = "t1/../../data/cube.stl";
+  EXPECT_THAT(FormatSceneYaml(scene), HasSubstr("    mesh: ../../data/cube.stl\n"));
+}
+
 TEST(SceneWriterTest, LengthsAreRoundedToTheResolutionInTheFilesUnit) {
   Scene scene = CubeScene("/s", LengthUnit::kMetre);
   scene.parts[0].X_WP_start = At(0.0123456789, -0.5, 0);
