@@ -82,6 +82,10 @@ constexpr int kMaxGraspCandidates = 200;
 // (horizontal, or the robot's left), in degrees.
 constexpr double kRoundHoldCos = 0.866;
 constexpr double kRoundClosingAngles_deg[] = {0, 90, 45, 135};
+// Approaching along its axis, the fingertips go as deep as for planar faces, then only this
+// share of the way down the feature (above a shaft that ends inside its bore, where the
+// fingers as the replay models them, closed at the TCP, would meet it).
+constexpr double kRoundTipShares[] = {0.75, 0.5, 0.25};
 // Two-move removals: the first move goes this share, 1/4 to 4/4, of its free stretch (less a
 // 1 mm back-off so that it ends clear), and a stretch shorter than 5 mm is not tried.
 constexpr int kFirstMoveSteps = 4;
@@ -450,20 +454,27 @@ std::vector<GraspCandidate> RoundGraspCandidates(const ScenePart& part,
         const double end_a = (f.point + f.lo_m * f.axis).dot(z),
                      end_b = (f.point + f.hi_m * f.axis).dot(z);
         const double z_lo = std::min(end_a, end_b), z_hi = std::max(end_a, end_b);
-        const double zg = std::min(z_lo + std::min(kGraspDepth_m, kGraspDepthShare * (z_hi - z_lo)),
-                                   far - kFingerTip_m - kFingerLift_m);
-        const double pad_lo = std::max(z_lo, zg - kPadBehind_m),
-                     pad_hi = std::min(z_hi, zg + kFingerTip_m);
-        if (pad_hi <= pad_lo) continue;
-        const double zc = (pad_lo + pad_hi) / 2;
-        const Vector3d o_W = f.point + z * (zc - f.point.dot(z));
+        std::vector<double> depths = {
+            std::min(z_lo + std::min(kGraspDepth_m, kGraspDepthShare * (z_hi - z_lo)),
+                     far - kFingerTip_m - kFingerLift_m)};
+        for (double share : kRoundTipShares) {
+          const double zg = z_lo + share * (z_hi - z_lo) - kFingerTip_m;
+          if (zg < depths.front()) depths.push_back(zg);
+        }
         Vector3d e1 = Vector3d::UnitZ().cross(z);
         if (e1.norm() < 0.1) e1 = left - z * z.dot(left);
         e1.normalize();
         const Vector3d e2 = z.cross(e1);
-        for (double angle_deg : kRoundClosingAngles_deg) {
-          const double angle = angle_deg * kRadPerDeg;
-          add(o_W, std::cos(angle) * e1 + std::sin(angle) * e2, z, zg - zc, f.radius_m);
+        for (double zg : depths) {
+          const double pad_lo = std::max(z_lo, zg - kPadBehind_m),
+                       pad_hi = std::min(z_hi, zg + kFingerTip_m);
+          if (pad_hi <= pad_lo) continue;
+          const double zc = (pad_lo + pad_hi) / 2;
+          const Vector3d o_W = f.point + z * (zc - f.point.dot(z));
+          for (double angle_deg : kRoundClosingAngles_deg) {
+            const double angle = angle_deg * kRadPerDeg;
+            add(o_W, std::cos(angle) * e1 + std::sin(angle) * e2, z, zg - zc, f.radius_m);
+          }
         }
       } else if (std::abs(along) <= kSquareSin) {
         const Vector3d z = (a - along * f.axis).normalized();
@@ -481,6 +492,19 @@ std::vector<GraspCandidate> RoundGraspCandidates(const ScenePart& part,
     }
   }
   return out;
+}
+
+// The fingers as the replay and the sweeps of plan and validate model them: closed (joint
+// value 0), side by side at the TCP, in G.
+std::vector<parts::CollisionShape> ClosedFingerShapes() {
+  std::vector<parts::CollisionShape> shapes;
+  for (double side : {-1.0, 1.0}) {
+    parts::BoxShape box;
+    box.half_extents_m = Vector3d(0.01, 0.0075, 0.03);
+    box.X_PS = Translation(Vector3d(0, side * 0.0075, -0.015));
+    shapes.push_back(box);
+  }
+  return shapes;
 }
 
 // The two fingers (robots/ur5e/ur5e_gripper.urdf: boxes 20 x 15 x 60 mm, from 45 mm behind
@@ -516,6 +540,7 @@ struct GraspRefusals {
   int candidates = 0;        // on planar faces
   int round_candidates = 0;  // across round features
   std::map<std::string, int> fingers_hit;  // by obstacle
+  std::map<std::string, int> closed_fingers_hit;  // the replay's model of them, by obstacle
   int unreachable = 0;
   double first_unreachable_t_s = 0;
 };
@@ -531,6 +556,10 @@ std::string DescribeRefusals(const std::string& part, int faces, int pairs, int 
       std::to_string(r.round_candidates) + " grasp points across them within the opening";
   for (const auto& [obstacle, count] : r.fingers_hit) {
     why += "; the fingers hit " + obstacle + " at " + std::to_string(count);
+  }
+  for (const auto& [obstacle, count] : r.closed_fingers_hit) {
+    why += "; the fingers as the replay models them (closed at the TCP) hit " + obstacle +
+           " at " + std::to_string(count);
   }
   if (r.unreachable > 0) {
     why += "; the arm cannot follow the path at " + std::to_string(r.unreachable) +
@@ -775,6 +804,7 @@ TeachResult TeachAuto(const Scene& input, const TeachOptions& options) {
   double next_x[2] = {kStartFirstX_m, -kStartFirstX_m};
   result.keyframes.tasks.clear();
   Eigen::VectorXd q = Eigen::VectorXd::Zero(arm.chain->num_joints());  // as the replay starts
+  const BodyId closed_fingers = world.AddMovingBody("closed fingers", ClosedFingerShapes());
   for (int k = 0; k < n; ++k) {
     ScenePart& part = scene.parts[k];
     if (!input.robot) {
@@ -831,7 +861,8 @@ TeachResult TeachAuto(const Scene& input, const TeachOptions& options) {
     if (candidates.size() > kMaxGraspCandidates) candidates.resize(kMaxGraspCandidates);
     candidates.insert(candidates.end(), across.begin(),
                       across.begin() + std::min<size_t>(across.size(), kMaxGraspCandidates));
-    std::optional<TaughtGrasp> chosen;
+    std::optional<TaughtGrasp> chosen, fallback;
+    Eigen::VectorXd fallback_q;
     std::map<double, BodyId> fingers_of;  // by width
     for (int c = 0; c < static_cast<int>(candidates.size()) && !chosen; ++c) {
       const GraspCandidate& candidate = candidates[c];
@@ -864,14 +895,33 @@ TeachResult TeachAuto(const Scene& input, const TeachOptions& options) {
           refusals.first_unreachable_t_s = followed.unreachable.front().t_s;
         continue;
       }
+      TaughtGrasp grasp{part.id,
+                        X_PG,
+                        candidate.width_m,
+                        candidate.X_WG.linear().col(1),
+                        candidate.X_WG.linear().col(2),
+                        c,
+                        candidate.radius_m};
+      // Plan and validate sweep the fingers closed at the TCP (inside the part, which they
+      // ignore): a grasp they pass too is preferred (e.g. above a shaft that ends inside a
+      // round part's bore); the first that only they refute is kept in case none does.
+      request.body = closed_fingers;
+      const SweepResult closed = world.Sweep(request, sweep);
+      if (!closed.hits.empty()) {
+        ++refusals.closed_fingers_hit[closed.hits.front().obstacle_name];
+        if (!fallback) {
+          grasp.closed_fingers_meet = closed.hits.front().obstacle_name;
+          fallback = grasp;
+          fallback_q = followed.samples.back().q;
+        }
+        continue;
+      }
       q = followed.samples.back().q;
-      chosen = TaughtGrasp{part.id,
-                           X_PG,
-                           candidate.width_m,
-                           candidate.X_WG.linear().col(1),
-                           candidate.X_WG.linear().col(2),
-                           c,
-                           candidate.radius_m};
+      chosen = grasp;
+    }
+    if (!chosen && fallback) {
+      chosen = fallback;
+      q = fallback_q;
     }
     if (!chosen) {
       const std::vector<Face> faces = PlanarFaces(part.mesh_P, X_WP);

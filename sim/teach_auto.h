@@ -56,6 +56,9 @@ struct TaughtGrasp {
   /// Across a round feature (an outward cylinder) of this radius, metres; 0: on a pair of
   /// parallel planar faces.
   double radius_m = 0;
+  /// Empty, or the obstacle that the fingers as plan and validate model them (closed side by
+  /// side at the TCP) meet along the path: taken when no candidate clear of that passed.
+  std::string closed_fingers_meet;
 };
 
 struct TeachResult {
@@ -73,7 +76,9 @@ struct TeachResult {
 /// docs/cli.md ("asmv teach auto") and the first whose fingers are clear of the table, of the
 /// part and of the parts inserted before it along the whole path, and whose path the arm
 /// follows by nearest-solution IK (robots::FollowPath over the keyframe motion sampled at the
-/// keyframe rate, without hand noise), is taken. Throws asmv::Error when a part has no
+/// keyframe rate, without hand noise), is taken; the first of those whose fingers as plan and
+/// validate model them (closed at the TCP) are clear too, when there is one (else
+/// TaughtGrasp::closed_fingers_meet says what they meet). Throws asmv::Error when a part has no
 /// assembled pose; when no part of what remains can leave it (the message names every
 /// remaining part with the directions tried); when a part has no grasp that passes (the
 /// message names it and says what each candidate met); when the robot's URDF cannot be read.

@@ -20,6 +20,7 @@ namespace asmv {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 using testing::RunAsmv;
 
 // Position of `id` in the scene's part order (its insertion order after teach auto).
@@ -29,24 +30,28 @@ int Position(const sim::Scene& scene, const std::string& id) { return scene.Find
 struct Taught {
   std::string file;  // scene.yaml
   sim::Scene scene;  // as taught (no meshes)
+  std::string teach_out;
   std::string plan_out;
 };
 
-// scene init, teach auto (which writes the trace too) and plan in a fresh folder.
-Taught TeachAndPlan(const std::vector<std::string>& init_args) {
+// scene init, teach auto (which writes the trace too) and plan in a fresh folder, the
+// commands run in `environment`.
+Taught TeachAndPlan(const std::vector<std::string>& init_args,
+                    const testing::CommandEnvironment& environment = {}) {
   const std::string dir = testing::MakeTempDir();
   Taught taught;
   taught.file = dir + "/scene.yaml";
   std::vector<std::string> args = {"scene", "init"};
   args.insert(args.end(), init_args.begin(), init_args.end());
   args.insert(args.end(), {"--assembled", "-o", taught.file});
-  const auto init = RunAsmv(args);
+  const auto init = RunAsmv(args, environment);
   EXPECT_EQ(init.exit_code, 0) << init.err;
   EXPECT_THAT(init.err, HasSubstr("mates inferred"));
-  const auto teach = RunAsmv({"teach", "auto", taught.file});
+  const auto teach = RunAsmv({"teach", "auto", taught.file}, environment);
   EXPECT_EQ(teach.exit_code, 0) << teach.err;
   std::cout << teach.out;  // the order, removals, grasps and the time taken, as figures
-  const auto plan = RunAsmv({"plan", taught.file});
+  taught.teach_out = teach.out;
+  const auto plan = RunAsmv({"plan", taught.file}, environment);
   EXPECT_EQ(plan.exit_code, 0) << plan.out << plan.err;
   std::cout << plan.out;
   taught.plan_out = plan.out;
@@ -173,19 +178,23 @@ TEST(TeachAutoTest, ABlockUnderARoofLeavesSidewaysThenUp) {
 }
 
 TEST(TeachAutoTest, ARingOnAShaftIsGraspedAcrossItsCylinder) {
-  // A ring (outer radius 20 mm, bore 5 mm, 10 mm high, 64 facets round) on a shaft of radius
-  // 4.5 mm standing on a 100 x 100 x 10 mm base: the ring's planar faces are its top and
-  // bottom (its facets, 10 x 1.96 mm = 19.6 mm^2, are under the 25 mm^2 a pad needs); closing on them from above is not square to the approach, from the side the
-  // lower finger goes into the base. Across its cylinder from above: the closing line along
-  // x (the robot's left, [-1, 0, 0]) passes through the 64-gon's vertices at angles 0 and
-  // 180 degrees, so the width is the diameter, 2 x 20 = 40 mm. The cylinder's radius is the
-  // mean distance of its side triangles' centroids, (2 v_k + v_k+1) / 3 and the like:
+  // A ring (outer radius 20 mm, bore 5 mm, 10 mm high, z 10..20 mm, 64 facets round) on a
+  // shaft of radius 4.5 mm that stands 3 mm into its bore (z 10..13 mm) from a
+  // 100 x 100 x 10 mm base: the ring's planar faces are its top and bottom (its facets,
+  // 10 x 1.96 mm = 19.6 mm^2, are under the 25 mm^2 a pad needs); closing on them from above
+  // is not square to the approach, from the side the lower finger goes into the base. Across
+  // its cylinder from above: the closing line along x (the robot's left, [-1, 0, 0]) passes
+  // through the 64-gon's vertices at angles 0 and 180 degrees, so the width is the diameter,
+  // 2 x 20 = 40 mm. The fingers as the replay models them, closed at the TCP, meet the shaft
+  // with the fingertips 2 mm above the ring's bottom (z 12 mm) or 3/4 of the way down (12.5
+  // mm); halfway down (15 mm) they are 2 mm above it. The cylinder's radius is the mean
+  // distance of its side triangles' centroids, (2 v_k + v_k+1) / 3 and the like:
   // 20 mm x sqrt(5 + 4 cos(2 pi / 64)) / 3 = 19.979 mm.
   const std::string dir = testing::MakeTempDir();
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   parts::TriangleMesh base = BoxAt({-50, -50, 0}, {100, 100, 10});
-  X.translation() = Eigen::Vector3d(0, 0, 0.02);
-  AppendMesh(parts::TransformMesh(X, parts::MakeCylinder(0.0045, 0.02, 32)), base);
+  X.translation() = Eigen::Vector3d(0, 0, 0.0115);
+  AppendMesh(parts::TransformMesh(X, parts::MakeCylinder(0.0045, 0.003, 32)), base);
   parts::WriteBinaryStl(base, dir + "/base.stl");
   X.translation() = Eigen::Vector3d(0, 0, 0.015);
   parts::WriteBinaryStl(parts::TransformMesh(X, parts::MakeTube(0.005, 0.02, 0.01, 64)),
@@ -201,8 +210,13 @@ TEST(TeachAutoTest, ARingOnAShaftIsGraspedAcrossItsCylinder) {
         "approaching along [0, 0, -1]"}) {
     EXPECT_THAT(teach.out, HasSubstr(expected));
   }
+  // Plan and validate sweep the fingers as they model them: clear of the shaft.
   const auto plan = RunAsmv({"plan", dir + "/scene.yaml"});
   EXPECT_EQ(plan.exit_code, 0) << plan.out << plan.err;
+  EXPECT_THAT(plan.out, Not(HasSubstr("collides")));
+  const auto validate = RunAsmv({"validate", dir + "/scene.yaml", "--all"});
+  EXPECT_EQ(validate.exit_code, 0) << validate.out << validate.err;
+  EXPECT_THAT(validate.out, HasSubstr("all feasible sequences: 1 valid, 0 unreachable"));
 }
 
 TEST(TeachAutoTest, APartWithNoGraspIsNamedWithWhatWasTried) {
