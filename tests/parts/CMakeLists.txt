@@ -24,3 +24,4 @@ asmv_add_test(convex_decomposition_test
 
 asmv_add_test(mate_inference_test SOURCES mate_inference_test.cc LIBS asmv::parts)
 asmv_add_test(surface_distance_test SOURCES surface_distance_test.cc LIBS asmv::parts)
+asmv_add_test(round_features_test SOURCES round_features_test.cc LIBS asmv::parts)
