@@ -103,8 +103,8 @@ std::vector<RoundFeature> FindRoundFeatures(const TriangleMesh& mesh,
     const Vector3d cross = (mesh.vertices[f[1]] - a).cross(mesh.vertices[f[2]] - a);
     const double twice_area = cross.norm();
     if (!(twice_area > 0)) continue;
-    samples.push_back({(a + mesh.vertices[f[1]] + mesh.vertices[f[2]]) / 3, cross / twice_area,
-                       twice_area / 2});
+    samples.push_back(
+        {(a + mesh.vertices[f[1]] + mesh.vertices[f[2]]) / 3, cross / twice_area, twice_area / 2});
     triangle_of.push_back(t);
   }
   std::vector<RoundFeature> features;

@@ -61,8 +61,8 @@ struct RoundFeatureOptions {
 struct RoundFeature {
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  ///< unit, the mesh's frame
   Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< on the axis, the mesh's frame, metres
-  double radius_m = 0;  ///< area-weighted mean distance of its triangles' centroids
-  double max_radius_m = 0;  ///< the farthest of its vertices from the axis
+  double radius_m = 0;        ///< area-weighted mean distance of its triangles' centroids
+  double max_radius_m = 0;    ///< the farthest of its vertices from the axis
   double lo_m = 0, hi_m = 0;  ///< its extent along `axis`, measured from `point`, metres
   double area_m2 = 0;
 };

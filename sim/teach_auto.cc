@@ -394,7 +394,8 @@ std::vector<Vector3d> RoundAxes(const ScenePart& part) {
 // assembled pose, the largest area first.
 std::vector<parts::RoundFeature> RoundFeaturesW(const ScenePart& part) {
   const Isometry3d& X_WP = *part.X_WP_assembled;
-  std::vector<parts::RoundFeature> features = parts::FindRoundFeatures(part.mesh_P, RoundAxes(part));
+  std::vector<parts::RoundFeature> features =
+      parts::FindRoundFeatures(part.mesh_P, RoundAxes(part));
   for (parts::RoundFeature& f : features) {
     f.point = X_WP * f.point;  // the extent, measured from it, moves with it
     f.axis = X_WP.linear() * f.axis;
@@ -410,7 +411,8 @@ std::vector<parts::RoundFeature> RoundFeaturesW(const ScenePart& part) {
 // its mesh there), in the order tried: for each approach (as for planar faces), each feature,
 // the largest area first. Approaching along its axis (within 5 degrees), the TCP goes on the
 // axis kGraspDepth_m past the feature's near end (at most kGraspDepthShare of its length,
-// the fingertips kept short of the part's far side) and the fingers close along each of
+// the fingertips kept short of the part's far side), then with the fingertips
+// kRoundTipShares of the way down it, and the fingers close along each of
 // kRoundClosingAngles_deg about it; approaching across its axis, the fingers close across
 // it, the pads over the axis, at the middle of the feature's length, then at 40% and 70% of
 // the way to either end. The width is measured through the part along the closing line
@@ -537,8 +539,8 @@ std::vector<robots::TimedPose> TcpPath(const KeyframeTask& task, const KeyframeF
 
 // Counts of what the refused grasp candidates of a part met, for the message naming it.
 struct GraspRefusals {
-  int candidates = 0;        // on planar faces
-  int round_candidates = 0;  // across round features
+  int candidates = 0;                      // on planar faces
+  int round_candidates = 0;                // across round features
   std::map<std::string, int> fingers_hit;  // by obstacle
   std::map<std::string, int> closed_fingers_hit;  // the replay's model of them, by obstacle
   int unreachable = 0;
@@ -558,8 +560,8 @@ std::string DescribeRefusals(const std::string& part, int faces, int pairs, int 
     why += "; the fingers hit " + obstacle + " at " + std::to_string(count);
   }
   for (const auto& [obstacle, count] : r.closed_fingers_hit) {
-    why += "; the fingers as the replay models them (closed at the TCP) hit " + obstacle +
-           " at " + std::to_string(count);
+    why += "; the fingers as the replay models them (closed at the TCP) hit " + obstacle + " at " +
+           std::to_string(count);
   }
   if (r.unreachable > 0) {
     why += "; the arm cannot follow the path at " + std::to_string(r.unreachable) +

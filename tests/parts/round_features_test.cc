@@ -47,8 +47,8 @@ TEST(RoundFeaturesTest, ABoxHasNoCylinder) {
   // Its four side faces spread around z, but their triangles' centroids are 18 degrees and
   // more off radial and cover four sectors only.
   const TriangleMesh box = MakeBox(Vector3d(0.04, 0.04, 0.02));
-  EXPECT_TRUE(FindRoundFeatures(box, {Vector3d::UnitX(), Vector3d::UnitY(), Vector3d::UnitZ()})
-                  .empty());
+  EXPECT_TRUE(
+      FindRoundFeatures(box, {Vector3d::UnitX(), Vector3d::UnitY(), Vector3d::UnitZ()}).empty());
 }
 
 TEST(RoundFeaturesTest, ALineThroughABoxEntersAndLeavesAtItsFaces) {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <regex>
@@ -109,20 +110,64 @@ TEST(TeachAutoTest, AsapBeamIsTaughtBaseFirstThenPostsThenBeams) {
 }
 
 // Disabled: teach auto sweeps each part with its convex pieces, and the decomposition of the
-// 15k-40k-triangle gears takes 26-164 s a part on one idle core (the set took 45 minutes on
-// two loaded cores), longer than a test may run. With the pieces cached, teach auto takes the
-// set apart but refuses industreal_gear_small: it has 3 planar faces of 25 mm^2 or more, 2
-// pairs within the opening, and at all 28 grasp points on them the fingers hit the base under
-// it (8) or the gear itself (20); a round part needs a grasp on its cylinder, which teach
-// auto does not make. Run it with --gtest_also_run_disabled_tests.
+// 15k-40k-triangle gears is too slow for a test with a cold cache (5.4 minutes for the set
+// with --jobs 2 on two loaded cores; 26-164 s a part on one idle core). With the pieces
+// cached it runs in a few minutes: give a warm cache in ASMV_CACHE_DIR (`asmv scene init DIR
+// --assembled -o S/scene.yaml` and `asmv scene check S/scene.yaml --jobs 2` once) and run it
+// with --gtest_also_run_disabled_tests.
 TEST(TeachAutoTest, DISABLED_IndustRealGearsAreTaughtBaseFirst) {
   ASMV_REQUIRE_SHARED_DATA();
-  const sim::Scene scene = TeachAndPlan({testing::SharedDataDir() +
-                                         "/isaacgymenvs/assets/industreal/mesh/industreal_gears"})
-                               .scene;
+  testing::CommandEnvironment environment;
+  if (const char* cache = std::getenv("ASMV_CACHE_DIR")) {
+    environment.set.emplace_back("ASMV_CACHE_DIR", cache);
+  }
+  const Taught taught = TeachAndPlan(
+      {testing::SharedDataDir() + "/isaacgymenvs/assets/industreal/mesh/industreal_gears"},
+      environment);
+  const sim::Scene& scene = taught.scene;
   ASSERT_EQ(scene.parts.size(), 4u);
-  // reference/assembly_ground_truth.json: base fixed, each gear lowered onto its shaft.
-  EXPECT_EQ(scene.parts[0].id, "industreal_gear_base");
+  // reference/assembly_ground_truth.json: base fixed, each gear lowered along -z onto its
+  // shaft.
+  EXPECT_EQ(Position(scene, "industreal_gear_base"), 0);
+  for (const char* gear :
+       {"industreal_gear_small", "industreal_gear_medium", "industreal_gear_large"}) {
+    EXPECT_GT(Position(scene, gear), 0) << gear;
+    EXPECT_THAT(taught.teach_out, HasSubstr(std::string(gear) + ": leaves along [0, 0, 1] (up)"));
+    // No planar pair holds a gear (its top and bottom faces, the base under it): each is
+    // grasped across a round feature, from above.
+    EXPECT_THAT(taught.teach_out,
+                ::testing::ContainsRegex(std::string(gear) + ": across [0-9.]+ m \\(a cylinder of "
+                                                             "radius [0-9.]+ m\\), closing along "
+                                                             "\\[[-0-9., ]+\\], approaching along "
+                                                             "\\[0, 0, -1\\][^\n]*they meet "
+                                                             "industreal_gear_base\n"));
+  }
+  // The precedence from that one sequence: each gear mates onto the base (its bore on a
+  // shaft); its path is straight down the shaft, along the teeth of the gears beside it
+  // (0.19 mm apart, parallel to the path), so no gear blocks another: 3 gears in any order
+  // after the base, 3! = 6.
+  EXPECT_THAT(taught.plan_out, HasSubstr("feasible sequences: 6\n"));
+  const auto validate = RunAsmv({"validate", taught.file, "--all", "--jobs", "2"}, environment);
+  ASSERT_EQ(validate.exit_code, 0) << validate.out << validate.err;
+  std::cout << validate.out;
+  std::smatch counts;
+  ASSERT_TRUE(
+      std::regex_search(validate.out, counts,
+                        std::regex("all feasible sequences: (\\d+) valid, (\\d+) unreachable, "
+                                   "(\\d+) blocked, (\\d+) unstable, (\\d+) diverged")))
+      << validate.out;
+  int total = 0;
+  for (int k = 1; k <= 5; ++k) total += std::stoi(counts[k]);
+  EXPECT_EQ(total, 6);
+  EXPECT_EQ(std::stoi(counts[2]), 0);  // every grasp followed by IK along its whole path
+  // Every sequence is blocked at its first gear, by the fingers as plan and validate model
+  // them: closed side by side at the TCP, which is on the gear's axis, so they stand across
+  // the base's shaft (radius 4.5 mm, up through the whole bore: the depth reported). Teach
+  // auto grasps the gear with the fingers open across it, clear of the shaft, and says that
+  // no candidate keeps the closed model clear (checked above); the verdicts follow the
+  // replay's finger model.
+  EXPECT_EQ(std::stoi(counts[3]), 6);
+  EXPECT_THAT(validate.out, HasSubstr("blocked, the robot's finger_"));
 }
 
 // A box of size `size_mm` (x, y, z) with its lower corner at `corner_mm`, in metres.
@@ -199,8 +244,8 @@ TEST(TeachAutoTest, ARingOnAShaftIsGraspedAcrossItsCylinder) {
   X.translation() = Eigen::Vector3d(0, 0, 0.015);
   parts::WriteBinaryStl(parts::TransformMesh(X, parts::MakeTube(0.005, 0.02, 0.01, 64)),
                         dir + "/ring.stl");
-  const auto init = RunAsmv({"scene", "init", dir + "/base.stl", dir + "/ring.stl",
-                             "--assembled", "-o", dir + "/scene.yaml"});
+  const auto init = RunAsmv({"scene", "init", dir + "/base.stl", dir + "/ring.stl", "--assembled",
+                             "-o", dir + "/scene.yaml"});
   ASSERT_EQ(init.exit_code, 0) << init.err;
   const auto teach = RunAsmv({"teach", "auto", dir + "/scene.yaml"});
   ASSERT_EQ(teach.exit_code, 0) << teach.err;
