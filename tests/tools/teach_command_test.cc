@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <regex>
 #include <string>
 #include <vector>
@@ -62,6 +63,22 @@ Taught TeachAndPlan(const std::vector<std::string>& init_args,
   return taught;
 }
 
+// The counts `asmv validate --all` printed by verdict, or nothing when it printed none.
+struct VerdictCounts {
+  int valid = 0, unreachable = 0, blocked = 0, unstable = 0, diverged = 0;
+  int total() const { return valid + unreachable + blocked + unstable + diverged; }
+};
+std::optional<VerdictCounts> ParseVerdictCounts(const std::string& validate_out) {
+  std::smatch m;
+  if (!std::regex_search(validate_out, m,
+                         std::regex("all feasible sequences: (\\d+) valid, (\\d+) unreachable, "
+                                    "(\\d+) blocked, (\\d+) unstable, (\\d+) diverged"))) {
+    return std::nullopt;
+  }
+  return VerdictCounts{std::stoi(m[1]), std::stoi(m[2]), std::stoi(m[3]), std::stoi(m[4]),
+                       std::stoi(m[5])};
+}
+
 TEST(TeachAutoTest, AsapBeamIsTaughtBaseFirstThenPostsThenBeams) {
   ASMV_REQUIRE_SHARED_DATA();
   const std::string beam = testing::SharedDataDir() + "/asap/assets/beam_assembly/original";
@@ -84,19 +101,12 @@ TEST(TeachAutoTest, AsapBeamIsTaughtBaseFirstThenPostsThenBeams) {
   const auto validate = RunAsmv({"validate", taught.file, "--all"});
   ASSERT_EQ(validate.exit_code, 0) << validate.out << validate.err;
   std::cout << validate.out;
-  std::smatch counts;
-  ASSERT_TRUE(
-      std::regex_search(validate.out, counts,
-                        std::regex("all feasible sequences: (\\d+) valid, (\\d+) unreachable, "
-                                   "(\\d+) blocked, (\\d+) unstable, (\\d+) diverged")))
-      << validate.out;
-  const int valid = std::stoi(counts[1]), unreachable = std::stoi(counts[2]),
-            blocked = std::stoi(counts[3]), unstable = std::stoi(counts[4]),
-            diverged = std::stoi(counts[5]);
-  EXPECT_EQ(valid + unreachable + blocked + unstable + diverged, 6);
+  const std::optional<VerdictCounts> counts = ParseVerdictCounts(validate.out);
+  ASSERT_TRUE(counts) << validate.out;
+  EXPECT_EQ(counts->total(), 6);
   // Every grasp was checked for reach along its whole path: the arm reaches every sample.
-  EXPECT_EQ(unreachable, 0);
-  EXPECT_EQ(diverged, 0);
+  EXPECT_EQ(counts->unreachable, 0);
+  EXPECT_EQ(counts->diverged, 0);
   // Physics refutes the taught sequence today, for reasons in the collision shapes rather
   // than in the taught motion. Placing the second post (step 2), the settle finds the base
   // '6' moving from its first step (0.23 mm and 0.04 degrees by the end, below the drift
@@ -150,23 +160,17 @@ TEST(TeachAutoTest, DISABLED_IndustRealGearsAreTaughtBaseFirst) {
   const auto validate = RunAsmv({"validate", taught.file, "--all", "--jobs", "2"}, environment);
   ASSERT_EQ(validate.exit_code, 0) << validate.out << validate.err;
   std::cout << validate.out;
-  std::smatch counts;
-  ASSERT_TRUE(
-      std::regex_search(validate.out, counts,
-                        std::regex("all feasible sequences: (\\d+) valid, (\\d+) unreachable, "
-                                   "(\\d+) blocked, (\\d+) unstable, (\\d+) diverged")))
-      << validate.out;
-  int total = 0;
-  for (int k = 1; k <= 5; ++k) total += std::stoi(counts[k]);
-  EXPECT_EQ(total, 6);
-  EXPECT_EQ(std::stoi(counts[2]), 0);  // every grasp followed by IK along its whole path
+  const std::optional<VerdictCounts> counts = ParseVerdictCounts(validate.out);
+  ASSERT_TRUE(counts) << validate.out;
+  EXPECT_EQ(counts->total(), 6);
+  EXPECT_EQ(counts->unreachable, 0);  // every grasp followed by IK along its whole path
   // Every sequence is blocked at its first gear, by the fingers as plan and validate model
   // them: closed side by side at the TCP, which is on the gear's axis, so they stand across
   // the base's shaft (radius 4.5 mm, up through the whole bore: the depth reported). Teach
   // auto grasps the gear with the fingers open across it, clear of the shaft, and says that
   // no candidate keeps the closed model clear (checked above); the verdicts follow the
   // replay's finger model.
-  EXPECT_EQ(std::stoi(counts[3]), 6);
+  EXPECT_EQ(counts->blocked, 6);
   EXPECT_THAT(validate.out, HasSubstr("blocked, the robot's finger_"));
 }
 
