@@ -3,8 +3,9 @@
 // poses alone, by assembly-by-disassembly. Parts are taken off the assembly one at a time
 // along collision-free straight moves (up, the mate axes, the principal axes; one move, or two
 // where one is not enough; then a lift clear of the assembly), and the reversed removals are
-// the insertions. Each part is then grasped on a pair of parallel faces, checked for finger
-// clearance and for reach by the robot's IK along its whole path. Keyframe format: docs/formats.md,
+// the insertions. Each part is then grasped on a pair of parallel faces or, failing those,
+// across a cylinder (parts/round_features.h) along a diameter, checked for finger clearance
+// and for reach by the robot's IK along its whole path. Keyframe format: docs/formats.md,
 // "Keyframe file".
 //
 // Frames: W world, T table, R robot base, P part, G TCP, F mate frame. Metres, radians.
@@ -43,7 +44,8 @@ struct Removal {
   double lift_m = 0;               ///< then straight up by this much, metres (0: none)
 };
 
-/// The grasp taught for a part: the gripper closing on a pair of parallel faces.
+/// The grasp taught for a part: the gripper closing on a pair of parallel faces, or across a
+/// round feature along a diameter.
 struct TaughtGrasp {
   std::string part;
   Eigen::Isometry3d X_PG = Eigen::Isometry3d::Identity();  ///< TCP frame G in the part frame
@@ -51,6 +53,12 @@ struct TaughtGrasp {
   Eigen::Vector3d closing_W = Eigen::Vector3d::UnitY();    ///< TCP y at the assembled pose
   Eigen::Vector3d approach_W = -Eigen::Vector3d::UnitZ();  ///< TCP z at the assembled pose
   int tried = 0;  ///< candidates refused before it, in the order of docs/cli.md
+  /// Across a round feature (an outward cylinder) of this radius, metres; 0: on a pair of
+  /// parallel planar faces.
+  double radius_m = 0;
+  /// Empty, or the obstacle that the fingers as plan and validate model them (closed side by
+  /// side at the TCP) meet along the path: taken when no candidate clear of that passed.
+  std::string closed_fingers_meet;
 };
 
 struct TeachResult {
@@ -68,7 +76,9 @@ struct TeachResult {
 /// docs/cli.md ("asmv teach auto") and the first whose fingers are clear of the table, of the
 /// part and of the parts inserted before it along the whole path, and whose path the arm
 /// follows by nearest-solution IK (robots::FollowPath over the keyframe motion sampled at the
-/// keyframe rate, without hand noise), is taken. Throws asmv::Error when a part has no
+/// keyframe rate, without hand noise), is taken; the first of those whose fingers as plan and
+/// validate model them (closed at the TCP) are clear too, when there is one (else
+/// TaughtGrasp::closed_fingers_meet says what they meet). Throws asmv::Error when a part has no
 /// assembled pose; when no part of what remains can leave it (the message names every
 /// remaining part with the directions tried); when a part has no grasp that passes (the
 /// message names it and says what each candidate met); when the robot's URDF cannot be read.

@@ -5,8 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <regex>
 #include <string>
 #include <vector>
@@ -20,6 +22,7 @@ namespace asmv {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 using testing::RunAsmv;
 
 // Position of `id` in the scene's part order (its insertion order after teach auto).
@@ -29,24 +32,28 @@ int Position(const sim::Scene& scene, const std::string& id) { return scene.Find
 struct Taught {
   std::string file;  // scene.yaml
   sim::Scene scene;  // as taught (no meshes)
+  std::string teach_out;
   std::string plan_out;
 };
 
-// scene init, teach auto (which writes the trace too) and plan in a fresh folder.
-Taught TeachAndPlan(const std::vector<std::string>& init_args) {
+// scene init, teach auto (which writes the trace too) and plan in a fresh folder, the
+// commands run in `environment`.
+Taught TeachAndPlan(const std::vector<std::string>& init_args,
+                    const testing::CommandEnvironment& environment = {}) {
   const std::string dir = testing::MakeTempDir();
   Taught taught;
   taught.file = dir + "/scene.yaml";
   std::vector<std::string> args = {"scene", "init"};
   args.insert(args.end(), init_args.begin(), init_args.end());
   args.insert(args.end(), {"--assembled", "-o", taught.file});
-  const auto init = RunAsmv(args);
+  const auto init = RunAsmv(args, environment);
   EXPECT_EQ(init.exit_code, 0) << init.err;
   EXPECT_THAT(init.err, HasSubstr("mates inferred"));
-  const auto teach = RunAsmv({"teach", "auto", taught.file});
+  const auto teach = RunAsmv({"teach", "auto", taught.file}, environment);
   EXPECT_EQ(teach.exit_code, 0) << teach.err;
   std::cout << teach.out;  // the order, removals, grasps and the time taken, as figures
-  const auto plan = RunAsmv({"plan", taught.file});
+  taught.teach_out = teach.out;
+  const auto plan = RunAsmv({"plan", taught.file}, environment);
   EXPECT_EQ(plan.exit_code, 0) << plan.out << plan.err;
   std::cout << plan.out;
   taught.plan_out = plan.out;
@@ -54,6 +61,22 @@ Taught TeachAndPlan(const std::vector<std::string>& init_args) {
   load.load_meshes = false;
   taught.scene = sim::LoadScene(taught.file, load);
   return taught;
+}
+
+// The counts `asmv validate --all` printed by verdict, or nothing when it printed none.
+struct VerdictCounts {
+  int valid = 0, unreachable = 0, blocked = 0, unstable = 0, diverged = 0;
+  int total() const { return valid + unreachable + blocked + unstable + diverged; }
+};
+std::optional<VerdictCounts> ParseVerdictCounts(const std::string& validate_out) {
+  std::smatch m;
+  if (!std::regex_search(validate_out, m,
+                         std::regex("all feasible sequences: (\\d+) valid, (\\d+) unreachable, "
+                                    "(\\d+) blocked, (\\d+) unstable, (\\d+) diverged"))) {
+    return std::nullopt;
+  }
+  return VerdictCounts{std::stoi(m[1]), std::stoi(m[2]), std::stoi(m[3]), std::stoi(m[4]),
+                       std::stoi(m[5])};
 }
 
 TEST(TeachAutoTest, AsapBeamIsTaughtBaseFirstThenPostsThenBeams) {
@@ -78,19 +101,12 @@ TEST(TeachAutoTest, AsapBeamIsTaughtBaseFirstThenPostsThenBeams) {
   const auto validate = RunAsmv({"validate", taught.file, "--all"});
   ASSERT_EQ(validate.exit_code, 0) << validate.out << validate.err;
   std::cout << validate.out;
-  std::smatch counts;
-  ASSERT_TRUE(
-      std::regex_search(validate.out, counts,
-                        std::regex("all feasible sequences: (\\d+) valid, (\\d+) unreachable, "
-                                   "(\\d+) blocked, (\\d+) unstable, (\\d+) diverged")))
-      << validate.out;
-  const int valid = std::stoi(counts[1]), unreachable = std::stoi(counts[2]),
-            blocked = std::stoi(counts[3]), unstable = std::stoi(counts[4]),
-            diverged = std::stoi(counts[5]);
-  EXPECT_EQ(valid + unreachable + blocked + unstable + diverged, 6);
+  const std::optional<VerdictCounts> counts = ParseVerdictCounts(validate.out);
+  ASSERT_TRUE(counts) << validate.out;
+  EXPECT_EQ(counts->total(), 6);
   // Every grasp was checked for reach along its whole path: the arm reaches every sample.
-  EXPECT_EQ(unreachable, 0);
-  EXPECT_EQ(diverged, 0);
+  EXPECT_EQ(counts->unreachable, 0);
+  EXPECT_EQ(counts->diverged, 0);
   // By hand, the product stands in every one of these orders: each post stands on the table
   // through the base's seat (a 12.7 mm square foot, its centre of mass over it), and each beam
   // (76.2 mm long) sits centred on its post's top, its centre of mass over the post's axis,
@@ -109,9 +125,9 @@ TEST(TeachAutoTest, AsapBeamIsTaughtBaseFirstThenPostsThenBeams) {
   //   that places '1' before '2' (6 3 1 2 0) is blocked placing '1', by '3'.
   // Snapping is exact (each part released 0.015 um and 1e-6 degree from its assembled pose),
   // and exact contacts are not pushed (overlaps of 0.0002-0.0003 mm, under the 1 um slop).
-  EXPECT_EQ(valid, 0);
-  EXPECT_EQ(unstable, 5);
-  EXPECT_EQ(blocked, 1);
+  EXPECT_EQ(counts->valid, 0);
+  EXPECT_EQ(counts->unstable, 5);
+  EXPECT_EQ(counts->blocked, 1);
   const std::regex row(R"(\n\d+\s+(\w+)\s+(\d+)\s+(\S+)\s+([^\n]*))");
   int rows = 0;
   for (std::sregex_iterator it(validate.out.begin(), validate.out.end(), row), end; it != end;
@@ -134,20 +150,58 @@ TEST(TeachAutoTest, AsapBeamIsTaughtBaseFirstThenPostsThenBeams) {
 }
 
 // Disabled: teach auto sweeps each part with its convex pieces, and the decomposition of the
-// 15k-40k-triangle gears takes 26-164 s a part on one idle core (the set took 45 minutes on
-// two loaded cores), longer than a test may run. With the pieces cached, teach auto takes the
-// set apart but refuses industreal_gear_small: it has 3 planar faces of 25 mm^2 or more, 2
-// pairs within the opening, and at all 28 grasp points on them the fingers hit the base under
-// it (8) or the gear itself (20); a round part needs a grasp on its cylinder, which teach
-// auto does not make. Run it with --gtest_also_run_disabled_tests.
+// 15k-40k-triangle gears is too slow for a test with a cold cache (5.4 minutes for the set
+// with --jobs 2 on two loaded cores; 26-164 s a part on one idle core). With the pieces
+// cached it runs in a few minutes: give a warm cache in ASMV_CACHE_DIR (`asmv scene init DIR
+// --assembled -o S/scene.yaml` and `asmv scene check S/scene.yaml --jobs 2` once) and run it
+// with --gtest_also_run_disabled_tests.
 TEST(TeachAutoTest, DISABLED_IndustRealGearsAreTaughtBaseFirst) {
   ASMV_REQUIRE_SHARED_DATA();
-  const sim::Scene scene = TeachAndPlan({testing::SharedDataDir() +
-                                         "/isaacgymenvs/assets/industreal/mesh/industreal_gears"})
-                               .scene;
+  testing::CommandEnvironment environment;
+  if (const char* cache = std::getenv("ASMV_CACHE_DIR")) {
+    environment.set.emplace_back("ASMV_CACHE_DIR", cache);
+  }
+  const Taught taught = TeachAndPlan(
+      {testing::SharedDataDir() + "/isaacgymenvs/assets/industreal/mesh/industreal_gears"},
+      environment);
+  const sim::Scene& scene = taught.scene;
   ASSERT_EQ(scene.parts.size(), 4u);
-  // reference/assembly_ground_truth.json: base fixed, each gear lowered onto its shaft.
-  EXPECT_EQ(scene.parts[0].id, "industreal_gear_base");
+  // reference/assembly_ground_truth.json: base fixed, each gear lowered along -z onto its
+  // shaft.
+  EXPECT_EQ(Position(scene, "industreal_gear_base"), 0);
+  for (const char* gear :
+       {"industreal_gear_small", "industreal_gear_medium", "industreal_gear_large"}) {
+    EXPECT_GT(Position(scene, gear), 0) << gear;
+    EXPECT_THAT(taught.teach_out, HasSubstr(std::string(gear) + ": leaves along [0, 0, 1] (up)"));
+    // No planar pair holds a gear (its top and bottom faces, the base under it): each is
+    // grasped across a round feature, from above.
+    EXPECT_THAT(taught.teach_out,
+                ::testing::ContainsRegex(std::string(gear) + ": across [0-9.]+ m \\(a cylinder of "
+                                                             "radius [0-9.]+ m\\), closing along "
+                                                             "\\[[-0-9., ]+\\], approaching along "
+                                                             "\\[0, 0, -1\\][^\n]*they meet "
+                                                             "industreal_gear_base\n"));
+  }
+  // The precedence from that one sequence: each gear mates onto the base (its bore on a
+  // shaft); its path is straight down the shaft, along the teeth of the gears beside it
+  // (0.19 mm apart, parallel to the path), so no gear blocks another: 3 gears in any order
+  // after the base, 3! = 6.
+  EXPECT_THAT(taught.plan_out, HasSubstr("feasible sequences: 6\n"));
+  const auto validate = RunAsmv({"validate", taught.file, "--all", "--jobs", "2"}, environment);
+  ASSERT_EQ(validate.exit_code, 0) << validate.out << validate.err;
+  std::cout << validate.out;
+  const std::optional<VerdictCounts> counts = ParseVerdictCounts(validate.out);
+  ASSERT_TRUE(counts) << validate.out;
+  EXPECT_EQ(counts->total(), 6);
+  EXPECT_EQ(counts->unreachable, 0);  // every grasp followed by IK along its whole path
+  // Every sequence is blocked at its first gear, by the fingers as plan and validate model
+  // them: closed side by side at the TCP, which is on the gear's axis, so they stand across
+  // the base's shaft (radius 4.5 mm, up through the whole bore: the depth reported). Teach
+  // auto grasps the gear with the fingers open across it, clear of the shaft, and says that
+  // no candidate keeps the closed model clear (checked above); the verdicts follow the
+  // replay's finger model.
+  EXPECT_EQ(counts->blocked, 6);
+  EXPECT_THAT(validate.out, HasSubstr("blocked, the robot's finger_"));
 }
 
 // A box of size `size_mm` (x, y, z) with its lower corner at `corner_mm`, in metres.
@@ -200,6 +254,71 @@ TEST(TeachAutoTest, ABlockUnderARoofLeavesSidewaysThenUp) {
   const auto plan = RunAsmv({"plan", dir + "/scene.yaml"});
   EXPECT_EQ(plan.exit_code, 0) << plan.out << plan.err;
   EXPECT_THAT(plan.out, HasSubstr("block.on_tray -> tray.mate_block"));
+}
+
+TEST(TeachAutoTest, ARingOnAShaftIsGraspedAcrossItsCylinder) {
+  // A ring (outer radius 20 mm, bore 5 mm, 10 mm high, z 10..20 mm, 64 facets round) on a
+  // shaft of radius 4.5 mm that stands 3 mm into its bore (z 10..13 mm) from a
+  // 100 x 100 x 10 mm base: the ring's planar faces are its top and bottom (its facets,
+  // 10 x 1.96 mm = 19.6 mm^2, are under the 25 mm^2 a pad needs); closing on them from above
+  // is not square to the approach, from the side the lower finger goes into the base. Across
+  // its cylinder from above: the closing line along x (the robot's left, [-1, 0, 0]) passes
+  // through the 64-gon's vertices at angles 0 and 180 degrees, so the width is the diameter,
+  // 2 x 20 = 40 mm. The fingers as the replay models them, closed at the TCP, meet the shaft
+  // with the fingertips 2 mm above the ring's bottom (z 12 mm) or 3/4 of the way down (12.5
+  // mm); halfway down (15 mm) they are 2 mm above it. The cylinder's radius is the mean
+  // distance of its side triangles' centroids, (2 v_k + v_k+1) / 3 and the like:
+  // 20 mm x sqrt(5 + 4 cos(2 pi / 64)) / 3 = 19.979 mm.
+  const std::string dir = testing::MakeTempDir();
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  parts::TriangleMesh base = BoxAt({-50, -50, 0}, {100, 100, 10});
+  X.translation() = Eigen::Vector3d(0, 0, 0.0115);
+  AppendMesh(parts::TransformMesh(X, parts::MakeCylinder(0.0045, 0.003, 32)), base);
+  parts::WriteBinaryStl(base, dir + "/base.stl");
+  X.translation() = Eigen::Vector3d(0, 0, 0.015);
+  parts::WriteBinaryStl(parts::TransformMesh(X, parts::MakeTube(0.005, 0.02, 0.01, 64)),
+                        dir + "/ring.stl");
+  const auto init = RunAsmv({"scene", "init", dir + "/base.stl", dir + "/ring.stl", "--assembled",
+                             "-o", dir + "/scene.yaml"});
+  ASSERT_EQ(init.exit_code, 0) << init.err;
+  const auto teach = RunAsmv({"teach", "auto", dir + "/scene.yaml"});
+  ASSERT_EQ(teach.exit_code, 0) << teach.err;
+  for (const char* expected :
+       {": base ring\n", "ring: leaves along [0, 0, 1] (up)",
+        "ring: across 0.04 m (a cylinder of radius 0.01998 m), closing along [-1, 0, 0], "
+        "approaching along [0, 0, -1]"}) {
+    EXPECT_THAT(teach.out, HasSubstr(expected));
+  }
+  // Plan and validate sweep the fingers as they model them: clear of the shaft.
+  const auto plan = RunAsmv({"plan", dir + "/scene.yaml"});
+  EXPECT_EQ(plan.exit_code, 0) << plan.out << plan.err;
+  EXPECT_THAT(plan.out, Not(HasSubstr("collides")));
+  const auto validate = RunAsmv({"validate", dir + "/scene.yaml", "--all"});
+  EXPECT_EQ(validate.exit_code, 0) << validate.out << validate.err;
+  EXPECT_THAT(validate.out, HasSubstr("all feasible sequences: 1 valid, 0 unreachable"));
+}
+
+TEST(TeachAutoTest, APartWithNoGraspIsNamedWithWhatWasTried) {
+  // A disc of radius 100 mm, 10 mm thick, alone on the table: its one pair of planar faces
+  // (top and bottom, 10 mm apart) is not square to an approach from above, and from the side
+  // the lower finger goes into the table; across its cylinder it is 200 mm, wider than the
+  // 160 mm opening less 10 mm, so no grasp point across it.
+  const std::string dir = testing::MakeTempDir();
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(0, 0, 0.005);
+  parts::WriteBinaryStl(parts::TransformMesh(X, parts::MakeCylinder(0.1, 0.01, 64)),
+                        dir + "/disc.stl");
+  const auto init =
+      RunAsmv({"scene", "init", dir + "/disc.stl", "--assembled", "-o", dir + "/scene.yaml"});
+  ASSERT_EQ(init.exit_code, 0) << init.err;
+  const auto teach = RunAsmv({"teach", "auto", dir + "/scene.yaml"});
+  EXPECT_EQ(teach.exit_code, 1);
+  // Its 64 facets (9.8 x 10 mm) are planar faces too, each pair 199.8 mm apart.
+  EXPECT_THAT(teach.err, HasSubstr("part 'disc': no grasp passes: 66 planar faces, 1 pairs"));
+  EXPECT_THAT(teach.err, HasSubstr("; 1 round features (outward cylinders), 0 grasp points "
+                                   "across them within the opening"));
+  EXPECT_THAT(teach.err, HasSubstr("the fingers hit workstation"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/keyframes.yaml"));
 }
 
 TEST(TeachAutoTest, InterlockedPartsAreNamedWithTheDirectionsTried) {
