@@ -21,6 +21,7 @@
 #include "parts/mesh_internal.h"
 #include "parts/mesh_repair.h"
 #include "parts/surface_distance.h"
+#include "tools/base/constants.h"
 #include "tools/base/error.h"
 #include "tools/base/log.h"
 #include "tools/base/number_format.h"
@@ -399,7 +400,8 @@ class Decomposer {
       // The other direction: how far the hull's surface lies from the piece's (a thin
       // slab with a hole passes the first test, not this one).
       double excess = 0.0;
-      if (!check.exceeded) {
+      if (!check.exceeded) excess = ExcessBound(piece.mesh, hull, planes, check.bound);
+      if (!check.exceeded && !(excess <= options_.max_concavity_m)) {
         const internal::TriangleTree tree(piece.mesh);
         excess = internal::MaxDistanceFromHull(hull, tree, ExcessStep(), options_.max_concavity_m,
                                                &budget_);
@@ -484,6 +486,59 @@ class Decomposer {
                                                    mesh.vertices[t[2]]));
     }
     return bound;
+  }
+
+  // An upper bound of the largest distance from the hull's surface to the piece's surface
+  // (what MaxDistanceFromHull samples), from the certified concavity bound `concavity` (e)
+  // alone, or infinity when the argument does not apply. The points of the hull deeper than
+  // e (a convex set) meet no point of the piece's surface, so they lie all inside the piece
+  // or all outside it. When a point c at depth r > e lies inside the piece, they all do. A
+  // hull vertex v is then within e |v - c| / r of that set (v + (e / r) (c - v) is deep
+  // enough, the depth being concave); the distance to a convex set is convex, so no point of
+  // the hull's surface is farther from it than the farthest vertex; and the segment from a
+  // point of the hull's surface outside the piece to the set crosses the piece's surface. A
+  // point of the hull's surface inside the piece lies within the hull's tolerance of its
+  // surface. Costs one pass over the triangles (the winding number of c).
+  double ExcessBound(const TriangleMesh& mesh, const ConvexHull& hull, const HullPlanes& planes,
+                     double concavity) const {
+    constexpr double kInfinity = std::numeric_limits<double>::infinity();
+    if (hull.vertices.empty()) return kInfinity;
+    // Candidates for c: the mean of the hull's vertices and the centroid of its volume.
+    Vector3d mean = Vector3d::Zero();
+    for (const Vector3d& v : hull.vertices) mean += v;
+    mean /= static_cast<double>(hull.vertices.size());
+    Vector3d moment = Vector3d::Zero();
+    double six_volume = 0.0;
+    for (const Vector3i& t : hull.triangles) {
+      const Vector3d a = hull.vertices[t[0]] - mean, b = hull.vertices[t[1]] - mean,
+                     c = hull.vertices[t[2]] - mean;
+      const double v = a.dot(b.cross(c));
+      six_volume += v;
+      moment += v * (a + b + c) / 4.0;
+    }
+    Vector3d centre = mean;
+    double depth = planes.Depth(mean);
+    if (six_volume > 0.0) {
+      const Vector3d centroid = mean + moment / six_volume;
+      const double centroid_depth = planes.Depth(centroid);
+      if (centroid_depth > depth) centre = centroid, depth = centroid_depth;
+    }
+    if (!(depth > kDeepFactor * concavity) || !(depth > 0.0)) return kInfinity;
+    if (!budget_.Spend(static_cast<std::int64_t>(mesh.triangles.size()))) return kInfinity;
+    // Winding number of the centre: 1 inside the closed outward mesh, 0 outside. The centre
+    // is at least depth - concavity from the surface, so the sum is far from 1/2.
+    double solid_angle = 0.0;
+    for (const Vector3i& t : mesh.triangles) {
+      const Vector3d a = mesh.vertices[t[0]] - centre, b = mesh.vertices[t[1]] - centre,
+                     c = mesh.vertices[t[2]] - centre;
+      const double la = a.norm(), lb = b.norm(), lc = c.norm();
+      solid_angle += 2.0 * std::atan2(a.dot(b.cross(c)),
+                                      la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la);
+    }
+    if (!(solid_angle > 2.0 * kPi)) return kInfinity;
+    double reach = 0.0;
+    for (const Vector3d& v : hull.vertices) reach = std::max(reach, (v - centre).norm());
+    return std::max(0.0, concavity) * reach / depth + kHullToleranceFactor * Diagonal(mesh.vertices);
   }
 
   // Resolution of the hull-to-piece distance (the second test, for features thinner than
@@ -635,6 +690,12 @@ class Decomposer {
   }
 
   static constexpr double kTie = 1e-3;  // relative score difference treated as a tie
+  // ExcessBound: the centre must be this many times deeper than the concavity bound (the
+  // bound grows as concavity / depth; below this it is rarely under the threshold).
+  static constexpr double kDeepFactor = 2.0;
+  // ExcessBound: how far the hull may leave out points of the piece, relative to the
+  // diagonal of its box (ComputeConvexHull's default tolerance is 1e-8 of it; twice that).
+  static constexpr double kHullToleranceFactor = 2e-8;
   // Relative volume change accepted from re-triangulating flat regions: rounding only (a
   // wrong triangulation adds or loses whole triangles).
   static constexpr double kMergeVolumeTolerance = 1e-9;

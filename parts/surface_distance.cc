@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <cstdint>
+#include <initializer_list>
 #include <numeric>
 #include <unordered_map>
 #include <utility>
@@ -299,6 +300,28 @@ class HullExcess {
     return {p, hit.distance, hit.triangle};
   }
 
+  // As At, searching only as far as the nearest of the samples' triangles (the samples are
+  // neighbours of p, so their triangles are near): the same hit, with fewer nodes visited.
+  Sample Near(const Vector3d& p, std::initializer_list<const Sample*> samples) const {
+    double reach2 = std::numeric_limits<double>::infinity();
+    for (const Sample* s : samples) {
+      if (s->triangle < 0) continue;
+      const Eigen::Vector3i& t = tree_.mesh().triangles[s->triangle];
+      reach2 = std::min(reach2, (ClosestPointOnTriangle(p, tree_.mesh().vertices[t[0]],
+                                                        tree_.mesh().vertices[t[1]],
+                                                        tree_.mesh().vertices[t[2]]) -
+                                 p)
+                                    .squaredNorm());
+    }
+    // Widened by a relative kReachMargin, so that rounding of the square root never leaves
+    // the nearest triangle out.
+    constexpr double kReachMargin = 1e-9;
+    const double reach = std::sqrt(reach2) * (1.0 + kReachMargin) + tolerance_;
+    const TriangleTree::Hit hit = tree_.Nearest(p, reach);
+    if (hit.triangle < 0) return At(p);
+    return {p, hit.distance, hit.triangle};
+  }
+
   // True when the triangle lies in the flat region of the centre's nearest triangle.
   bool Covered(const Sample& a, const Sample& b, const Sample& c, const Sample& centre) const {
     if (centre.triangle < 0 || centre.d > tolerance_) return false;
@@ -325,7 +348,7 @@ class HullExcess {
     // Within the resolution of the largest value found: nothing to gain here.
     const double enough = worst_ + resolution_;
     if (bound <= enough) return;
-    const Sample centre = At((a.p + b.p + c.p) / 3.0);
+    const Sample centre = Near((a.p + b.p + c.p) / 3.0, {&a, &b, &c});
     worst_ = std::max(worst_, centre.d);
     if (Covered(a, b, c, centre)) return;
     // The distance to one surface triangle is convex, so its maximum on this triangle is
@@ -343,7 +366,8 @@ class HullExcess {
       bound = std::min(bound, corner);
     }
     if (bound <= enough || longest <= resolution_ || level >= 30) return;
-    const Sample ab = At(0.5 * (a.p + b.p)), bc = At(0.5 * (b.p + c.p)), ca = At(0.5 * (c.p + a.p));
+    const Sample ab = Near(0.5 * (a.p + b.p), {&a, &b}), bc = Near(0.5 * (b.p + c.p), {&b, &c}),
+                 ca = Near(0.5 * (c.p + a.p), {&c, &a});
     Refine(a, ab, ca, level + 1);
     Refine(ab, b, bc, level + 1);
     Refine(ca, bc, c, level + 1);

@@ -166,6 +166,21 @@ TEST(ConvexDecompositionTest, PlateWithHolesKeepsEveryHoleOpen) {
   EXPECT_GE(MinRadius(d, c2, -1.0, r2), r2 * std::cos(M_PI / 48) - threshold - kSampleStep);
 }
 
+TEST(ConvexDecompositionTest, ThinSheetWithAHoleKeepsItOpen) {
+  // 10 x 10 mm sheet 0.06 mm thick with a 4 mm hole (32 segments): every point of its
+  // surface lies within 0.03 mm of its hull's, under the 0.05 mm threshold, so only the
+  // hull-to-piece distance (2 mm over the hole) makes it split; a bound of that distance
+  // from the concavity alone must not let the hull close the hole.
+  const double r = 0.002, threshold = 0.05e-3;
+  const TriangleMesh sheet = MakeExtrusion(
+      {{-0.005, -0.005}, {0.005, -0.005}, {0.005, 0.005}, {-0.005, 0.005}},
+      {MakeCirclePolygon(r, 32, Vector2d::Zero())}, 0.06e-3);
+  const Decomposition d = Decompose(sheet, NoCache(threshold));
+  EXPECT_GT(d.pieces.size(), 1u);
+  EXPECT_LE(d.fidelity.max_excess_m, threshold);
+  EXPECT_GE(MinRadius(d, Vector2d::Zero(), -1.0, r), r * std::cos(M_PI / 32) - threshold - kSampleStep);
+}
+
 TEST(ConvexDecompositionTest, SameInputGivesTheSameBits) {
   const TriangleMesh tube = MakeTube(0.01, 0.015, 0.03, 64);
   ExpectSamePieces(Decompose(tube, NoCache()), Decompose(tube, NoCache()));
