@@ -9,7 +9,11 @@
 // certified by a branch-and-bound over the piece's triangles refined down to
 // `concavity_resolution_m`; and the largest distance from a point of the hull's surface
 // to the piece's surface, sampled (this one sees features thinner than twice the
-// threshold, such as a hole in a thin sheet). Otherwise the piece is cut by the plane
+// threshold, such as a hole in a thin sheet), or bounded without sampling when the
+// concavity alone shows it small: the hull's points deeper than the concavity then lie all
+// inside the piece, which a point's winding number tells, and no point of the hull's
+// surface is farther from them than e |v - c| / r (e the concavity bound, c that point at
+// depth r, v the farthest hull vertex). Otherwise the piece is cut by the plane
 // that leaves the least hull-minus-piece volume on its two sides together (then on the
 // worse side), among planes through its deepest reflex edges (the bisector of the edge's
 // two faces, each face's plane, and the axis-aligned planes of the part frame that
@@ -91,7 +95,8 @@ struct DecompositionFidelity {
   double max_concavity_m = 0.0;
   /// Largest distance from a point on a piece hull's surface to its piece's surface,
   /// sampled to a resolution of `excess_sample_step_m` (the true value exceeds it by at
-  /// most that much): an upper bound of how far the collision geometry reaches into free
+  /// most that much), or for a piece whose concavity bound shows it small, that upper
+  /// bound (see the file comment): how far the collision geometry reaches into free
   /// space.
   double max_excess_m = 0.0;
   double excess_sample_step_m = 0.0;
