@@ -643,8 +643,16 @@ class PatchAlgorithm : public btCollisionAlgorithm {
     if (manifold_ && patch_points_ > 0 && manifold_->getNumContacts() == patch_points_) {
       const Motion motion = MotionBetween(patch_X_01_, X_01, sphere1_.For(s1));
       if (motion.distance_mm < kPatchReuseMm && motion.turn < kPatchReuseRad) {
-        out->setPersistentManifold(manifold_);
-        out->refreshContactPoints();
+        // A pair of pieces of a compound has been refreshed already this step: Bullet's
+        // compound algorithms refresh every child manifold before they process the children,
+        // and a second refresh at the same poses changes nothing.
+        const bool refreshed =
+            b0->getCollisionShape() != b0->getCollisionObject()->getCollisionShape() ||
+            b1->getCollisionShape() != b1->getCollisionObject()->getCollisionShape();
+        if (!refreshed) {
+          out->setPersistentManifold(manifold_);
+          out->refreshContactPoints();
+        }
         if (manifold_->getNumContacts() != patch_points_) patch_points_ = 0;
         return;
       }
