@@ -23,7 +23,10 @@ constexpr std::uint32_t kFormatVersion = 3;
 // 2: slivers dropped and counted, flat regions of each side merged after a cut, hulls
 //    without inverted faces.
 // 3: decomposed in the canonical frame, work budget, relative threshold.
-constexpr std::uint64_t kAlgorithmVersion = 3;
+// 4: the hull-to-piece distance bounded from the certified concavity where that suffices
+//    (its fidelity figure and the work spent change; a mesh stopped by its budget gets
+//    other pieces).
+constexpr std::uint64_t kAlgorithmVersion = 4;
 
 // A second, independent hash: splitmix64 finalizer chained over 8-byte words.
 struct MixHash {

@@ -24,6 +24,11 @@ constexpr int kMinCoveredSectors = 9;
 constexpr double kMinSpread = 0.1;
 // Axes within about 1 degree of one before are the same axis.
 constexpr double kSameAxisCos = 0.99985;
+// CrossMesh: a line within this sine of a triangle's plane is parallel to it (far below any
+// grasp line's angle to a face it crosses); barycentric limits widened by this, about a
+// thousand roundings of a coordinate.
+constexpr double kParallel = 1e-12;
+constexpr double kOnEdge = 1e-12;
 
 }  // namespace
 
@@ -190,13 +195,16 @@ std::optional<LineCrossing> CrossMesh(const TriangleMesh& mesh, const Vector3d& 
     const Vector3d e1 = mesh.vertices[f[1]] - a, e2 = mesh.vertices[f[2]] - a;
     const Vector3d h = direction.cross(e2);
     const double det = e1.dot(h);
-    if (std::abs(det) < 1e-18) continue;
+    // Parallel to the triangle, relative to its size (the line meets its neighbours).
+    if (!(std::abs(det) > kParallel * e1.norm() * h.norm())) continue;
     const Vector3d s = origin - a;
     const double u = s.dot(h) / det;
-    if (u < 0 || u > 1) continue;
+    // Barycentric limits widened by rounding, so that a line through a shared edge or
+    // vertex meets at least one of its triangles (a repeated hit changes no extreme).
+    if (u < -kOnEdge || u > 1 + kOnEdge) continue;
     const Vector3d q = s.cross(e1);
     const double v = direction.dot(q) / det;
-    if (v < 0 || u + v > 1) continue;
+    if (v < -kOnEdge || u + v > 1 + kOnEdge) continue;
     const double t = e2.dot(q) / det;
     const Vector3d n = e1.cross(e2).normalized();
     if (!out) {

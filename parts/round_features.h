@@ -71,7 +71,7 @@ struct RoundFeature {
 /// directions within about 1 degree of one before are skipped): the triangles whose normals
 /// are perpendicular to the axis fix the axis's position (FitAxisPoint; none when their
 /// normals do not spread around it), those of them facing away from it are grouped by
-/// radius (a group ends where the next triangle's centroid lies more than 5% farther out),
+/// radius (a group ends where the next triangle's centroid lies more than 5% nearer the axis),
 /// and each group that MeasureCylinderBand accepts and that has at least
 /// `options.min_area_m2` is a feature. In the order of `axes`, then of radius, outermost
 /// first.

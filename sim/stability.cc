@@ -286,7 +286,12 @@ StabilityResult SettleWorld(DynamicsWorld& world, const StabilityOptions& option
                    " s): " + result.divergence->description;
     RigidBodyId deepest = 0;
     for (RigidBodyId id = 0; id < world.BodyCount(); ++id) {
-      if (start_overlaps[id].depth_m > start_overlaps[deepest].depth_m) deepest = id;
+      // A part, never the table: only dynamic bodies are pushed apart.
+      if (world.Kind(id) != RigidBodyKind::kDynamic) continue;
+      if (world.Kind(deepest) != RigidBodyKind::kDynamic ||
+          start_overlaps[id].depth_m > start_overlaps[deepest].depth_m) {
+        deepest = id;
+      }
     }
     result.cause += StartOverlapNote(world, start_overlaps, deepest,
                                      "the collision shapes of " + Quoted(world.Name(deepest)));

@@ -542,7 +542,6 @@ struct GraspRefusals {
   int candidates = 0;                      // on planar faces
   int round_candidates = 0;                // across round features
   std::map<std::string, int> fingers_hit;  // by obstacle
-  std::map<std::string, int> closed_fingers_hit;  // the replay's model of them, by obstacle
   int unreachable = 0;
   double first_unreachable_t_s = 0;
 };
@@ -558,10 +557,6 @@ std::string DescribeRefusals(const std::string& part, int faces, int pairs, int 
       std::to_string(r.round_candidates) + " grasp points across them within the opening";
   for (const auto& [obstacle, count] : r.fingers_hit) {
     why += "; the fingers hit " + obstacle + " at " + std::to_string(count);
-  }
-  for (const auto& [obstacle, count] : r.closed_fingers_hit) {
-    why += "; the fingers as the replay models them (closed at the TCP) hit " + obstacle + " at " +
-           std::to_string(count);
   }
   if (r.unreachable > 0) {
     why += "; the arm cannot follow the path at " + std::to_string(r.unreachable) +
@@ -903,14 +898,14 @@ TeachResult TeachAuto(const Scene& input, const TeachOptions& options) {
                         candidate.X_WG.linear().col(1),
                         candidate.X_WG.linear().col(2),
                         c,
-                        candidate.radius_m};
+                        candidate.radius_m,
+                        {}};
       // Plan and validate sweep the fingers closed at the TCP (inside the part, which they
       // ignore): a grasp they pass too is preferred (e.g. above a shaft that ends inside a
       // round part's bore); the first that only they refute is kept in case none does.
       request.body = closed_fingers;
       const SweepResult closed = world.Sweep(request, sweep);
       if (!closed.hits.empty()) {
-        ++refusals.closed_fingers_hit[closed.hits.front().obstacle_name];
         if (!fallback) {
           grasp.closed_fingers_meet = closed.hits.front().obstacle_name;
           fallback = grasp;

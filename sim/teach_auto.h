@@ -3,9 +3,10 @@
 // poses alone, by assembly-by-disassembly. Parts are taken off the assembly one at a time
 // along collision-free straight moves (up, the mate axes, the principal axes; one move, or two
 // where one is not enough; then a lift clear of the assembly), and the reversed removals are
-// the insertions. Each part is then grasped on a pair of parallel faces or, failing those,
-// across a cylinder (parts/round_features.h) along a diameter, checked for finger clearance
-// and for reach by the robot's IK along its whole path. Keyframe format: docs/formats.md,
+// the insertions. Each part is then grasped on a pair of parallel faces or across a cylinder
+// (parts/round_features.h) along a diameter, those candidates in that order, checked for
+// finger clearance and for reach by the robot's IK along its whole path; the first whose
+// fingers are also clear as plan and validate model them (closed at the TCP) is taken. Keyframe format: docs/formats.md,
 // "Keyframe file".
 //
 // Frames: W world, T table, R robot base, P part, G TCP, F mate frame. Metres, radians.

@@ -181,6 +181,21 @@ TEST(ConvexDecompositionTest, ThinSheetWithAHoleKeepsItOpen) {
   EXPECT_GE(MinRadius(d, Vector2d::Zero(), -1.0, r), r * std::cos(M_PI / 32) - threshold - kSampleStep);
 }
 
+TEST(ConvexDecompositionTest, ThickTubeUnderACoarseThresholdKeepsItsBoreOpen) {
+  // A tube of radii 10 and 12 mm, 20 mm long, with a 4 mm threshold: its inner wall lies
+  // within 2 mm of its hull's surface, under the threshold, while its hull's centre, 10 mm
+  // from the wall, lies outside the tube. The bound of the hull-to-piece distance from the
+  // concavity holds only for hulls whose inside is the piece's (checked by winding number);
+  // without that check it would be about 3 mm here and accept one hull over the bore.
+  const double inner = 0.010, threshold = 4e-3;
+  const TriangleMesh tube = MakeTube(inner, 0.012, 0.020, 64);
+  const Decomposition d = Decompose(tube, NoCache(threshold));
+  EXPECT_GT(d.pieces.size(), 1u);
+  EXPECT_LE(d.fidelity.max_excess_m, threshold);
+  EXPECT_GE(MinRadius(d, Vector2d::Zero(), -1.0, inner),
+            inner * std::cos(M_PI / 64) - threshold - kSampleStep);
+}
+
 TEST(ConvexDecompositionTest, SameInputGivesTheSameBits) {
   const TriangleMesh tube = MakeTube(0.01, 0.015, 0.03, 64);
   ExpectSamePieces(Decompose(tube, NoCache()), Decompose(tube, NoCache()));

@@ -120,7 +120,7 @@ TEST(TeachAutoTest, AsapBeamIsTaughtBaseFirstThenPostsThenBeams) {
   //   sequences that places '2' before the beam '1' is unstable where '2' is placed.
   //   A base held fixed would not stand it either: with the base 1000 times as heavy, '2' is
   //   pushed 2.9 mm in the first step.
-  // - the beam '1' stops at its decomposition's work budget (7.05% volume error), and its
+  // - the beam '1' stops at its decomposition's work budget (7.1% volume error), and its
   //   pieces reach 5.99 mm into the mesh of post '3' at the assembled pose: the one sequence
   //   that places '1' before '2' (6 3 1 2 0) is blocked placing '1', by '3'.
   // Snapping is exact (each part released 0.015 um and 1e-6 degree from its assembled pose),
