@@ -725,6 +725,62 @@ class Dispatcher : public btCollisionDispatcher {
   std::set<std::pair<int, int>> disabled;
 };
 
+// Bullet's scalar solver rows (btSequentialImpulseConstraintSolver.cpp, the ones it uses in
+// double precision), for the solver below to run without an indirect call per row and
+// iteration: the same operations in the same order, so the same bits. Each applies the change
+// of impulse that row `c` needs between bodies `a` and `b`, within the row's limits (the lower
+// one only, for a contact's normal), and returns it as a change of velocity (mm/s or rad/s).
+template <bool kUpperLimit>
+btScalar SolveRow(btSolverBody& a, btSolverBody& b, const btSolverConstraint& c) {
+  btScalar delta = c.m_rhs - btScalar(c.m_appliedImpulse) * c.m_cfm;
+  const btScalar v1 = c.m_contactNormal1.dot(a.internalGetDeltaLinearVelocity()) +
+                      c.m_relpos1CrossNormal.dot(a.internalGetDeltaAngularVelocity());
+  const btScalar v2 = c.m_contactNormal2.dot(b.internalGetDeltaLinearVelocity()) +
+                      c.m_relpos2CrossNormal.dot(b.internalGetDeltaAngularVelocity());
+  delta -= v1 * c.m_jacDiagABInv;
+  delta -= v2 * c.m_jacDiagABInv;
+  const btScalar sum = btScalar(c.m_appliedImpulse) + delta;
+  if (sum < c.m_lowerLimit) {
+    delta = c.m_lowerLimit - c.m_appliedImpulse;
+    c.m_appliedImpulse = c.m_lowerLimit;
+  } else if (kUpperLimit && sum > c.m_upperLimit) {
+    delta = c.m_upperLimit - c.m_appliedImpulse;
+    c.m_appliedImpulse = c.m_upperLimit;
+  } else {
+    c.m_appliedImpulse = sum;
+  }
+  a.internalApplyImpulse(c.m_contactNormal1 * a.internalGetInvMass(), c.m_angularComponentA, delta);
+  b.internalApplyImpulse(c.m_contactNormal2 * b.internalGetInvMass(), c.m_angularComponentB, delta);
+  return delta * (1. / c.m_jacDiagABInv);
+}
+
+// The split impulse's row: the push that removes contact `c`'s penetration, as SolveRow does
+// for velocities.
+btScalar SolvePushRow(btSolverBody& a, btSolverBody& b, const btSolverConstraint& c) {
+  btScalar delta = 0;
+  if (c.m_rhsPenetration) {
+    delta = c.m_rhsPenetration - btScalar(c.m_appliedPushImpulse) * c.m_cfm;
+    const btScalar v1 = c.m_contactNormal1.dot(a.internalGetPushVelocity()) +
+                        c.m_relpos1CrossNormal.dot(a.internalGetTurnVelocity());
+    const btScalar v2 = c.m_contactNormal2.dot(b.internalGetPushVelocity()) +
+                        c.m_relpos2CrossNormal.dot(b.internalGetTurnVelocity());
+    delta -= v1 * c.m_jacDiagABInv;
+    delta -= v2 * c.m_jacDiagABInv;
+    const btScalar sum = btScalar(c.m_appliedPushImpulse) + delta;
+    if (sum < c.m_lowerLimit) {
+      delta = c.m_lowerLimit - c.m_appliedPushImpulse;
+      c.m_appliedPushImpulse = c.m_lowerLimit;
+    } else {
+      c.m_appliedPushImpulse = sum;
+    }
+    a.internalApplyPushImpulse(c.m_contactNormal1 * a.internalGetInvMass(), c.m_angularComponentA,
+                               delta);
+    b.internalApplyPushImpulse(c.m_contactNormal2 * b.internalGetInvMass(), c.m_angularComponentB,
+                               delta);
+  }
+  return delta * (1. / c.m_jacDiagABInv);
+}
+
 // The solver over merged patches. A pair of bodies made of many convex pieces touches at a
 // patch per pair of pieces, up to four points each: the pendulum's largest subassemblies
 // hold about 2,000 points in one island, and the solver's cost grows with them. What holds
@@ -758,26 +814,124 @@ class MergingSolver : public btSequentialImpulseConstraintSolver {
     return residual;
   }
 
+  // Bullet's split impulse iterations (solveGroupCacheFriendlySplitImpulseIterations), its
+  // rows inlined (SolvePushRow).
+  void solveGroupCacheFriendlySplitImpulseIterations(
+      btCollisionObject** bodies, int num_bodies, btPersistentManifold** manifolds,
+      int num_manifolds, btTypedConstraint** constraints, int num_constraints,
+      const btContactSolverInfo& info, btIDebugDraw* debug) override {
+    if (!ScalarRows()) {
+      btSequentialImpulseConstraintSolver::solveGroupCacheFriendlySplitImpulseIterations(
+          bodies, num_bodies, manifolds, num_manifolds, constraints, num_constraints, info, debug);
+      return;
+    }
+    if (!info.m_splitImpulse) return;
+    const int num_contacts = m_tmpSolverContactConstraintPool.size();
+    for (int iteration = 0; iteration < info.m_numIterations; ++iteration) {
+      btScalar residual = 0;
+      for (int j = 0; j < num_contacts; ++j) {
+        const btSolverConstraint& c = m_tmpSolverContactConstraintPool[m_orderTmpConstraintPool[j]];
+        const btScalar r = SolvePushRow(m_tmpSolverBodyPool[c.m_solverBodyIdA],
+                                        m_tmpSolverBodyPool[c.m_solverBodyIdB], c);
+        residual = btMax(residual, r * r);
+      }
+      if (residual <= info.m_leastSquaresResidualThreshold) break;
+    }
+  }
+
+  // One of Bullet's iterations (solveSingleIteration: joints, contacts, then friction within
+  // the contacts' impulses), its rows inlined (SolveRow). Orders Bullet shuffles or interleaves
+  // are left to Bullet.
+  btScalar solveSingleIteration(int iteration, btCollisionObject** bodies, int num_bodies,
+                                btPersistentManifold** manifolds, int num_manifolds,
+                                btTypedConstraint** constraints, int num_constraints,
+                                const btContactSolverInfo& info, btIDebugDraw* debug) override {
+    if (!ScalarRows() ||
+        (info.m_solverMode &
+         (SOLVER_RANDMIZE_ORDER | SOLVER_INTERLEAVE_CONTACT_AND_FRICTION_CONSTRAINTS))) {
+      return btSequentialImpulseConstraintSolver::solveSingleIteration(
+          iteration, bodies, num_bodies, manifolds, num_manifolds, constraints, num_constraints,
+          info, debug);
+    }
+    btScalar residual = 0;
+    const auto solve = [&](auto row, const btSolverConstraint& c) {
+      const btScalar r =
+          row(m_tmpSolverBodyPool[c.m_solverBodyIdA], m_tmpSolverBodyPool[c.m_solverBodyIdB], c);
+      residual = btMax(residual, r * r);
+    };
+    for (int j = 0; j < m_tmpSolverNonContactConstraintPool.size(); ++j) {
+      const btSolverConstraint& c =
+          m_tmpSolverNonContactConstraintPool[m_orderNonContactConstraintPool[j]];
+      if (iteration < c.m_overrideNumSolverIterations) solve(SolveRow<true>, c);
+    }
+    if (iteration >= info.m_numIterations) return residual;
+    for (int j = 0; j < num_constraints; ++j) {
+      if (!constraints[j]->isEnabled()) continue;
+      const int a = getOrInitSolverBody(constraints[j]->getRigidBodyA(), info.m_timeStep);
+      const int b = getOrInitSolverBody(constraints[j]->getRigidBodyB(), info.m_timeStep);
+      constraints[j]->solveConstraintObsolete(m_tmpSolverBodyPool[a], m_tmpSolverBodyPool[b],
+                                              info.m_timeStep);
+    }
+    for (int j = 0; j < m_tmpSolverContactConstraintPool.size(); ++j) {
+      solve(SolveRow<false>, m_tmpSolverContactConstraintPool[m_orderTmpConstraintPool[j]]);
+    }
+    const auto within_friction = [&](btSolverConstraint& c, btScalar normal_impulse) {
+      if (!(normal_impulse > btScalar(0))) return;
+      c.m_lowerLimit = -(c.m_friction * normal_impulse);
+      c.m_upperLimit = c.m_friction * normal_impulse;
+      solve(SolveRow<true>, c);
+    };
+    for (int j = 0; j < m_tmpSolverContactFrictionConstraintPool.size(); ++j) {
+      btSolverConstraint& c =
+          m_tmpSolverContactFrictionConstraintPool[m_orderFrictionConstraintPool[j]];
+      within_friction(c, m_tmpSolverContactConstraintPool[c.m_frictionIndex].m_appliedImpulse);
+    }
+    for (int j = 0; j < m_tmpSolverContactRollingFrictionConstraintPool.size(); ++j) {
+      btSolverConstraint& c = m_tmpSolverContactRollingFrictionConstraintPool[j];
+      const btScalar normal_impulse =
+          m_tmpSolverContactConstraintPool[c.m_frictionIndex].m_appliedImpulse;
+      if (!(normal_impulse > btScalar(0))) continue;
+      btScalar magnitude = c.m_friction * normal_impulse;
+      if (magnitude > c.m_friction) magnitude = c.m_friction;
+      c.m_lowerLimit = -magnitude;
+      c.m_upperLimit = magnitude;
+      solve(SolveRow<true>, c);
+    }
+    return residual;
+  }
+
   // Forgets the points held for body pairs that no longer touch (no point of theirs within
   // the contact processing threshold in any of `dispatcher`'s manifolds), after a step.
   void ForgetApart(const btCollisionDispatcher& dispatcher) {
     if (held_.empty()) return;
-    std::set<std::pair<int, int>> touching;
+    std::vector<std::pair<int, int>>& touching = touching_;
+    touching.clear();
     for (int i = 0; i < dispatcher.getNumManifolds(); ++i) {
       const btPersistentManifold* m = dispatcher.getManifoldByIndexInternal(i);
+      const std::pair<int, int> pair{m->getBody0()->getUserIndex(), m->getBody1()->getUserIndex()};
+      if (!held_.count(pair)) continue;
       for (int k = 0; k < m->getNumContacts(); ++k) {
         if (m->getContactPoint(k).getDistance() <= m->getContactProcessingThreshold()) {
-          touching.insert({m->getBody0()->getUserIndex(), m->getBody1()->getUserIndex()});
+          touching.push_back(pair);
           break;
         }
       }
     }
+    std::sort(touching.begin(), touching.end());
     for (auto it = held_.begin(); it != held_.end();) {
-      it = touching.count(it->first) ? std::next(it) : held_.erase(it);
+      it = std::binary_search(touching.begin(), touching.end(), it->first) ? std::next(it)
+                                                                           : held_.erase(it);
     }
   }
 
  private:
+  // True when Bullet solves its rows with the scalar functions SolveRow and SolvePushRow copy
+  // (always in double precision; SIMD rows are single precision only).
+  bool ScalarRows() {
+    return m_resolveSingleConstraintRowGeneric == getScalarConstraintRowSolverGeneric() &&
+           m_resolveSingleConstraintRowLowerLimit == getScalarConstraintRowSolverLowerLimit();
+  }
+
   // A point a merged patch keeps, on body 1 (its Bullet frame, mm; the normal as a unit
   // vector in that frame).
   struct Kept {
@@ -859,17 +1013,22 @@ class MergingSolver : public btSequentialImpulseConstraintSolver {
     const btTransform& X_WB = body1->getWorldTransform();
     const double reach2 =
         pair[0]->getContactBreakingThreshold() * pair[0]->getContactBreakingThreshold();
-    const std::vector<Kept> before = std::move(held_[key]);
+    // The points held last step (before_), and this step's in their place.
     std::vector<Kept>& kept = held_[key];
+    std::vector<Kept>& before = before_;
+    before.swap(kept);
     kept.clear();
-    std::vector<bool> chosen(sources.size(), false);
+    std::vector<char>& chosen = chosen_;
+    chosen.assign(sources.size(), 0);
+    std::vector<int>& keep = keep_;
     for (size_t g = 0; g < num_groups; ++g) {
       const std::vector<PatchPoint>& points = group_points_[g];
-      std::vector<int> keep;
+      keep.clear();
       if (points.size() <= kMergedPatchPoints) {
         for (int k = 0; k < static_cast<int>(points.size()); ++k) keep.push_back(k);
       } else {
-        std::vector<btVector3> held_W;
+        std::vector<btVector3>& held_W = held_W_;
+        held_W.clear();
         for (const Kept& p : before) {
           if ((X_WB.getBasis() * p.n_B).dot(points[0].normal_on_b) >= std::cos(kMergeNormalRad)) {
             held_W.push_back(X_WB(p.p_B));
@@ -885,7 +1044,7 @@ class MergingSolver : public btSequentialImpulseConstraintSolver {
       merged.setContactProcessingThreshold(pair[0]->getContactProcessingThreshold());
       for (int k : keep) {
         btManifoldPoint* source = sources[groups_[g][k]];
-        chosen[groups_[g][k]] = true;
+        chosen[groups_[g][k]] = 1;
         const int slot = merged.addManifoldPoint(*source, /*isPredictive=*/true);
         copies_.emplace_back(source, &merged.getContactPoint(slot));
         kept.push_back({X_WB.invXform(points[k].point_on_b),
@@ -909,6 +1068,12 @@ class MergingSolver : public btSequentialImpulseConstraintSolver {
   std::vector<std::unique_ptr<btPersistentManifold>> pool_;            // merged patches, reused
   std::vector<std::pair<btManifoldPoint*, btManifoldPoint*>> copies_;  // source, merged
   std::vector<btManifoldPoint*> left_out_;
+  // Scratch of MergePair and ForgetApart, kept for its capacity.
+  std::vector<Kept> before_;
+  std::vector<char> chosen_;
+  std::vector<int> keep_;
+  std::vector<btVector3> held_W_;
+  std::vector<std::pair<int, int>> touching_;
   std::map<std::pair<int, int>, std::vector<Kept>> held_;  // by body ids (body 0, body 1)
 };
 
