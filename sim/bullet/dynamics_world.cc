@@ -14,7 +14,9 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <initializer_list>
 #include <iterator>
 #include <limits>
@@ -176,10 +178,14 @@ struct Compound {
 
 }  // namespace
 
-// Polyhedra by the exact coordinates of the points they were made from (mm).
+// Polyhedra by the exact coordinates of the points they were made from (mm), and the
+// compounds of whole bodies by their shapes and body frames (CompoundKey). A compound is never
+// changed once made: the worlds sharing it only read it (Bullet's collision algorithms query a
+// compound's shapes and the tree of their bounds, and keep their own state).
 struct ConvexPieceCache::Impl {
   std::mutex mutex;
   std::map<std::vector<std::array<double, 3>>, btConvexPolyhedron> polyhedra;
+  std::map<std::vector<std::uint64_t>, std::shared_ptr<Compound>> compounds;
 };
 
 ConvexPieceCache::ConvexPieceCache() : impl_(std::make_unique<Impl>()) {}
@@ -290,6 +296,65 @@ Compound MakeCompound(const std::vector<parts::CollisionShape>& shapes_P,
   const btVector3 half = 0.5 * (hi - lo);
   compound.min_half_size_mm = std::min({half.x(), half.y(), half.z()});
   return compound;
+}
+
+// The exact bits of `shapes_P` and `X_BP`, which make a body's compound: equal keys, equal
+// compounds.
+std::vector<std::uint64_t> CompoundKey(const std::vector<parts::CollisionShape>& shapes_P,
+                                       const Eigen::Isometry3d& X_BP) {
+  std::vector<std::uint64_t> key;
+  const auto add = [&key](double v) { key.push_back(std::bit_cast<std::uint64_t>(v)); };
+  const auto add_pose = [&add](const Eigen::Isometry3d& X) {
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 4; ++c) add(X.matrix()(r, c));
+    }
+  };
+  add_pose(X_BP);
+  for (const parts::CollisionShape& shape : shapes_P) {
+    key.push_back(shape.index());
+    std::visit(
+        [&](const auto& s) {
+          using T = std::decay_t<decltype(s)>;
+          if constexpr (std::is_same_v<T, parts::ConvexPiece>) {
+            key.push_back(s.points_P.size());
+            for (const Eigen::Vector3d& p : s.points_P) add(p.x()), add(p.y()), add(p.z());
+          } else {
+            add_pose(s.X_PS);
+            if constexpr (std::is_same_v<T, parts::BoxShape>) {
+              add(s.half_extents_m.x()), add(s.half_extents_m.y()), add(s.half_extents_m.z());
+            } else if constexpr (std::is_same_v<T, parts::CylinderShape>) {
+              add(s.radius_m), add(s.length_m);
+            } else {
+              static_assert(std::is_same_v<T, parts::SphereShape>);
+              add(s.radius_m);
+            }
+          }
+        },
+        shape);
+  }
+  return key;
+}
+
+// The compound of `shapes_P` moved by X_BP (MakeCompound), made once per `cache` (nullptr:
+// none) and shared by every body built from the same shapes and frame.
+std::shared_ptr<Compound> SharedCompound(const std::vector<parts::CollisionShape>& shapes_P,
+                                         const Eigen::Isometry3d& X_BP, const std::string& what,
+                                         ConvexPieceCache* cache) {
+  if (cache == nullptr) {
+    return std::make_shared<Compound>(MakeCompound(shapes_P, X_BP, what, nullptr));
+  }
+  std::vector<std::uint64_t> key = CompoundKey(shapes_P, X_BP);
+  ConvexPieceCache::Impl& c = cache->impl();
+  {
+    const std::lock_guard<std::mutex> lock(c.mutex);
+    const auto found = c.compounds.find(key);
+    if (found != c.compounds.end()) return found->second;
+  }
+  // Made outside the lock (MakeHull takes it); a compound another thread made meanwhile from
+  // the same key is the same, and the first one stays.
+  auto made = std::make_shared<Compound>(MakeCompound(shapes_P, X_BP, what, cache));
+  const std::lock_guard<std::mutex> lock(c.mutex);
+  return c.compounds.try_emplace(std::move(key), std::move(made)).first->second;
 }
 
 // Sets what every body in this world shares: no restitution or damping, the sleeping
@@ -1092,7 +1157,7 @@ struct Body {
   // Bullet's frame B of the body in the body's own frame P (centre of mass and principal
   // axes for dynamic bodies, identity otherwise).
   Eigen::Isometry3d X_PB = Eigen::Isometry3d::Identity();
-  Compound compound;                               // dynamic and kinematic bodies
+  std::shared_ptr<Compound> compound;  // dynamic and kinematic bodies; read only, maybe shared
   std::unique_ptr<btCollisionShape> static_shape;  // static bodies
   std::unique_ptr<btTriangleMesh> mesh;            // static meshes
   std::unique_ptr<btDefaultMotionState> motion;    // kinematic bodies
@@ -1174,7 +1239,7 @@ struct DynamicsWorld::Impl {
     if (b.kind == RigidBodyKind::kDynamic && !settings.allow_sleeping) {
       b.rigid->setActivationState(DISABLE_DEACTIVATION);
     }
-    if (b.kind == RigidBodyKind::kKinematic && b.compound.children.empty()) {
+    if (b.kind == RigidBodyKind::kKinematic && b.compound->children.empty()) {
       // A frame without shapes: its filter mask matches no body, so it never pairs.
       world.addRigidBody(b.rigid.get(), btBroadphaseProxy::StaticFilter, 0);
     } else {
@@ -1273,15 +1338,15 @@ RigidBodyId DynamicsWorld::AddDynamicBody(const DynamicBodySpec& spec) {
   b.X_PB.linear() = R_PB;
   b.X_PB.translation() = m.p_PCm;
   b.compound =
-      MakeCompound(spec.shapes_P, b.X_PB.inverse(), what, impl_->settings.piece_cache.get());
+      SharedCompound(spec.shapes_P, b.X_PB.inverse(), what, impl_->settings.piece_cache.get());
   const btVector3 inertia_kg_mm2(principal.x() * kMmPerM * kMmPerM,
                                  principal.y() * kMmPerM * kMmPerM,
                                  principal.z() * kMmPerM * kMmPerM);
-  btRigidBody::btRigidBodyConstructionInfo info(m.mass_kg, nullptr, b.compound.shape.get(),
+  btRigidBody::btRigidBodyConstructionInfo info(m.mass_kg, nullptr, b.compound->shape.get(),
                                                 inertia_kg_mm2);
   info.m_startWorldTransform = ToBtMm(spec.X_WP * b.X_PB);
   b.rigid = std::make_unique<btRigidBody>(info);
-  ConfigureBody(*b.rigid, spec.friction, b.compound.min_half_size_mm);
+  ConfigureBody(*b.rigid, spec.friction, b.compound->min_half_size_mm);
   return impl_->Add(std::move(b));
 }
 
@@ -1293,12 +1358,11 @@ RigidBodyId DynamicsWorld::AddKinematicBody(const std::string& name,
   Body b;
   b.name = name;
   b.kind = RigidBodyKind::kKinematic;
-  if (!shapes_L.empty()) {
-    b.compound = MakeCompound(shapes_L, Eigen::Isometry3d::Identity(), what,
-                              impl_->settings.piece_cache.get());
-  }
+  b.compound = shapes_L.empty() ? std::make_shared<Compound>()
+                                : SharedCompound(shapes_L, Eigen::Isometry3d::Identity(), what,
+                                                 impl_->settings.piece_cache.get());
   b.motion = std::make_unique<btDefaultMotionState>(ToBtMm(X_WL));
-  btRigidBody::btRigidBodyConstructionInfo info(0, b.motion.get(), b.compound.shape.get());
+  btRigidBody::btRigidBodyConstructionInfo info(0, b.motion.get(), b.compound->shape.get());
   b.rigid = std::make_unique<btRigidBody>(info);
   b.rigid->setCollisionFlags(b.rigid->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
   b.rigid->setActivationState(DISABLE_DEACTIVATION);

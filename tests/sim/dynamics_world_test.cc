@@ -8,6 +8,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <thread>
+#include <vector>
 
 #include "parts/shapes.h"
 #include "tests/sim/rigid_bodies.h"
@@ -358,6 +360,28 @@ TEST(DynamicsWorldTest, PieceCacheGivesBitIdenticalPoses) {
     ASSERT_EQ(cached.size(), own.size());
     for (size_t k = 0; k < own.size(); ++k) {
       EXPECT_EQ(cached[k].matrix(), own[k].matrix()) << "run " << run << ", body " << k;
+    }
+  }
+}
+
+// The compounds a piece cache hands out are shared by the worlds built from it, also by worlds
+// stepping at the same time on other threads (validation's jobs): each world's poses are those
+// of a world that makes its own.
+TEST(DynamicsWorldTest, WorldsOnThreadsShareCompoundsBitIdentically) {
+  const auto own = BusyScenario();
+  DynamicsSettings shared;
+  shared.piece_cache = std::make_shared<ConvexPieceCache>();
+  constexpr int kThreads = 3;
+  std::vector<std::vector<Eigen::Isometry3d>> poses(kThreads);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t) {
+    threads.emplace_back([&, t] { poses[t] = BusyScenario(shared); });
+  }
+  for (std::thread& t : threads) t.join();
+  for (int t = 0; t < kThreads; ++t) {
+    ASSERT_EQ(poses[t].size(), own.size());
+    for (size_t k = 0; k < own.size(); ++k) {
+      EXPECT_EQ(poses[t][k].matrix(), own[k].matrix()) << "thread " << t << ", body " << k;
     }
   }
 }
