@@ -794,54 +794,47 @@ class Dispatcher : public btCollisionDispatcher {
 // double precision), for the solver below to run without an indirect call per row and
 // iteration: the same operations in the same order, so the same bits. Each applies the change
 // of impulse that row `c` needs between bodies `a` and `b`, within the row's limits (the lower
-// one only, for a contact's normal), and returns it as a change of velocity (mm/s or rad/s).
-template <bool kUpperLimit>
+// one only for a contact's normal, kUpperLimit false), and returns it as a change of velocity
+// (mm/s or rad/s). kPush: the split impulse's row, the push that removes the contact's
+// penetration (its own velocities, none when there is no penetration to remove).
+template <bool kPush, bool kUpperLimit>
 btScalar SolveRow(btSolverBody& a, btSolverBody& b, const btSolverConstraint& c) {
-  btScalar delta = c.m_rhs - btScalar(c.m_appliedImpulse) * c.m_cfm;
-  const btScalar v1 = c.m_contactNormal1.dot(a.internalGetDeltaLinearVelocity()) +
-                      c.m_relpos1CrossNormal.dot(a.internalGetDeltaAngularVelocity());
-  const btScalar v2 = c.m_contactNormal2.dot(b.internalGetDeltaLinearVelocity()) +
-                      c.m_relpos2CrossNormal.dot(b.internalGetDeltaAngularVelocity());
-  delta -= v1 * c.m_jacDiagABInv;
-  delta -= v2 * c.m_jacDiagABInv;
-  const btScalar sum = btScalar(c.m_appliedImpulse) + delta;
-  if (sum < c.m_lowerLimit) {
-    delta = c.m_lowerLimit - c.m_appliedImpulse;
-    c.m_appliedImpulse = c.m_lowerLimit;
-  } else if (kUpperLimit && sum > c.m_upperLimit) {
-    delta = c.m_upperLimit - c.m_appliedImpulse;
-    c.m_appliedImpulse = c.m_upperLimit;
-  } else {
-    c.m_appliedImpulse = sum;
-  }
-  a.internalApplyImpulse(c.m_contactNormal1 * a.internalGetInvMass(), c.m_angularComponentA, delta);
-  b.internalApplyImpulse(c.m_contactNormal2 * b.internalGetInvMass(), c.m_angularComponentB, delta);
-  return delta * (1. / c.m_jacDiagABInv);
-}
-
-// The split impulse's row: the push that removes contact `c`'s penetration, as SolveRow does
-// for velocities.
-btScalar SolvePushRow(btSolverBody& a, btSolverBody& b, const btSolverConstraint& c) {
+  btSimdScalar& applied = kPush ? c.m_appliedPushImpulse : c.m_appliedImpulse;
+  const btScalar rhs = kPush ? c.m_rhsPenetration : c.m_rhs;
   btScalar delta = 0;
-  if (c.m_rhsPenetration) {
-    delta = c.m_rhsPenetration - btScalar(c.m_appliedPushImpulse) * c.m_cfm;
-    const btScalar v1 = c.m_contactNormal1.dot(a.internalGetPushVelocity()) +
-                        c.m_relpos1CrossNormal.dot(a.internalGetTurnVelocity());
-    const btScalar v2 = c.m_contactNormal2.dot(b.internalGetPushVelocity()) +
-                        c.m_relpos2CrossNormal.dot(b.internalGetTurnVelocity());
+  if (!kPush || rhs) {
+    delta = rhs - btScalar(applied) * c.m_cfm;
+    const auto along = [&c](btSolverBody& body, const btVector3& normal,
+                            const btVector3& relpos_cross_normal) {
+      return normal.dot(kPush ? body.internalGetPushVelocity()
+                              : body.internalGetDeltaLinearVelocity()) +
+             relpos_cross_normal.dot(kPush ? body.internalGetTurnVelocity()
+                                           : body.internalGetDeltaAngularVelocity());
+    };
+    const btScalar v1 = along(a, c.m_contactNormal1, c.m_relpos1CrossNormal);
+    const btScalar v2 = along(b, c.m_contactNormal2, c.m_relpos2CrossNormal);
     delta -= v1 * c.m_jacDiagABInv;
     delta -= v2 * c.m_jacDiagABInv;
-    const btScalar sum = btScalar(c.m_appliedPushImpulse) + delta;
+    const btScalar sum = btScalar(applied) + delta;
     if (sum < c.m_lowerLimit) {
-      delta = c.m_lowerLimit - c.m_appliedPushImpulse;
-      c.m_appliedPushImpulse = c.m_lowerLimit;
+      delta = c.m_lowerLimit - applied;
+      applied = c.m_lowerLimit;
+    } else if (kUpperLimit && sum > c.m_upperLimit) {
+      delta = c.m_upperLimit - applied;
+      applied = c.m_upperLimit;
     } else {
-      c.m_appliedPushImpulse = sum;
+      applied = sum;
     }
-    a.internalApplyPushImpulse(c.m_contactNormal1 * a.internalGetInvMass(), c.m_angularComponentA,
-                               delta);
-    b.internalApplyPushImpulse(c.m_contactNormal2 * b.internalGetInvMass(), c.m_angularComponentB,
-                               delta);
+    const auto apply = [delta](btSolverBody& body, const btVector3& normal,
+                               const btVector3& angular) {
+      if (kPush) {
+        body.internalApplyPushImpulse(normal * body.internalGetInvMass(), angular, delta);
+      } else {
+        body.internalApplyImpulse(normal * body.internalGetInvMass(), angular, delta);
+      }
+    };
+    apply(a, c.m_contactNormal1, c.m_angularComponentA);
+    apply(b, c.m_contactNormal2, c.m_angularComponentB);
   }
   return delta * (1. / c.m_jacDiagABInv);
 }
@@ -880,7 +873,7 @@ class MergingSolver : public btSequentialImpulseConstraintSolver {
   }
 
   // Bullet's split impulse iterations (solveGroupCacheFriendlySplitImpulseIterations), its
-  // rows inlined (SolvePushRow).
+  // rows inlined (SolveRow<true, false>).
   void solveGroupCacheFriendlySplitImpulseIterations(
       btCollisionObject** bodies, int num_bodies, btPersistentManifold** manifolds,
       int num_manifolds, btTypedConstraint** constraints, int num_constraints,
@@ -896,8 +889,8 @@ class MergingSolver : public btSequentialImpulseConstraintSolver {
       btScalar residual = 0;
       for (int j = 0; j < num_contacts; ++j) {
         const btSolverConstraint& c = m_tmpSolverContactConstraintPool[m_orderTmpConstraintPool[j]];
-        const btScalar r = SolvePushRow(m_tmpSolverBodyPool[c.m_solverBodyIdA],
-                                        m_tmpSolverBodyPool[c.m_solverBodyIdB], c);
+        const btScalar r = SolveRow<true, false>(m_tmpSolverBodyPool[c.m_solverBodyIdA],
+                                                 m_tmpSolverBodyPool[c.m_solverBodyIdB], c);
         residual = btMax(residual, r * r);
       }
       if (residual <= info.m_leastSquaresResidualThreshold) break;
@@ -927,7 +920,7 @@ class MergingSolver : public btSequentialImpulseConstraintSolver {
     for (int j = 0; j < m_tmpSolverNonContactConstraintPool.size(); ++j) {
       const btSolverConstraint& c =
           m_tmpSolverNonContactConstraintPool[m_orderNonContactConstraintPool[j]];
-      if (iteration < c.m_overrideNumSolverIterations) solve(SolveRow<true>, c);
+      if (iteration < c.m_overrideNumSolverIterations) solve(SolveRow<false, true>, c);
     }
     if (iteration >= info.m_numIterations) return residual;
     for (int j = 0; j < num_constraints; ++j) {
@@ -938,13 +931,13 @@ class MergingSolver : public btSequentialImpulseConstraintSolver {
                                               info.m_timeStep);
     }
     for (int j = 0; j < m_tmpSolverContactConstraintPool.size(); ++j) {
-      solve(SolveRow<false>, m_tmpSolverContactConstraintPool[m_orderTmpConstraintPool[j]]);
+      solve(SolveRow<false, false>, m_tmpSolverContactConstraintPool[m_orderTmpConstraintPool[j]]);
     }
     const auto within_friction = [&](btSolverConstraint& c, btScalar normal_impulse) {
       if (!(normal_impulse > btScalar(0))) return;
       c.m_lowerLimit = -(c.m_friction * normal_impulse);
       c.m_upperLimit = c.m_friction * normal_impulse;
-      solve(SolveRow<true>, c);
+      solve(SolveRow<false, true>, c);
     };
     for (int j = 0; j < m_tmpSolverContactFrictionConstraintPool.size(); ++j) {
       btSolverConstraint& c =
@@ -960,7 +953,7 @@ class MergingSolver : public btSequentialImpulseConstraintSolver {
       if (magnitude > c.m_friction) magnitude = c.m_friction;
       c.m_lowerLimit = -magnitude;
       c.m_upperLimit = magnitude;
-      solve(SolveRow<true>, c);
+      solve(SolveRow<false, true>, c);
     }
     return residual;
   }
@@ -990,7 +983,7 @@ class MergingSolver : public btSequentialImpulseConstraintSolver {
   }
 
  private:
-  // True when Bullet solves its rows with the scalar functions SolveRow and SolvePushRow copy
+  // True when Bullet solves its rows with the scalar functions SolveRow copies
   // (always in double precision; SIMD rows are single precision only).
   bool ScalarRows() {
     return m_resolveSingleConstraintRowGeneric == getScalarConstraintRowSolverGeneric() &&
