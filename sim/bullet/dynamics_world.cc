@@ -75,7 +75,11 @@ constexpr double kSplitImpulseErp = 0.8;
 // Solver: 100 iterations per step, two friction directions per contact fixed by the
 // contact normal (not by the sliding velocity, which turns with every jitter). A peg
 // standing on its 8 mm end still rocks at 0.2 mm/s after 2 s with 30 iterations and at
-// 0.1 mm/s with 50; 100 bring it under 0.02 mm/s, slow enough to sleep.
+// 0.1 mm/s with 50; 100 bring it under 0.02 mm/s, slow enough to sleep. Bullet's own warm
+// start (0.85 of last step's impulses), order (contacts, then friction, not shuffled) and
+// relaxation (1) stay: on the pendulum's 61 settles 60 or 150 iterations, a warm start of 1,
+// shuffled or interleaved rows and a relaxation of 0.9-1.4 all took more steps or more CPU
+// time (docs/physics.md, Measured). Bullet's SIMD rows are single precision only.
 constexpr int kSolverIterations = 100;
 constexpr int kSolverModeFlags =
     SOLVER_USE_2_FRICTION_DIRECTIONS | SOLVER_DISABLE_VELOCITY_DEPENDENT_FRICTION_DIRECTION;
@@ -83,7 +87,9 @@ constexpr int kSolverModeFlags =
 // 1e-5 mm/s (Bullet compares the largest squared change, (mm/s)^2, with this; its default 0
 // never stops early). That is 10^4 times below the sleeping speed: the iterations left would
 // change nothing that is measured. A resting body on the table converges in about ten
-// iterations; bodies in motion use all of them.
+// iterations; bodies in motion use all of them, as the pendulum scene's settles do in 98% of
+// their steps. Looser (1e-4 to 1e-1) leaves bodies trembling longer: at 1e-2 the pendulum's
+// settles took 6,209 steps instead of 4,916 and twice the CPU time.
 constexpr double kSolverResidualMm2PerS2 = 1e-10;
 // Sleeping: a dynamic body whose centre of mass moves slower than 0.1 mm/s and that turns
 // slower than 0.001 rad/s (0.06 deg/s) for kSleepTime_s falls asleep with the rest of its

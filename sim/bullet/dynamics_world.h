@@ -36,9 +36,11 @@ using RigidBodyId = int;
 using GraspId = int;
 
 /// The contact features of convex pieces (the faces Bullet clips contacts with), made once
-/// per distinct piece and handed to every world given the same cache: a validation run
-/// builds the same parts in one world per subassembly. Thread-safe; a world gives the same
-/// results, bit for bit, with or without one.
+/// per distinct piece, and the compounds of whole bodies (all their shapes in their body
+/// frame), made once per distinct body: handed to every world given the same cache, which
+/// only reads them. A validation run builds the same parts in one world per subassembly.
+/// Thread-safe (worlds on several threads may share one); a world gives the same results, bit
+/// for bit, with or without one.
 class ConvexPieceCache {
  public:
   ConvexPieceCache();
