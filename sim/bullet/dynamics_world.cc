@@ -1039,6 +1039,13 @@ class MergingSolver : public btSequentialImpulseConstraintSolver {
     const btCollisionObject* body0 = pair[0]->getBody0();
     const btCollisionObject* body1 = pair[0]->getBody1();
     const std::pair<int, int> key{body0->getUserIndex(), body1->getUserIndex()};
+    // No group can have more than four points when the pair has no more in all.
+    size_t num_points = 0;
+    for (const btPersistentManifold* m : pair) num_points += m->getNumContacts();
+    if (num_points <= kMergedPatchPoints) {
+      held_.erase(key);
+      return false;
+    }
     // The points the solver would use (Bullet's condition), grouped by normal.
     std::vector<btManifoldPoint*>& sources = sources_;
     sources.clear();
