@@ -126,6 +126,14 @@ constexpr double kPatchReuseRad = 1e-4;
 // finest shipped polygon (a 288-gon, 1.25 degrees apart) stay apart.
 constexpr size_t kMergedPatchPoints = 4;
 constexpr double kMergeNormalRad = 0.01;
+// Pieces of two bodies (CompoundPairAlgorithm). The pairs of pieces that can touch are found
+// from the bodies' trees of piece bounds grown by kPieceListMarginMm beyond the reach of a
+// contact, and that list stands until the bodies have moved that far relative to each other:
+// no piece pair left out can come within reach before. Bullet walks both trees, bounds every
+// piece and drops pairs whose bounds part at every step; a settling body moves a few um per
+// step, so 0.1 mm holds the list for tens of steps while adding few pairs (those within 0.1 mm
+// that are apart cost one GJK query, then the apart test below).
+constexpr double kPieceListMarginMm = 0.1;
 // ---------------------------------------------------------------------------------------
 
 btVector3 ToBtMm(const Eigen::Vector3d& p_m) {
@@ -699,6 +707,206 @@ class PatchAlgorithm : public btCollisionAlgorithm {
   BoundingSphere sphere1_;  // of shape 1
 };
 
+// One side of a pair of bodies: the pieces of a compound (with its tree of piece bounds) or a
+// single convex shape.
+struct PairSide {
+  const btCollisionObjectWrapper* wrap = nullptr;
+  const btCompoundShape* compound = nullptr;  // null for a single shape
+
+  int NumPieces() const { return compound ? compound->getNumChildShapes() : 1; }
+  const btCollisionShape* Piece(int i) const {
+    return compound ? compound->getChildShape(i) : wrap->getCollisionShape();
+  }
+};
+
+// Contacts between the pieces of two bodies, at least one of them a compound. Bullet's compound
+// algorithms walk the trees of piece bounds at every step, bound every piece in the world,
+// look each pair up in a hash table and drop the pairs whose bounds no longer overlap; for a
+// base plate of 178 pieces under parts of dozens that was a third of the collision stage. Here
+// the pairs that can touch are listed from the trees with the bounds grown by
+// kPieceListMarginMm beyond the reach of a contact, sorted by piece indices, and the list
+// stands while the bodies have moved less than that margin relative to each other (MotionBetween
+// over the bounding sphere of a whole body): a pair left out was farther apart than the margin
+// plus the reach, so it cannot make a contact before the list is made again. Every listed pair
+// is processed at every step by its own algorithm (PatchAlgorithm for polyhedra, which tells
+// pairs that are apart or have barely moved cheaply), its manifold refreshed first as Bullet's
+// compound algorithms do. A pair dropped from the list loses its algorithm and manifold.
+class CompoundPairAlgorithm : public btCollisionAlgorithm {
+ public:
+  explicit CompoundPairAlgorithm(const btCollisionAlgorithmConstructionInfo& ci)
+      : btCollisionAlgorithm(ci) {}
+  ~CompoundPairAlgorithm() override {
+    for (Piece& p : pairs_) Free(p.algorithm);
+  }
+
+  void processCollision(const btCollisionObjectWrapper* b0, const btCollisionObjectWrapper* b1,
+                        const btDispatcherInfo& info, btManifoldResult* out) override {
+    const PairSide side0 = Side(b0), side1 = Side(b1);
+    const btTransform& X_W0 = b0->getWorldTransform();
+    const btTransform& X_W1 = b1->getWorldTransform();
+    const btTransform X_01 = X_W0.inverseTimes(X_W1);
+    if (!listed_ || Moved(side0, side1, X_01) >= kPieceListMarginMm) List(side0, side1, X_01);
+    const btCollisionObjectWrapper* wrap0 = out->getBody0Wrap();
+    const btCollisionObjectWrapper* wrap1 = out->getBody1Wrap();
+    for (Piece& p : pairs_) {
+      const btCollisionShape* s0 = side0.Piece(p.i);
+      const btCollisionShape* s1 = side1.Piece(p.j);
+      const btTransform X_W0i =
+          side0.compound ? X_W0 * side0.compound->getChildTransform(p.i) : X_W0;
+      const btTransform X_W1j =
+          side1.compound ? X_W1 * side1.compound->getChildTransform(p.j) : X_W1;
+      const btCollisionObjectWrapper piece0(b0, s0, b0->getCollisionObject(), X_W0i, -1, p.i);
+      const btCollisionObjectWrapper piece1(b1, s1, b1->getCollisionObject(), X_W1j, -1, p.j);
+      const btCollisionObjectWrapper* w0 = side0.compound ? &piece0 : b0;
+      const btCollisionObjectWrapper* w1 = side1.compound ? &piece1 : b1;
+      if (p.algorithm == nullptr) {
+        p.algorithm = m_dispatcher->findAlgorithm(w0, w1, nullptr, BT_CONTACT_POINT_ALGORITHMS);
+      } else {
+        manifolds_.resize(0);
+        p.algorithm->getAllContactManifolds(manifolds_);
+        for (int m = 0; m < manifolds_.size(); ++m) {
+          if (manifolds_[m]->getNumContacts() == 0) continue;
+          out->setPersistentManifold(manifolds_[m]);
+          out->refreshContactPoints();
+        }
+      }
+      out->setBody0Wrap(w0);
+      out->setBody1Wrap(w1);
+      out->setShapeIdentifiersA(-1, p.i);
+      out->setShapeIdentifiersB(-1, p.j);
+      p.algorithm->processCollision(w0, w1, info, out);
+    }
+    out->setBody0Wrap(wrap0);
+    out->setBody1Wrap(wrap1);
+  }
+
+  btScalar calculateTimeOfImpact(btCollisionObject*, btCollisionObject*, const btDispatcherInfo&,
+                                 btManifoldResult*) override {
+    return 1;  // the world's CCD sweeps spheres (btDiscreteDynamicsWorld), never this
+  }
+  void getAllContactManifolds(btManifoldArray& manifolds) override {
+    for (Piece& p : pairs_) {
+      if (p.algorithm != nullptr) p.algorithm->getAllContactManifolds(manifolds);
+    }
+  }
+
+  struct CreateFunc : btCollisionAlgorithmCreateFunc {
+    btCollisionAlgorithm* CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& ci,
+                                                   const btCollisionObjectWrapper*,
+                                                   const btCollisionObjectWrapper*) override {
+      void* memory = ci.m_dispatcher1->allocateCollisionAlgorithm(sizeof(CompoundPairAlgorithm));
+      return new (memory) CompoundPairAlgorithm(ci);
+    }
+  };
+
+ private:
+  struct Piece {
+    int i = 0;  // piece of body 0
+    int j = 0;  // piece of body 1
+    btCollisionAlgorithm* algorithm = nullptr;
+  };
+
+  static PairSide Side(const btCollisionObjectWrapper* wrap) {
+    PairSide side;
+    side.wrap = wrap;
+    if (wrap->getCollisionShape()->isCompound()) {
+      side.compound = static_cast<const btCompoundShape*>(wrap->getCollisionShape());
+    }
+    return side;
+  }
+
+  void Free(btCollisionAlgorithm* algorithm) {
+    if (algorithm == nullptr) return;
+    algorithm->~btCollisionAlgorithm();
+    m_dispatcher->freeCollisionAlgorithm(algorithm);
+  }
+
+  // How far any point of either body has moved relative to the other since the list was made
+  // (mm): the smaller of the bounds over body 1's bounding sphere seen from body 0 and over
+  // body 0's seen from body 1.
+  double Moved(const PairSide& side0, const PairSide& side1, const btTransform& X_01) {
+    const double moved1 =
+        MotionBetween(X_01_, X_01, sphere1_.For(*side1.wrap->getCollisionShape())).distance_mm;
+    const double moved0 = MotionBetween(X_01_.inverse(), X_01.inverse(),
+                                        sphere0_.For(*side0.wrap->getCollisionShape()))
+                              .distance_mm;
+    return std::min(moved0, moved1);
+  }
+
+  // The bounds of a piece in its body's frame: its leaf in the compound's tree, or the shape's.
+  static btDbvtVolume Bounds(const PairSide& side) {
+    btVector3 lo, hi;
+    side.wrap->getCollisionShape()->getAabb(btTransform::getIdentity(), lo, hi);
+    return btDbvtVolume::FromMM(lo, hi);
+  }
+
+  // Lists the pairs of pieces whose bounds, body 1's seen from body 0 at X_01, come within the
+  // margin and the reach of a contact, keeping the algorithms of pairs listed before.
+  void List(const PairSide& side0, const PairSide& side1, const btTransform& X_01) {
+    constexpr double kRoundingMm = 1e-9;
+    const double grow = kPieceListMarginMm + kContactBreakingMm + kRoundingMm;
+    listing_.clear();
+    const btDbvt* tree0 = side0.compound ? side0.compound->getDynamicAabbTree() : nullptr;
+    const btDbvt* tree1 = side1.compound ? side1.compound->getDynamicAabbTree() : nullptr;
+    const btDbvtVolume single0 = Bounds(side0), single1 = Bounds(side1);
+    const auto overlap = [&](const btDbvtVolume& a, const btDbvtVolume& b) {
+      btVector3 lo, hi;
+      btTransformAabb(b.Mins(), b.Maxs(), 0, X_01, lo, hi);
+      const btVector3 g(grow, grow, grow);
+      return Intersect(a, btDbvtVolume::FromMM(lo - g, hi + g));
+    };
+    if ((side0.compound && tree0 == nullptr) || (side1.compound && tree1 == nullptr)) {
+      // A compound without a tree: every pair of pieces (not made by this world).
+      for (int i = 0; i < side0.NumPieces(); ++i) {
+        for (int j = 0; j < side1.NumPieces(); ++j) listing_.push_back({i, j, nullptr});
+      }
+    } else {
+      // Both trees walked together; a single shape is a tree of one leaf (null).
+      const auto leaf = [](const btDbvtNode* n) { return n == nullptr || n->isleaf(); };
+      const auto index = [](const btDbvtNode* n) { return n ? n->dataAsInt : 0; };
+      stack_.clear();
+      stack_.push_back({tree0 ? tree0->m_root : nullptr, tree1 ? tree1->m_root : nullptr});
+      while (!stack_.empty()) {
+        const auto [a, b] = stack_.back();
+        stack_.pop_back();
+        if (!overlap(a ? a->volume : single0, b ? b->volume : single1)) continue;
+        if (leaf(a) && leaf(b)) {
+          listing_.push_back({index(a), index(b), nullptr});
+        } else if (leaf(b) ||
+                   (!leaf(a) && a->volume.Lengths().length2() >= b->volume.Lengths().length2())) {
+          stack_.push_back({a->childs[0], b});
+          stack_.push_back({a->childs[1], b});
+        } else {
+          stack_.push_back({a, b->childs[0]});
+          stack_.push_back({a, b->childs[1]});
+        }
+      }
+    }
+    const auto by_index = [](const Piece& p, const Piece& q) {
+      return p.i != q.i ? p.i < q.i : p.j < q.j;
+    };
+    std::sort(listing_.begin(), listing_.end(), by_index);
+    // Merge: keep the algorithms of pairs listed again, free those of pairs left out.
+    size_t k = 0;
+    for (Piece& p : listing_) {
+      while (k < pairs_.size() && by_index(pairs_[k], p)) Free(pairs_[k++].algorithm);
+      if (k < pairs_.size() && !by_index(p, pairs_[k])) p.algorithm = pairs_[k++].algorithm;
+    }
+    while (k < pairs_.size()) Free(pairs_[k++].algorithm);
+    pairs_.swap(listing_);
+    X_01_ = X_01;
+    listed_ = true;
+  }
+
+  bool listed_ = false;
+  btTransform X_01_;            // body 1 seen from body 0 when the list was made
+  std::vector<Piece> pairs_;    // the listed pairs, by piece indices
+  std::vector<Piece> listing_;  // reused by List
+  std::vector<std::pair<const btDbvtNode*, const btDbvtNode*>> stack_;  // reused by List
+  btManifoldArray manifolds_;
+  BoundingSphere sphere0_, sphere1_;
+};
+
 // Gives every contact manifold the same breaking threshold (Bullet's is relative to the
 // shapes' sizes), and skips the pairs of bodies whose contacts are turned off. Bullet asks
 // needsCollision of every overlapping pair at every step, and of every candidate of a
@@ -916,7 +1124,8 @@ class MergingSolver : public btSequentialImpulseConstraintSolver {
 // than Bullet's own (the dispatcher's pool does not check the size it hands out).
 btDefaultCollisionConstructionInfo CollisionConfigurationInfo() {
   btDefaultCollisionConstructionInfo info;
-  info.m_customCollisionAlgorithmMaxElementSize = sizeof(PatchAlgorithm);
+  info.m_customCollisionAlgorithmMaxElementSize =
+      std::max(sizeof(PatchAlgorithm), sizeof(CompoundPairAlgorithm));
   return info;
 }
 
@@ -956,6 +1165,7 @@ struct DynamicsWorld::Impl {
   DynamicsSettings settings;
   btGjkEpaPenetrationDepthSolver depth_solver;
   PatchAlgorithm::CreateFunc patch_algorithm{&depth_solver};
+  CompoundPairAlgorithm::CreateFunc compound_pair_algorithm;
   btDefaultCollisionConfiguration configuration{CollisionConfigurationInfo()};
   Dispatcher dispatcher{&configuration};
   btDbvtBroadphase broadphase;
@@ -973,6 +1183,11 @@ struct DynamicsWorld::Impl {
             std::pair{BOX_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE}}) {
         dispatcher.registerCollisionCreateFunc(a, b, &patch_algorithm);
       }
+    }
+    for (const auto& [a, b] : {std::pair{COMPOUND_SHAPE_PROXYTYPE, COMPOUND_SHAPE_PROXYTYPE},
+                               std::pair{COMPOUND_SHAPE_PROXYTYPE, BOX_SHAPE_PROXYTYPE},
+                               std::pair{BOX_SHAPE_PROXYTYPE, COMPOUND_SHAPE_PROXYTYPE}}) {
+      dispatcher.registerCollisionCreateFunc(a, b, &compound_pair_algorithm);
     }
     world.setGravity(ToBtMm(settings.gravity_m_s2));
     btContactSolverInfo& info = world.getSolverInfo();
