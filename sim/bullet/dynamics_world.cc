@@ -556,18 +556,28 @@ class Separation {
   // shape 1's bounding sphere).
   bool Apart(const btConvexShape& s0, const btTransform& X_W0, const btConvexShape& s1,
              const btTransform& X_W1, const BoundingSphere& sphere1, double reach) {
+    slack_ = 0;
     if (!known_) return false;
     const btTransform X_01 = X_W0.inverseTimes(X_W1);
-    if (gap_ - MotionBetween(X_01_, X_01, sphere1).distance_mm > reach) return true;
+    const double beyond = gap_ - MotionBetween(X_01_, X_01, sphere1).distance_mm - reach;
+    if (beyond > 0) {
+      slack_ = beyond;
+      return true;
+    }
     const double gap = Gap(s0, X_W0, s1, X_W1, X_W0.getBasis() * axis0_);
     if (gap > reach) {
       gap_ = gap;
       X_01_ = X_01;
+      slack_ = gap - reach;
       return true;
     }
     known_ = false;
     return false;
   }
+
+  // After Apart or Update: how far (mm) the shapes may move relative to each other from their
+  // present poses and still be beyond reach; 0 when that is not known.
+  double slack() const { return known_ ? slack_ : 0.0; }
 
   // After a test that found no contact: a separating axis from GJK and the gap along it,
   // kept when it is beyond `reach`. A pair found within reach is measured again only after a
@@ -575,6 +585,7 @@ class Separation {
   void Update(const btConvexShape& s0, const btTransform& X_W0, const btConvexShape& s1,
               const btTransform& X_W1, double reach) {
     known_ = false;
+    slack_ = 0;
     if (wait_ > 0) {
       --wait_;
       return;
@@ -592,6 +603,7 @@ class Separation {
     gap_ = closest.m_hasResult && unit ? Gap(s0, X_W0, s1, X_W1, n) : 0;
     if (gap_ > reach) {
       known_ = true;
+      slack_ = gap_ - reach;
       axis0_ = n * X_W0.getBasis();
       X_01_ = X_W0.inverseTimes(X_W1);
       backoff_ = 0;
@@ -617,6 +629,7 @@ class Separation {
 
   bool known_ = false;
   double gap_ = 0;
+  double slack_ = 0;
   btVector3 axis0_;  // the separating axis in shape 0's frame
   btTransform X_01_;
   int backoff_ = 0;
@@ -640,6 +653,7 @@ class PatchAlgorithm : public btCollisionAlgorithm {
       return manifold_->getContactBreakingThreshold() + out->m_closestPointDistanceThreshold +
              s0.getMargin() + s1.getMargin() + kRoundingMm;
     };
+    reuse_ = {};
     if (manifold_ && manifold_->getNumContacts() == 0 &&
         separation_.Apart(s0, b0->getWorldTransform(), s1, b1->getWorldTransform(),
                           sphere1_.For(s1), reach())) {
@@ -651,6 +665,7 @@ class PatchAlgorithm : public btCollisionAlgorithm {
     if (manifold_ && patch_points_ > 0 && manifold_->getNumContacts() == patch_points_) {
       const Motion motion = MotionBetween(patch_X_01_, X_01, sphere1_.For(s1));
       if (motion.distance_mm < kPatchReuseMm && motion.turn < kPatchReuseRad) {
+        reuse_ = {kPatchReuseMm - motion.distance_mm, kPatchReuseRad - motion.turn};
         // A pair of pieces of a compound has been refreshed already this step: Bullet's
         // compound algorithms refresh every child manifold before they process the children,
         // and a second refresh at the same poses changes nothing.
@@ -673,6 +688,7 @@ class PatchAlgorithm : public btCollisionAlgorithm {
     patch.Flush(*out);
     patch_points_ = manifold_->getNumContacts();
     patch_X_01_ = X_01;
+    if (patch_points_ > 0) reuse_ = {kPatchReuseMm, kPatchReuseRad};
     if (manifold_->getNumContacts() == 0) {
       separation_.Update(s0, b0->getWorldTransform(), s1, b1->getWorldTransform(), reach());
     } else {
@@ -682,6 +698,20 @@ class PatchAlgorithm : public btCollisionAlgorithm {
   btScalar calculateTimeOfImpact(btCollisionObject* b0, btCollisionObject* b1,
                                  const btDispatcherInfo& info, btManifoldResult* out) override {
     return inner_.calculateTimeOfImpact(b0, b1, info, out);
+  }
+
+  // What the last processCollision left, as room for motion (shape 1 seen from shape 0, as
+  // MotionBetween bounds it over shape 1's bounding sphere) before a call can do more than
+  // nothing at all: the pair is known apart while it moves less than apart_mm (shape 1 or
+  // shape 0, seen from the other); its patch stands while it moves less than reuse_mm and turns
+  // less than reuse_rad, and has kept all its points. Zero when not known.
+  double apart_mm() const { return separation_.slack(); }
+  double reuse_mm() const { return PatchIntact() ? reuse_.distance_mm : 0.0; }
+  double reuse_rad() const { return PatchIntact() ? reuse_.turn : 0.0; }
+  // True while the patch holds all the points it was made with (a refresh can drop some).
+  bool PatchIntact() const {
+    return manifold_ != nullptr && patch_points_ > 0 &&
+           manifold_->getNumContacts() == patch_points_;
   }
   void getAllContactManifolds(btManifoldArray& manifolds) override {
     inner_.getAllContactManifolds(manifolds);
@@ -705,6 +735,48 @@ class PatchAlgorithm : public btCollisionAlgorithm {
   btTransform patch_X_01_;                    // the relative pose it was computed at
   Separation separation_;
   BoundingSphere sphere1_;  // of shape 1
+  Motion reuse_;            // room left for the patch's reuse after the last call
+};
+
+// The pairs of shape types that PatchAlgorithm handles.
+constexpr std::array<std::pair<int, int>, 3> kPatchShapePairs = {
+    std::pair{CONVEX_HULL_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE},
+    std::pair{CONVEX_HULL_SHAPE_PROXYTYPE, BOX_SHAPE_PROXYTYPE},
+    std::pair{BOX_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE}};
+
+// The algorithm for shapes s0 and s1 as a PatchAlgorithm, or null when it is another.
+PatchAlgorithm* AsPatch(btCollisionAlgorithm* algorithm, const btCollisionShape& s0,
+                        const btCollisionShape& s1) {
+  if (!kPolyhedralContacts) return nullptr;
+  const std::pair<int, int> types{s0.getShapeType(), s1.getShapeType()};
+  const bool patch =
+      std::find(kPatchShapePairs.begin(), kPatchShapePairs.end(), types) != kPatchShapePairs.end();
+  return patch ? static_cast<PatchAlgorithm*>(algorithm) : nullptr;
+}
+
+// A sphere about a body (its frame, mm) that holds the bounding sphere of each of its pieces,
+// so that a bound of the motion of its points (MotionBetween) bounds that of every piece's.
+struct CoveringSphere {
+  const btCollisionShape* of = nullptr;
+  BoundingSphere sphere;
+
+  const BoundingSphere& For(const btCollisionShape& shape) {
+    if (of == &shape) return sphere;
+    of = &shape;
+    shape.getBoundingSphere(sphere.centre, sphere.radius);
+    sphere.of = &shape;
+    if (shape.isCompound()) {
+      const auto& compound = static_cast<const btCompoundShape&>(shape);
+      for (int i = 0; i < compound.getNumChildShapes(); ++i) {
+        btVector3 centre;
+        btScalar radius;
+        compound.getChildShape(i)->getBoundingSphere(centre, radius);
+        const btVector3 centre_B = compound.getChildTransform(i) * centre;
+        sphere.radius = std::max(sphere.radius, (centre_B - sphere.centre).length() + radius);
+      }
+    }
+    return sphere;
+  }
 };
 
 // One side of a pair of bodies: the pieces of a compound (with its tree of piece bounds) or a
@@ -745,10 +817,20 @@ class CompoundPairAlgorithm : public btCollisionAlgorithm {
     const btTransform& X_W0 = b0->getWorldTransform();
     const btTransform& X_W1 = b1->getWorldTransform();
     const btTransform X_01 = X_W0.inverseTimes(X_W1);
+    if (listed_) {
+      const Motion seen0 = MotionBetween(X_01_last_, X_01, sphere1_.For(*b1->getCollisionShape()));
+      const Motion seen1 = MotionBetween(X_01_last_.inverse(), X_01.inverse(),
+                                         sphere0_.For(*b0->getCollisionShape()));
+      travel_mm_ += std::min(seen0.distance_mm, seen1.distance_mm);
+      travel1_mm_ += seen0.distance_mm;
+      turned_rad_ += seen0.turn;
+    }
+    X_01_last_ = X_01;
     if (!listed_ || Moved(side0, side1, X_01) >= kPieceListMarginMm) List(side0, side1, X_01);
     const btCollisionObjectWrapper* wrap0 = out->getBody0Wrap();
     const btCollisionObjectWrapper* wrap1 = out->getBody1Wrap();
     for (Piece& p : pairs_) {
+      if (p.patch != nullptr && travel_mm_ < p.apart_until_mm) continue;  // known apart
       const btCollisionShape* s0 = side0.Piece(p.i);
       const btCollisionShape* s1 = side1.Piece(p.j);
       const btTransform X_W0i =
@@ -761,6 +843,7 @@ class CompoundPairAlgorithm : public btCollisionAlgorithm {
       const btCollisionObjectWrapper* w1 = side1.compound ? &piece1 : b1;
       if (p.algorithm == nullptr) {
         p.algorithm = m_dispatcher->findAlgorithm(w0, w1, nullptr, BT_CONTACT_POINT_ALGORITHMS);
+        p.patch = AsPatch(p.algorithm, *s0, *s1);
       } else {
         manifolds_.resize(0);
         p.algorithm->getAllContactManifolds(manifolds_);
@@ -770,11 +853,26 @@ class CompoundPairAlgorithm : public btCollisionAlgorithm {
           out->refreshContactPoints();
         }
       }
+      // A patch that stands is only refreshed (above).
+      if (p.patch != nullptr && p.patch->PatchIntact() && travel1_mm_ < p.reuse_until_mm &&
+          turned_rad_ < p.reuse_until_rad) {
+        continue;
+      }
       out->setBody0Wrap(w0);
       out->setBody1Wrap(w1);
       out->setShapeIdentifiersA(-1, p.i);
       out->setShapeIdentifiersB(-1, p.j);
       p.algorithm->processCollision(w0, w1, info, out);
+      if (p.patch != nullptr) {
+        // Room in this pair's own bounds, counted from here in the body pair's (which hold
+        // every piece's); less a rounding allowance, so that a skip never decides otherwise
+        // than the pair's own test.
+        constexpr double kRoundingMm = 1e-9, kRoundingRad = 1e-12;
+        const double apart = p.patch->apart_mm();
+        p.apart_until_mm = apart > 0 ? travel_mm_ + apart - kRoundingMm : 0.0;
+        p.reuse_until_mm = travel1_mm_ + p.patch->reuse_mm() - kRoundingMm;
+        p.reuse_until_rad = turned_rad_ + p.patch->reuse_rad() - kRoundingRad;
+      }
     }
     out->setBody0Wrap(wrap0);
     out->setBody1Wrap(wrap1);
@@ -804,6 +902,12 @@ class CompoundPairAlgorithm : public btCollisionAlgorithm {
     int i = 0;  // piece of body 0
     int j = 0;  // piece of body 1
     btCollisionAlgorithm* algorithm = nullptr;
+    PatchAlgorithm* patch = nullptr;  // the same, when it is one
+    // While the body pair's travel (travel_mm_, travel1_mm_, turned_rad_) stays below these,
+    // the pair is known apart, or its patch stands (PatchAlgorithm's slacks).
+    double apart_until_mm = 0;
+    double reuse_until_mm = 0;
+    double reuse_until_rad = 0;
   };
 
   static PairSide Side(const btCollisionObjectWrapper* wrap) {
@@ -890,7 +994,7 @@ class CompoundPairAlgorithm : public btCollisionAlgorithm {
     size_t k = 0;
     for (Piece& p : listing_) {
       while (k < pairs_.size() && by_index(pairs_[k], p)) Free(pairs_[k++].algorithm);
-      if (k < pairs_.size() && !by_index(p, pairs_[k])) p.algorithm = pairs_[k++].algorithm;
+      if (k < pairs_.size() && !by_index(p, pairs_[k])) p = pairs_[k++];
     }
     while (k < pairs_.size()) Free(pairs_[k++].algorithm);
     pairs_.swap(listing_);
@@ -899,12 +1003,20 @@ class CompoundPairAlgorithm : public btCollisionAlgorithm {
   }
 
   bool listed_ = false;
-  btTransform X_01_;            // body 1 seen from body 0 when the list was made
+  btTransform X_01_;       // body 1 seen from body 0 when the list was made
+  btTransform X_01_last_;  // and at the last call
+  // Sums over calls of the bounds of the bodies' relative motion from call to call: of the
+  // points of either body seen from the other (the smaller), of body 1's seen from body 0
+  // (mm), and of the turn (rad). A pair's own motion over any span of calls is below the
+  // difference of a sum's values.
+  double travel_mm_ = 0;
+  double travel1_mm_ = 0;
+  double turned_rad_ = 0;
   std::vector<Piece> pairs_;    // the listed pairs, by piece indices
   std::vector<Piece> listing_;  // reused by List
   std::vector<std::pair<const btDbvtNode*, const btDbvtNode*>> stack_;  // reused by List
   btManifoldArray manifolds_;
-  BoundingSphere sphere0_, sphere1_;
+  CoveringSphere sphere0_, sphere1_;
 };
 
 // Gives every contact manifold the same breaking threshold (Bullet's is relative to the
@@ -1177,10 +1289,7 @@ struct DynamicsWorld::Impl {
 
   explicit Impl(const DynamicsSettings& s) : settings(s) {
     if (kPolyhedralContacts) {
-      for (const auto& [a, b] :
-           {std::pair{CONVEX_HULL_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE},
-            std::pair{CONVEX_HULL_SHAPE_PROXYTYPE, BOX_SHAPE_PROXYTYPE},
-            std::pair{BOX_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE}}) {
+      for (const auto& [a, b] : kPatchShapePairs) {
         dispatcher.registerCollisionCreateFunc(a, b, &patch_algorithm);
       }
     }
