@@ -974,10 +974,16 @@ class CompoundPairAlgorithm : public btCollisionAlgorithm {
         const auto [a, b] = stack_.back();
         stack_.pop_back();
         if (!overlap(a ? a->volume : single0, b ? b->volume : single1)) continue;
+        // Bullet's order (btCompoundCompoundCollisionAlgorithm): the solver meets the points
+        // of the pieces in the order their pairs are first found.
         if (leaf(a) && leaf(b)) {
           listing_.push_back({index(a), index(b), nullptr});
-        } else if (leaf(b) ||
-                   (!leaf(a) && a->volume.Lengths().length2() >= b->volume.Lengths().length2())) {
+        } else if (!leaf(a) && !leaf(b)) {
+          stack_.push_back({a->childs[0], b->childs[0]});
+          stack_.push_back({a->childs[1], b->childs[0]});
+          stack_.push_back({a->childs[0], b->childs[1]});
+          stack_.push_back({a->childs[1], b->childs[1]});
+        } else if (!leaf(a)) {
           stack_.push_back({a->childs[0], b});
           stack_.push_back({a->childs[1], b});
         } else {
@@ -986,17 +992,31 @@ class CompoundPairAlgorithm : public btCollisionAlgorithm {
         }
       }
     }
-    const auto by_index = [](const Piece& p, const Piece& q) {
-      return p.i != q.i ? p.i < q.i : p.j < q.j;
+    // Keep the state of pairs listed again (found through both lists in the order of their
+    // piece indices), free the algorithms of pairs left out.
+    const auto order = [](std::vector<int>& positions, const std::vector<Piece>& pieces) {
+      positions.resize(pieces.size());
+      for (size_t k = 0; k < pieces.size(); ++k) positions[k] = static_cast<int>(k);
+      std::sort(positions.begin(), positions.end(), [&pieces](int p, int q) {
+        return std::pair(pieces[p].i, pieces[p].j) < std::pair(pieces[q].i, pieces[q].j);
+      });
     };
-    std::sort(listing_.begin(), listing_.end(), by_index);
-    // Merge: keep the algorithms of pairs listed again, free those of pairs left out.
+    order(old_order_, pairs_);
+    order(new_order_, listing_);
     size_t k = 0;
-    for (Piece& p : listing_) {
-      while (k < pairs_.size() && by_index(pairs_[k], p)) Free(pairs_[k++].algorithm);
-      if (k < pairs_.size() && !by_index(p, pairs_[k])) p = pairs_[k++];
+    for (int n : new_order_) {
+      Piece& p = listing_[n];
+      const auto before = [&](int o) {
+        return std::pair(pairs_[o].i, pairs_[o].j) < std::pair(p.i, p.j);
+      };
+      while (k < old_order_.size() && before(old_order_[k]))
+        Free(pairs_[old_order_[k++]].algorithm);
+      if (k < old_order_.size() && pairs_[old_order_[k]].i == p.i &&
+          pairs_[old_order_[k]].j == p.j) {
+        p = pairs_[old_order_[k++]];
+      }
     }
-    while (k < pairs_.size()) Free(pairs_[k++].algorithm);
+    while (k < old_order_.size()) Free(pairs_[old_order_[k++]].algorithm);
     pairs_.swap(listing_);
     X_01_ = X_01;
     listed_ = true;
@@ -1012,8 +1032,9 @@ class CompoundPairAlgorithm : public btCollisionAlgorithm {
   double travel_mm_ = 0;
   double travel1_mm_ = 0;
   double turned_rad_ = 0;
-  std::vector<Piece> pairs_;    // the listed pairs, by piece indices
-  std::vector<Piece> listing_;  // reused by List
+  std::vector<Piece> pairs_;    // the listed pairs, in the order the trees' walk found them
+  std::vector<Piece> listing_;  // reused by List, as are the next two
+  std::vector<int> old_order_, new_order_;
   std::vector<std::pair<const btDbvtNode*, const btDbvtNode*>> stack_;  // reused by List
   btManifoldArray manifolds_;
   CoveringSphere sphere0_, sphere1_;
