@@ -130,9 +130,10 @@ constexpr double kMergeNormalRad = 0.01;
 // from the bodies' trees of piece bounds grown by kPieceListMarginMm beyond the reach of a
 // contact, and that list stands until the bodies have moved that far relative to each other:
 // no piece pair left out can come within reach before. Bullet walks both trees, bounds every
-// piece and drops pairs whose bounds part at every step; a settling body moves a few um per
-// step, so 0.1 mm holds the list for tens of steps while adding few pairs (those within 0.1 mm
-// that are apart cost one GJK query, then the apart test below).
+// piece and drops pairs whose bounds part, at every step; a settling body moves a few um per
+// step, so 0.1 mm holds the list for tens of steps (the pendulum's settles made it again at
+// 1.5% of a body pair's steps) while adding few pairs (those within 0.1 mm that are apart cost
+// a GJK query, then the apart test below). 0.03 mm and 0.3 mm took the same CPU time.
 constexpr double kPieceListMarginMm = 0.1;
 // ---------------------------------------------------------------------------------------
 
@@ -666,9 +667,10 @@ class PatchAlgorithm : public btCollisionAlgorithm {
       const Motion motion = MotionBetween(patch_X_01_, X_01, sphere1_.For(s1));
       if (motion.distance_mm < kPatchReuseMm && motion.turn < kPatchReuseRad) {
         reuse_ = {kPatchReuseMm - motion.distance_mm, kPatchReuseRad - motion.turn};
-        // A pair of pieces of a compound has been refreshed already this step: Bullet's
-        // compound algorithms refresh every child manifold before they process the children,
-        // and a second refresh at the same poses changes nothing.
+        // A pair of pieces of a compound has been refreshed already this step: the compound
+        // algorithms (CompoundPairAlgorithm; Bullet's against a triangle mesh) refresh every
+        // child manifold before they process the child, and a second refresh at the same
+        // poses changes nothing.
         const bool refreshed =
             b0->getCollisionShape() != b0->getCollisionObject()->getCollisionShape() ||
             b1->getCollisionShape() != b1->getCollisionObject()->getCollisionShape();
@@ -791,18 +793,25 @@ struct PairSide {
   }
 };
 
-// Contacts between the pieces of two bodies, at least one of them a compound. Bullet's compound
-// algorithms walk the trees of piece bounds at every step, bound every piece in the world,
-// look each pair up in a hash table and drop the pairs whose bounds no longer overlap; for a
-// base plate of 178 pieces under parts of dozens that was a third of the collision stage. Here
-// the pairs that can touch are listed from the trees with the bounds grown by
-// kPieceListMarginMm beyond the reach of a contact, sorted by piece indices, and the list
-// stands while the bodies have moved less than that margin relative to each other (MotionBetween
-// over the bounding sphere of a whole body): a pair left out was farther apart than the margin
-// plus the reach, so it cannot make a contact before the list is made again. Every listed pair
-// is processed at every step by its own algorithm (PatchAlgorithm for polyhedra, which tells
-// pairs that are apart or have barely moved cheaply), its manifold refreshed first as Bullet's
-// compound algorithms do. A pair dropped from the list loses its algorithm and manifold.
+// Contacts between the pieces of two bodies, at least one of them a compound (Bullet's
+// compound-compound and compound-convex algorithms replaced). Bullet's walk the trees of piece
+// bounds at every step, bound every piece in the world, look each pair up in a hash table and
+// drop the pairs whose bounds no longer overlap: for a base plate of 178 pieces under parts of
+// dozens, a third of the collision stage. Here the pairs that can touch are listed from the
+// trees with the bounds grown by kPieceListMarginMm beyond the reach of a contact, in the
+// order Bullet's walk finds them, and the list stands while the bodies have moved less than
+// that margin relative to each other (MotionBetween over a sphere holding every piece): a
+// pair left out was farther apart than the margin plus the reach, so it cannot make a contact
+// before the list is made again. A pair dropped from the list loses its algorithm and manifold.
+//
+// At every step a listed pair has its manifold refreshed (as Bullet's compound algorithms do)
+// and is processed by its own algorithm, except when its PatchAlgorithm's last call left room
+// the bodies have not used since: a pair known apart (Separation) while the body pair has
+// moved less than the pair's gap beyond reach, a patch that stands (kPatchReuseMm,
+// kPatchReuseRad) while it has moved and turned less than the patch's room. The body pair's
+// motion is summed from call to call over spheres that hold every piece, so it bounds every
+// pair's own motion: a pair is skipped only when its own test would do nothing, and the
+// contacts are the same, bit for bit, as when every listed pair is processed.
 class CompoundPairAlgorithm : public btCollisionAlgorithm {
  public:
   explicit CompoundPairAlgorithm(const btCollisionAlgorithmConstructionInfo& ci)
