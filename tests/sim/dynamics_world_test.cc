@@ -337,6 +337,32 @@ std::vector<Eigen::Isometry3d> BusyScenario(const DynamicsSettings& settings = {
   return poses;
 }
 
+// A plate of ten slabs dropped 20 mm onto another lying on the table, turned a quarter turn
+// so that every slab of one crosses every slab of the other: the pairs of pieces that can
+// touch are listed from where the bodies are, and listed again as the upper plate falls
+// (far more than the list's margin), so it lands on the lower plate and rests there, its
+// centre at the lower plate's thickness plus half its own (30 mm) above the table, where it
+// was dropped in x and y. Listed once only, it would fall through both.
+TEST(DynamicsWorldTest, PlateOfManyPiecesDroppedOntoAnotherRestsOnIt) {
+  // The linear slop (1 um) at each of the two contacts and the settling of the impact.
+  constexpr double kRestHeightToleranceM = 5e-5;
+  const double kSize = 0.1, kThickness = 0.02, kDrop = 0.02;
+  DynamicsWorld world;
+  world.AddStaticBody(Table());
+  world.AddDynamicBody(
+      SlabPlate("lower", {kSize, kSize, kThickness}, 10, Translation(0, 0, kThickness / 2)));
+  const Eigen::Isometry3d X_WUpper =
+      Translation(0.001, 0.002, 1.5 * kThickness + kDrop) *
+      Eigen::Isometry3d(Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitZ()));
+  const RigidBodyId upper =
+      world.AddDynamicBody(SlabPlate("upper", {kSize, kSize, kThickness}, 10, X_WUpper));
+  StepFor(world, 0.5);
+  const RigidBodyState s = world.State(upper);
+  EXPECT_NEAR(s.X_WP.translation().z(), 1.5 * kThickness, kRestHeightToleranceM);
+  EXPECT_NEAR(s.X_WP.translation().x(), 0.001, kRestHeightToleranceM);
+  EXPECT_NEAR(s.X_WP.translation().y(), 0.002, kRestHeightToleranceM);
+}
+
 TEST(DynamicsWorldTest, SameScenarioGivesBitIdenticalPoses) {
   const auto first = BusyScenario();
   const auto second = BusyScenario();

@@ -38,6 +38,27 @@ inline DynamicBodySpec BoxBody(const std::string& name, const Eigen::Vector3d& s
   return body;
 }
 
+/// A steel plate of edge lengths `size_m` centred on its frame P, at `X_WP`, made of
+/// `slabs` convex pieces: equal slabs side by side along x (a body of many pieces), with the
+/// mass properties of the whole plate.
+inline DynamicBodySpec SlabPlate(const std::string& name, const Eigen::Vector3d& size_m, int slabs,
+                                 const Eigen::Isometry3d& X_WP) {
+  DynamicBodySpec plate = BoxBody(name, size_m, X_WP);
+  plate.shapes_P.clear();
+  for (int i = 0; i < slabs; ++i) {
+    std::vector<Eigen::Vector3d> corners;
+    for (const double x : {i * size_m.x() / slabs, (i + 1) * size_m.x() / slabs}) {
+      for (const double y : {-size_m.y() / 2, size_m.y() / 2}) {
+        for (const double z : {-size_m.z() / 2, size_m.z() / 2}) {
+          corners.emplace_back(x - size_m.x() / 2, y, z);
+        }
+      }
+    }
+    plate.shapes_P.push_back(parts::ConvexPiece{corners});
+  }
+  return plate;
+}
+
 /// A 1 x 1 x 0.1 m table box whose top face is the plane z = 0 of W.
 inline StaticBodySpec Table(double friction = 0.5) {
   StaticBodySpec table;

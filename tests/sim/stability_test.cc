@@ -160,21 +160,8 @@ class BeamOnManyPiecesTest : public ::testing::TestWithParam<double> {};
 
 TEST_P(BeamOnManyPiecesTest, TipsExactlyWhenTheCentreOfMassIsPastThePlateEdge) {
   const double kPlateX = 0.2, kPlateY = 0.1, kPlateZ = 0.02;
-  DynamicBodySpec plate =
-      BoxBody("plate", {kPlateX, kPlateY, kPlateZ}, Translation(-kPlateX / 2, 0, kPlateZ / 2));
-  plate.shapes_P.clear();
-  const int kSlabs = 10;
-  for (int i = 0; i < kSlabs; ++i) {
-    std::vector<Eigen::Vector3d> corners;
-    for (const double x : {i * kPlateX / kSlabs, (i + 1) * kPlateX / kSlabs}) {
-      for (const double y : {-kPlateY / 2, kPlateY / 2}) {
-        for (const double z : {-kPlateZ / 2, kPlateZ / 2}) {
-          corners.emplace_back(x - kPlateX / 2, y, z);
-        }
-      }
-    }
-    plate.shapes_P.push_back(parts::ConvexPiece{corners});
-  }
+  const DynamicBodySpec plate = SlabPlate("plate", {kPlateX, kPlateY, kPlateZ}, 10,
+                                          Translation(-kPlateX / 2, 0, kPlateZ / 2));
   const double com_x = GetParam();
   const StabilityResult r =
       Settle({Table()},
