@@ -820,8 +820,14 @@ class CompoundPairAlgorithm : public btCollisionAlgorithm {
     for (Piece& p : pairs_) Free(p.algorithm);
   }
 
-  void processCollision(const btCollisionObjectWrapper* b0, const btCollisionObjectWrapper* b1,
-                        const btDispatcherInfo& info, btManifoldResult* out) override {
+  void processCollision(const btCollisionObjectWrapper* body0,
+                        const btCollisionObjectWrapper* body1, const btDispatcherInfo& info,
+                        btManifoldResult* out) override {
+    // As Bullet's compound algorithm does, a compound's piece comes first against a single
+    // shape, whichever body the pair has first: body 0 here is a compound.
+    const bool swapped = !body0->getCollisionShape()->isCompound();
+    const btCollisionObjectWrapper* b0 = swapped ? body1 : body0;
+    const btCollisionObjectWrapper* b1 = swapped ? body0 : body1;
     const PairSide side0 = Side(b0), side1 = Side(b1);
     const btTransform& X_W0 = b0->getWorldTransform();
     const btTransform& X_W1 = b1->getWorldTransform();
@@ -850,6 +856,11 @@ class CompoundPairAlgorithm : public btCollisionAlgorithm {
       const btCollisionObjectWrapper piece1(b1, s1, b1->getCollisionObject(), X_W1j, -1, p.j);
       const btCollisionObjectWrapper* w0 = side0.compound ? &piece0 : b0;
       const btCollisionObjectWrapper* w1 = side1.compound ? &piece1 : b1;
+      // The result's bodies in the pair's order, as the pieces' algorithms and refresh see them.
+      out->setBody0Wrap(swapped ? w1 : w0);
+      out->setBody1Wrap(swapped ? w0 : w1);
+      out->setShapeIdentifiersA(-1, swapped ? p.j : p.i);
+      out->setShapeIdentifiersB(-1, swapped ? p.i : p.j);
       if (p.algorithm == nullptr) {
         p.algorithm = m_dispatcher->findAlgorithm(w0, w1, nullptr, BT_CONTACT_POINT_ALGORITHMS);
         p.patch = AsPatch(p.algorithm, *s0, *s1);
@@ -867,10 +878,6 @@ class CompoundPairAlgorithm : public btCollisionAlgorithm {
           turned_rad_ < p.reuse_until_rad) {
         continue;
       }
-      out->setBody0Wrap(w0);
-      out->setBody1Wrap(w1);
-      out->setShapeIdentifiersA(-1, p.i);
-      out->setShapeIdentifiersB(-1, p.j);
       p.algorithm->processCollision(w0, w1, info, out);
       if (p.patch != nullptr) {
         // Room in this pair's own bounds, counted from here in the body pair's (which hold
