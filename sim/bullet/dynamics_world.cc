@@ -1025,8 +1025,9 @@ class CompoundPairAlgorithm : public btCollisionAlgorithm {
       const auto before = [&](int o) {
         return std::pair(pairs_[o].i, pairs_[o].j) < std::pair(p.i, p.j);
       };
-      while (k < old_order_.size() && before(old_order_[k]))
+      while (k < old_order_.size() && before(old_order_[k])) {
         Free(pairs_[old_order_[k++]].algorithm);
+      }
       if (k < old_order_.size() && pairs_[old_order_[k]].i == p.i &&
           pairs_[old_order_[k]].j == p.j) {
         p = pairs_[old_order_[k++]];
