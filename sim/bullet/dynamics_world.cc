@@ -134,6 +134,15 @@ constexpr double kPatchReuseRad = 1e-4;
 // finest shipped polygon (a 288-gon, 1.25 degrees apart) stay apart.
 constexpr size_t kMergedPatchPoints = 4;
 constexpr double kMergeNormalRad = 0.01;
+// Pieces of two bodies (CompoundPairAlgorithm). The pairs of pieces that can touch are found
+// from the bodies' trees of piece bounds grown by kPieceListMarginMm beyond the reach of a
+// contact, and that list stands until the bodies have moved that far relative to each other:
+// no piece pair left out can come within reach before. Bullet walks both trees, bounds every
+// piece and drops pairs whose bounds part, at every step; a settling body moves a few um per
+// step, so 0.1 mm holds the list for tens of steps (the pendulum's settles made it again at
+// 1.5% of a body pair's steps) while adding few pairs (those within 0.1 mm that are apart cost
+// a GJK query, then the apart test below). 0.03 mm and 0.3 mm took the same CPU time.
+constexpr double kPieceListMarginMm = 0.1;
 // ---------------------------------------------------------------------------------------
 
 btVector3 ToBtMm(const Eigen::Vector3d& p_m) {
@@ -619,18 +628,28 @@ class Separation {
   // shape 1's bounding sphere).
   bool Apart(const btConvexShape& s0, const btTransform& X_W0, const btConvexShape& s1,
              const btTransform& X_W1, const BoundingSphere& sphere1, double reach) {
+    slack_ = 0;
     if (!known_) return false;
     const btTransform X_01 = X_W0.inverseTimes(X_W1);
-    if (gap_ - MotionBetween(X_01_, X_01, sphere1).distance_mm > reach) return true;
+    const double beyond = gap_ - MotionBetween(X_01_, X_01, sphere1).distance_mm - reach;
+    if (beyond > 0) {
+      slack_ = beyond;
+      return true;
+    }
     const double gap = Gap(s0, X_W0, s1, X_W1, X_W0.getBasis() * axis0_);
     if (gap > reach) {
       gap_ = gap;
       X_01_ = X_01;
+      slack_ = gap - reach;
       return true;
     }
     known_ = false;
     return false;
   }
+
+  // After Apart or Update: how far (mm) the shapes may move relative to each other from their
+  // present poses and still be beyond reach; 0 when that is not known.
+  double slack() const { return known_ ? slack_ : 0.0; }
 
   // After a test that found no contact: a separating axis from GJK and the gap along it,
   // kept when it is beyond `reach`. A pair found within reach is measured again only after a
@@ -638,6 +657,7 @@ class Separation {
   void Update(const btConvexShape& s0, const btTransform& X_W0, const btConvexShape& s1,
               const btTransform& X_W1, double reach) {
     known_ = false;
+    slack_ = 0;
     if (wait_ > 0) {
       --wait_;
       return;
@@ -655,6 +675,7 @@ class Separation {
     gap_ = closest.m_hasResult && unit ? Gap(s0, X_W0, s1, X_W1, n) : 0;
     if (gap_ > reach) {
       known_ = true;
+      slack_ = gap_ - reach;
       axis0_ = n * X_W0.getBasis();
       X_01_ = X_W0.inverseTimes(X_W1);
       backoff_ = 0;
@@ -680,6 +701,7 @@ class Separation {
 
   bool known_ = false;
   double gap_ = 0;
+  double slack_ = 0;
   btVector3 axis0_;  // the separating axis in shape 0's frame
   btTransform X_01_;
   int backoff_ = 0;
@@ -703,6 +725,7 @@ class PatchAlgorithm : public btCollisionAlgorithm {
       return manifold_->getContactBreakingThreshold() + out->m_closestPointDistanceThreshold +
              s0.getMargin() + s1.getMargin() + kRoundingMm;
     };
+    reuse_ = {};
     if (manifold_ && manifold_->getNumContacts() == 0 &&
         separation_.Apart(s0, b0->getWorldTransform(), s1, b1->getWorldTransform(),
                           sphere1_.For(s1), reach())) {
@@ -714,9 +737,11 @@ class PatchAlgorithm : public btCollisionAlgorithm {
     if (manifold_ && patch_points_ > 0 && manifold_->getNumContacts() == patch_points_) {
       const Motion motion = MotionBetween(patch_X_01_, X_01, sphere1_.For(s1));
       if (motion.distance_mm < kPatchReuseMm && motion.turn < kPatchReuseRad) {
-        // A pair of pieces of a compound has been refreshed already this step: Bullet's
-        // compound algorithms refresh every child manifold before they process the children,
-        // and a second refresh at the same poses changes nothing.
+        reuse_ = {kPatchReuseMm - motion.distance_mm, kPatchReuseRad - motion.turn};
+        // A pair of pieces of a compound has been refreshed already this step: the compound
+        // algorithms (CompoundPairAlgorithm; Bullet's against a triangle mesh) refresh every
+        // child manifold before they process the child, and a second refresh at the same
+        // poses changes nothing.
         const bool refreshed =
             b0->getCollisionShape() != b0->getCollisionObject()->getCollisionShape() ||
             b1->getCollisionShape() != b1->getCollisionObject()->getCollisionShape();
@@ -736,6 +761,7 @@ class PatchAlgorithm : public btCollisionAlgorithm {
     patch.Flush(*out);
     patch_points_ = manifold_->getNumContacts();
     patch_X_01_ = X_01;
+    if (patch_points_ > 0) reuse_ = {kPatchReuseMm, kPatchReuseRad};
     if (manifold_->getNumContacts() == 0) {
       separation_.Update(s0, b0->getWorldTransform(), s1, b1->getWorldTransform(), reach());
     } else {
@@ -745,6 +771,20 @@ class PatchAlgorithm : public btCollisionAlgorithm {
   btScalar calculateTimeOfImpact(btCollisionObject* b0, btCollisionObject* b1,
                                  const btDispatcherInfo& info, btManifoldResult* out) override {
     return inner_.calculateTimeOfImpact(b0, b1, info, out);
+  }
+
+  // What the last processCollision left, as room for motion (shape 1 seen from shape 0, as
+  // MotionBetween bounds it over shape 1's bounding sphere) before a call can do more than
+  // nothing at all: the pair is known apart while it moves less than apart_mm (shape 1 or
+  // shape 0, seen from the other); its patch stands while it moves less than reuse_mm and turns
+  // less than reuse_rad, and has kept all its points. Zero when not known.
+  double apart_mm() const { return separation_.slack(); }
+  double reuse_mm() const { return PatchIntact() ? reuse_.distance_mm : 0.0; }
+  double reuse_rad() const { return PatchIntact() ? reuse_.turn : 0.0; }
+  // True while the patch holds all the points it was made with (a refresh can drop some).
+  bool PatchIntact() const {
+    return manifold_ != nullptr && patch_points_ > 0 &&
+           manifold_->getNumContacts() == patch_points_;
   }
   void getAllContactManifolds(btManifoldArray& manifolds) override {
     inner_.getAllContactManifolds(manifolds);
@@ -768,6 +808,324 @@ class PatchAlgorithm : public btCollisionAlgorithm {
   btTransform patch_X_01_;                    // the relative pose it was computed at
   Separation separation_;
   BoundingSphere sphere1_;  // of shape 1
+  Motion reuse_;            // room left for the patch's reuse after the last call
+};
+
+// The pairs of shape types that PatchAlgorithm handles.
+constexpr std::array<std::pair<int, int>, 3> kPatchShapePairs = {
+    std::pair{CONVEX_HULL_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE},
+    std::pair{CONVEX_HULL_SHAPE_PROXYTYPE, BOX_SHAPE_PROXYTYPE},
+    std::pair{BOX_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE}};
+
+// The algorithm for shapes s0 and s1 as a PatchAlgorithm, or null when it is another.
+PatchAlgorithm* AsPatch(btCollisionAlgorithm* algorithm, const btCollisionShape& s0,
+                        const btCollisionShape& s1) {
+  if (!kPolyhedralContacts) return nullptr;
+  const std::pair<int, int> types{s0.getShapeType(), s1.getShapeType()};
+  const bool patch =
+      std::find(kPatchShapePairs.begin(), kPatchShapePairs.end(), types) != kPatchShapePairs.end();
+  return patch ? static_cast<PatchAlgorithm*>(algorithm) : nullptr;
+}
+
+// A sphere about a body (its frame, mm) that holds the bounding sphere of each of its pieces,
+// so that a bound of the motion of its points (MotionBetween) bounds that of every piece's.
+struct CoveringSphere {
+  const btCollisionShape* of = nullptr;
+  BoundingSphere sphere;
+
+  const BoundingSphere& For(const btCollisionShape& shape) {
+    if (of == &shape) return sphere;
+    of = &shape;
+    shape.getBoundingSphere(sphere.centre, sphere.radius);
+    sphere.of = &shape;
+    if (shape.isCompound()) {
+      const auto& compound = static_cast<const btCompoundShape&>(shape);
+      for (int i = 0; i < compound.getNumChildShapes(); ++i) {
+        btVector3 centre;
+        btScalar radius;
+        compound.getChildShape(i)->getBoundingSphere(centre, radius);
+        const btVector3 centre_B = compound.getChildTransform(i) * centre;
+        sphere.radius = std::max(sphere.radius, (centre_B - sphere.centre).length() + radius);
+      }
+    }
+    return sphere;
+  }
+};
+
+// One side of a pair of bodies: the pieces of a compound (with its tree of piece bounds) or a
+// single convex shape.
+struct PairSide {
+  const btCollisionObjectWrapper* wrap = nullptr;
+  const btCompoundShape* compound = nullptr;  // null for a single shape
+
+  int NumPieces() const { return compound ? compound->getNumChildShapes() : 1; }
+  const btCollisionShape* Piece(int i) const {
+    return compound ? compound->getChildShape(i) : wrap->getCollisionShape();
+  }
+};
+
+// Contacts between the pieces of two bodies, at least one of them a compound (Bullet's
+// compound-compound and compound-convex algorithms replaced). Bullet's walk the trees of piece
+// bounds at every step, bound every piece in the world, look each pair up in a hash table and
+// drop the pairs whose bounds no longer overlap: for a base plate of 178 pieces under parts of
+// dozens, a third of the collision stage. Here the pairs that can touch are listed from the
+// trees with the bounds grown by kPieceListMarginMm beyond the reach of a contact, in the
+// order Bullet's walk finds them, and the list stands while the bodies have moved less than
+// that margin relative to each other (MotionBetween over a sphere holding every piece): a
+// pair left out was farther apart than the margin plus the reach, so it cannot make a contact
+// before the list is made again. A pair dropped from the list loses its algorithm and manifold.
+//
+// At every step a listed pair has its manifold refreshed (as Bullet's compound algorithms do)
+// and is processed by its own algorithm, except when its PatchAlgorithm's last call left room
+// the bodies have not used since: a pair known apart (Separation) while the body pair has
+// moved less than the pair's gap beyond reach, a patch that stands (kPatchReuseMm,
+// kPatchReuseRad) while it has moved and turned less than the patch's room. The body pair's
+// motion is summed from call to call over spheres that hold every piece, so it bounds every
+// pair's own motion: a pair is skipped only when its own test would do nothing, and the
+// contacts are the same, bit for bit, as when every listed pair is processed.
+class CompoundPairAlgorithm : public btCollisionAlgorithm {
+ public:
+  explicit CompoundPairAlgorithm(const btCollisionAlgorithmConstructionInfo& ci)
+      : btCollisionAlgorithm(ci) {}
+  ~CompoundPairAlgorithm() override {
+    for (Piece& p : pairs_) Free(p.algorithm);
+  }
+
+  void processCollision(const btCollisionObjectWrapper* body0,
+                        const btCollisionObjectWrapper* body1, const btDispatcherInfo& info,
+                        btManifoldResult* out) override {
+    // As Bullet's compound algorithm does, a compound's piece comes first against a single
+    // shape, whichever body the pair has first: body 0 here is a compound.
+    const bool swapped = !body0->getCollisionShape()->isCompound();
+    const btCollisionObjectWrapper* b0 = swapped ? body1 : body0;
+    const btCollisionObjectWrapper* b1 = swapped ? body0 : body1;
+    const PairSide side0 = Side(b0), side1 = Side(b1);
+    const btTransform& X_W0 = b0->getWorldTransform();
+    const btTransform& X_W1 = b1->getWorldTransform();
+    const btTransform X_01 = X_W0.inverseTimes(X_W1);
+    if (listed_) {
+      const Motion seen0 = MotionBetween(X_01_last_, X_01, sphere1_.For(*b1->getCollisionShape()));
+      const Motion seen1 = MotionBetween(X_01_last_.inverse(), X_01.inverse(),
+                                         sphere0_.For(*b0->getCollisionShape()));
+      travel_mm_ += std::min(seen0.distance_mm, seen1.distance_mm);
+      travel1_mm_ += seen0.distance_mm;
+      turned_rad_ += seen0.turn;
+    }
+    X_01_last_ = X_01;
+    if (!listed_ || Moved(side0, side1, X_01) >= kPieceListMarginMm) List(side0, side1, X_01);
+    const btCollisionObjectWrapper* wrap0 = out->getBody0Wrap();
+    const btCollisionObjectWrapper* wrap1 = out->getBody1Wrap();
+    for (Piece& p : pairs_) {
+      if (p.patch != nullptr && travel_mm_ < p.apart_until_mm) continue;  // known apart
+      const btCollisionShape* s0 = side0.Piece(p.i);
+      const btCollisionShape* s1 = side1.Piece(p.j);
+      const btTransform X_W0i =
+          side0.compound ? X_W0 * side0.compound->getChildTransform(p.i) : X_W0;
+      const btTransform X_W1j =
+          side1.compound ? X_W1 * side1.compound->getChildTransform(p.j) : X_W1;
+      const btCollisionObjectWrapper piece0(b0, s0, b0->getCollisionObject(), X_W0i, -1, p.i);
+      const btCollisionObjectWrapper piece1(b1, s1, b1->getCollisionObject(), X_W1j, -1, p.j);
+      const btCollisionObjectWrapper* w0 = side0.compound ? &piece0 : b0;
+      const btCollisionObjectWrapper* w1 = side1.compound ? &piece1 : b1;
+      // The result's bodies in the pair's order, as the pieces' algorithms and refresh see them.
+      out->setBody0Wrap(swapped ? w1 : w0);
+      out->setBody1Wrap(swapped ? w0 : w1);
+      out->setShapeIdentifiersA(-1, swapped ? p.j : p.i);
+      out->setShapeIdentifiersB(-1, swapped ? p.i : p.j);
+      if (p.algorithm == nullptr) {
+        p.algorithm = m_dispatcher->findAlgorithm(w0, w1, nullptr, BT_CONTACT_POINT_ALGORITHMS);
+        p.patch = AsPatch(p.algorithm, *s0, *s1);
+      } else {
+        manifolds_.resize(0);
+        p.algorithm->getAllContactManifolds(manifolds_);
+        for (int m = 0; m < manifolds_.size(); ++m) {
+          if (manifolds_[m]->getNumContacts() == 0) continue;
+          out->setPersistentManifold(manifolds_[m]);
+          out->refreshContactPoints();
+        }
+      }
+      // A patch that stands is only refreshed (above).
+      if (p.patch != nullptr && p.patch->PatchIntact() && travel1_mm_ < p.reuse_until_mm &&
+          turned_rad_ < p.reuse_until_rad) {
+        continue;
+      }
+      p.algorithm->processCollision(w0, w1, info, out);
+      if (p.patch != nullptr) {
+        // Room in this pair's own bounds, counted from here in the body pair's (which hold
+        // every piece's); less a rounding allowance, so that a skip never decides otherwise
+        // than the pair's own test.
+        constexpr double kRoundingMm = 1e-9, kRoundingRad = 1e-12;
+        const double apart = p.patch->apart_mm();
+        p.apart_until_mm = apart > 0 ? travel_mm_ + apart - kRoundingMm : 0.0;
+        p.reuse_until_mm = travel1_mm_ + p.patch->reuse_mm() - kRoundingMm;
+        p.reuse_until_rad = turned_rad_ + p.patch->reuse_rad() - kRoundingRad;
+      }
+    }
+    out->setBody0Wrap(wrap0);
+    out->setBody1Wrap(wrap1);
+  }
+
+  btScalar calculateTimeOfImpact(btCollisionObject*, btCollisionObject*, const btDispatcherInfo&,
+                                 btManifoldResult*) override {
+    return 1;  // the world's CCD sweeps spheres (btDiscreteDynamicsWorld), never this
+  }
+  void getAllContactManifolds(btManifoldArray& manifolds) override {
+    for (Piece& p : pairs_) {
+      if (p.algorithm != nullptr) p.algorithm->getAllContactManifolds(manifolds);
+    }
+  }
+
+  struct CreateFunc : btCollisionAlgorithmCreateFunc {
+    btCollisionAlgorithm* CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& ci,
+                                                   const btCollisionObjectWrapper*,
+                                                   const btCollisionObjectWrapper*) override {
+      void* memory = ci.m_dispatcher1->allocateCollisionAlgorithm(sizeof(CompoundPairAlgorithm));
+      return new (memory) CompoundPairAlgorithm(ci);
+    }
+  };
+
+ private:
+  struct Piece {
+    int i = 0;  // piece of body 0
+    int j = 0;  // piece of body 1
+    btCollisionAlgorithm* algorithm = nullptr;
+    PatchAlgorithm* patch = nullptr;  // the same, when it is one
+    // While the body pair's travel (travel_mm_, travel1_mm_, turned_rad_) stays below these,
+    // the pair is known apart, or its patch stands (PatchAlgorithm's slacks).
+    double apart_until_mm = 0;
+    double reuse_until_mm = 0;
+    double reuse_until_rad = 0;
+  };
+
+  static PairSide Side(const btCollisionObjectWrapper* wrap) {
+    PairSide side;
+    side.wrap = wrap;
+    if (wrap->getCollisionShape()->isCompound()) {
+      side.compound = static_cast<const btCompoundShape*>(wrap->getCollisionShape());
+    }
+    return side;
+  }
+
+  void Free(btCollisionAlgorithm* algorithm) {
+    if (algorithm == nullptr) return;
+    algorithm->~btCollisionAlgorithm();
+    m_dispatcher->freeCollisionAlgorithm(algorithm);
+  }
+
+  // How far any point of either body has moved relative to the other since the list was made
+  // (mm): the smaller of the bounds over body 1's bounding sphere seen from body 0 and over
+  // body 0's seen from body 1.
+  double Moved(const PairSide& side0, const PairSide& side1, const btTransform& X_01) {
+    const double moved1 =
+        MotionBetween(X_01_, X_01, sphere1_.For(*side1.wrap->getCollisionShape())).distance_mm;
+    const double moved0 = MotionBetween(X_01_.inverse(), X_01.inverse(),
+                                        sphere0_.For(*side0.wrap->getCollisionShape()))
+                              .distance_mm;
+    return std::min(moved0, moved1);
+  }
+
+  // The bounds of a piece in its body's frame: its leaf in the compound's tree, or the shape's.
+  static btDbvtVolume Bounds(const PairSide& side) {
+    btVector3 lo, hi;
+    side.wrap->getCollisionShape()->getAabb(btTransform::getIdentity(), lo, hi);
+    return btDbvtVolume::FromMM(lo, hi);
+  }
+
+  // Lists the pairs of pieces whose bounds, body 1's seen from body 0 at X_01, come within the
+  // margin and the reach of a contact, keeping the algorithms of pairs listed before.
+  void List(const PairSide& side0, const PairSide& side1, const btTransform& X_01) {
+    constexpr double kRoundingMm = 1e-9;
+    const double grow = kPieceListMarginMm + kContactBreakingMm + kRoundingMm;
+    listing_.clear();
+    const btDbvt* tree0 = side0.compound ? side0.compound->getDynamicAabbTree() : nullptr;
+    const btDbvt* tree1 = side1.compound ? side1.compound->getDynamicAabbTree() : nullptr;
+    const btDbvtVolume single0 = Bounds(side0), single1 = Bounds(side1);
+    const auto overlap = [&](const btDbvtVolume& a, const btDbvtVolume& b) {
+      btVector3 lo, hi;
+      btTransformAabb(b.Mins(), b.Maxs(), 0, X_01, lo, hi);
+      const btVector3 g(grow, grow, grow);
+      return Intersect(a, btDbvtVolume::FromMM(lo - g, hi + g));
+    };
+    if ((side0.compound && tree0 == nullptr) || (side1.compound && tree1 == nullptr)) {
+      // A compound without a tree: every pair of pieces (not made by this world).
+      for (int i = 0; i < side0.NumPieces(); ++i) {
+        for (int j = 0; j < side1.NumPieces(); ++j) listing_.push_back({i, j, nullptr});
+      }
+    } else {
+      // Both trees walked together; a single shape is a tree of one leaf (null).
+      const auto leaf = [](const btDbvtNode* n) { return n == nullptr || n->isleaf(); };
+      const auto index = [](const btDbvtNode* n) { return n ? n->dataAsInt : 0; };
+      stack_.clear();
+      stack_.push_back({tree0 ? tree0->m_root : nullptr, tree1 ? tree1->m_root : nullptr});
+      while (!stack_.empty()) {
+        const auto [a, b] = stack_.back();
+        stack_.pop_back();
+        if (!overlap(a ? a->volume : single0, b ? b->volume : single1)) continue;
+        // Bullet's order (btCompoundCompoundCollisionAlgorithm): the solver meets the points
+        // of the pieces in the order their pairs are first found.
+        if (leaf(a) && leaf(b)) {
+          listing_.push_back({index(a), index(b), nullptr});
+        } else if (!leaf(a) && !leaf(b)) {
+          stack_.push_back({a->childs[0], b->childs[0]});
+          stack_.push_back({a->childs[1], b->childs[0]});
+          stack_.push_back({a->childs[0], b->childs[1]});
+          stack_.push_back({a->childs[1], b->childs[1]});
+        } else if (!leaf(a)) {
+          stack_.push_back({a->childs[0], b});
+          stack_.push_back({a->childs[1], b});
+        } else {
+          stack_.push_back({a, b->childs[0]});
+          stack_.push_back({a, b->childs[1]});
+        }
+      }
+    }
+    // Keep the state of pairs listed again (found through both lists in the order of their
+    // piece indices), free the algorithms of pairs left out.
+    const auto order = [](std::vector<int>& positions, const std::vector<Piece>& pieces) {
+      positions.resize(pieces.size());
+      for (size_t k = 0; k < pieces.size(); ++k) positions[k] = static_cast<int>(k);
+      std::sort(positions.begin(), positions.end(), [&pieces](int p, int q) {
+        return std::pair(pieces[p].i, pieces[p].j) < std::pair(pieces[q].i, pieces[q].j);
+      });
+    };
+    order(old_order_, pairs_);
+    order(new_order_, listing_);
+    size_t k = 0;
+    for (int n : new_order_) {
+      Piece& p = listing_[n];
+      const auto before = [&](int o) {
+        return std::pair(pairs_[o].i, pairs_[o].j) < std::pair(p.i, p.j);
+      };
+      while (k < old_order_.size() && before(old_order_[k])) {
+        Free(pairs_[old_order_[k++]].algorithm);
+      }
+      if (k < old_order_.size() && pairs_[old_order_[k]].i == p.i &&
+          pairs_[old_order_[k]].j == p.j) {
+        p = pairs_[old_order_[k++]];
+      }
+    }
+    while (k < old_order_.size()) Free(pairs_[old_order_[k++]].algorithm);
+    pairs_.swap(listing_);
+    X_01_ = X_01;
+    listed_ = true;
+  }
+
+  bool listed_ = false;
+  btTransform X_01_;       // body 1 seen from body 0 when the list was made
+  btTransform X_01_last_;  // and at the last call
+  // Sums over calls of the bounds of the bodies' relative motion from call to call: of the
+  // points of either body seen from the other (the smaller), of body 1's seen from body 0
+  // (mm), and of the turn (rad). A pair's own motion over any span of calls is below the
+  // difference of a sum's values.
+  double travel_mm_ = 0;
+  double travel1_mm_ = 0;
+  double turned_rad_ = 0;
+  std::vector<Piece> pairs_;    // the listed pairs, in the order the trees' walk found them
+  std::vector<Piece> listing_;  // reused by List, as are the next two
+  std::vector<int> old_order_, new_order_;
+  std::vector<std::pair<const btDbvtNode*, const btDbvtNode*>> stack_;  // reused by List
+  btManifoldArray manifolds_;
+  CoveringSphere sphere0_, sphere1_;
 };
 
 // Gives every contact manifold the same breaking threshold (Bullet's is relative to the
@@ -1152,7 +1510,8 @@ class MergingSolver : public btSequentialImpulseConstraintSolver {
 // than Bullet's own (the dispatcher's pool does not check the size it hands out).
 btDefaultCollisionConstructionInfo CollisionConfigurationInfo() {
   btDefaultCollisionConstructionInfo info;
-  info.m_customCollisionAlgorithmMaxElementSize = sizeof(PatchAlgorithm);
+  info.m_customCollisionAlgorithmMaxElementSize =
+      std::max(sizeof(PatchAlgorithm), sizeof(CompoundPairAlgorithm));
   return info;
 }
 
@@ -1192,6 +1551,7 @@ struct DynamicsWorld::Impl {
   DynamicsSettings settings;
   btGjkEpaPenetrationDepthSolver depth_solver;
   PatchAlgorithm::CreateFunc patch_algorithm{&depth_solver};
+  CompoundPairAlgorithm::CreateFunc compound_pair_algorithm;
   btDefaultCollisionConfiguration configuration{CollisionConfigurationInfo()};
   Dispatcher dispatcher{&configuration};
   btDbvtBroadphase broadphase;
@@ -1203,12 +1563,14 @@ struct DynamicsWorld::Impl {
 
   explicit Impl(const DynamicsSettings& s) : settings(s) {
     if (kPolyhedralContacts) {
-      for (const auto& [a, b] :
-           {std::pair{CONVEX_HULL_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE},
-            std::pair{CONVEX_HULL_SHAPE_PROXYTYPE, BOX_SHAPE_PROXYTYPE},
-            std::pair{BOX_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE}}) {
+      for (const auto& [a, b] : kPatchShapePairs) {
         dispatcher.registerCollisionCreateFunc(a, b, &patch_algorithm);
       }
+    }
+    for (const auto& [a, b] : {std::pair{COMPOUND_SHAPE_PROXYTYPE, COMPOUND_SHAPE_PROXYTYPE},
+                               std::pair{COMPOUND_SHAPE_PROXYTYPE, BOX_SHAPE_PROXYTYPE},
+                               std::pair{BOX_SHAPE_PROXYTYPE, COMPOUND_SHAPE_PROXYTYPE}}) {
+      dispatcher.registerCollisionCreateFunc(a, b, &compound_pair_algorithm);
     }
     world.setGravity(ToBtMm(settings.gravity_m_s2));
     btContactSolverInfo& info = world.getSolverInfo();
