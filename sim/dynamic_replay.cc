@@ -114,10 +114,8 @@ class TaskMotion {
     Eigen::Isometry3d X_WG;
     if (robot_) {
       const Eigen::VectorXd q = Q(tau);
-      const std::vector<Eigen::Isometry3d> X_RL = robot_->chain->LinkPoses(q);
-      for (size_t l = 0; l < robot_->links.size(); ++l) {
-        move(arm.links[l], robot_->X_WR * X_RL[robot_->links[l].link]);
-      }
+      const std::vector<Eigen::Isometry3d> X_WL = RobotLinkPoses(*robot_, q, task_.finger_opening_m);
+      for (size_t l = 0; l < robot_->links.size(); ++l) move(arm.links[l], X_WL[l]);
       X_WG = robot_->X_WR * robot_->chain->Pose(q);
     } else {
       const auto [s, f] = Segment(tau);
@@ -334,10 +332,11 @@ DynamicReplayResult ReplayWithDynamics(const Scene& scene, const ReplayResult& r
   std::set<RigidBodyId> links;
   const TaskReplay& first = replay.tasks[sequence[0].value()];
   if (replay.robot) {
-    const std::vector<Eigen::Isometry3d> X_RL = replay.robot->chain->LinkPoses(first.q[0]);
-    for (const ReplayRobot::MovingLink& link : replay.robot->links) {
-      arm.links.push_back(
-          world.AddKinematicBody(link.name, link.shapes_L, replay.robot->X_WR * X_RL[link.link]));
+    const std::vector<Eigen::Isometry3d> X_WL =
+        RobotLinkPoses(*replay.robot, first.q[0], first.finger_opening_m);
+    for (size_t l = 0; l < replay.robot->links.size(); ++l) {
+      const ReplayRobot::MovingLink& link = replay.robot->links[l];
+      arm.links.push_back(world.AddKinematicBody(link.name, link.shapes_L, X_WL[l]));
       links.insert(arm.links.back());
     }
   }
@@ -365,7 +364,8 @@ DynamicReplayResult ReplayWithDynamics(const Scene& scene, const ReplayResult& r
       for (RigidBodyId link : arm.links) world.SetPairCollision(*released, link, true);
     }
     // The part enters at its grasp pose, held at the TCP. The robot's links do not collide
-    // with it (the modelled fingers stand closed inside it, as in the kinematic replay).
+    // with it (the fingers hold it: closed inside it, or open to the task's finger opening
+    // with the pads on it, as in the kinematic replay).
     DynamicBodySpec body = AssembledPartBody(scene, replay, vertex);
     body.X_WP = task.X_WP[0];
     const RigidBodyId part = world.AddDynamicBody(body);
@@ -420,7 +420,7 @@ DynamicReplayResult ReplayWithDynamics(const Scene& scene, const ReplayResult& r
     assembled[part] = task.X_WP_final;
 
     // The settle, the arm standing at its last sample, its links apart from the part they
-    // released (the fingers are still inside it).
+    // released (the fingers stand where they held it).
     q_hold = motion.Q(motion.release_s());
     const double settle_start = world.time_s();
     recorder.BeginSettle(done.step, settle_start, q_hold);

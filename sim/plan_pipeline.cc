@@ -63,6 +63,7 @@ PlanResult RunPlanPipeline(const PlanRequest& request) {
 
   TraceLoadOptions trace_options;
   for (const ScenePart& part : scene.parts) trace_options.known_parts.push_back(part.id);
+  if (scene.robot) trace_options.max_finger_opening_m = scene.robot->gripper_opening_m;
   result.trace = LoadTrace(scene.trace_path, trace_options);
   clock.Done("trace");
 

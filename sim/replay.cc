@@ -74,11 +74,12 @@ bool LinkMoves(const robots::RobotModel& model, int link) {
 
 // Total penetration depth of the robot's moving links into the world at joint values q.
 double RobotPenetration(const CollisionWorld& world, const ReplayRobot& robot, const std::vector<BodyId>& link_body,
-                        const Eigen::VectorXd& q, const std::set<ObstacleId>& ignore, const SweepOptions& options) {
-  const std::vector<Eigen::Isometry3d> X_RL = robot.chain->LinkPoses(q);
+                        const Eigen::VectorXd& q, std::optional<double> finger_opening_m,
+                        const std::set<ObstacleId>& ignore, const SweepOptions& options) {
+  const std::vector<Eigen::Isometry3d> X_WL = RobotLinkPoses(robot, q, finger_opening_m);
   double total = 0;
   for (size_t l = 0; l < robot.links.size(); ++l) {
-    for (const Penetration& p : world.Penetrations(link_body[l], robot.X_WR * X_RL[robot.links[l].link], ignore, options)) {
+    for (const Penetration& p : world.Penetrations(link_body[l], X_WL[l], ignore, options)) {
       total += p.depth_m;
     }
   }
@@ -92,8 +93,8 @@ double RobotPenetration(const CollisionWorld& world, const ReplayRobot& robot, c
 // solution, but not the one a robot would take).
 Eigen::VectorXd StartConfiguration(const CollisionWorld& world, const ReplayRobot& robot,
                                    const std::vector<BodyId>& link_body, const Eigen::Isometry3d& X_RG,
-                                   const Eigen::VectorXd& previous, const std::set<ObstacleId>& ignore,
-                                   const SweepOptions& options) {
+                                   const Eigen::VectorXd& previous, std::optional<double> finger_opening_m,
+                                   const std::set<ObstacleId>& ignore, const SweepOptions& options) {
   constexpr int kSeeds = 24;
   const robots::KinematicChain& chain = *robot.chain;
   std::mt19937_64 generator(1);  // fixed: the same choice on every run
@@ -114,7 +115,7 @@ Eigen::VectorXd StartConfiguration(const CollisionWorld& world, const ReplayRobo
   for (const Eigen::VectorXd& seed : seeds) {
     const robots::IkResult solved = robots::SolveIk(chain, X_RG, seed, ik);
     if (!solved.solved()) continue;
-    const double penetration = RobotPenetration(world, robot, link_body, solved.q, ignore, options);
+    const double penetration = RobotPenetration(world, robot, link_body, solved.q, finger_opening_m, ignore, options);
     const double distance = (solved.q - previous).norm();
     if (!best || penetration < best_penetration || (penetration == best_penetration && distance < best_distance)) {
       best = solved.q;
@@ -139,6 +140,18 @@ std::vector<int> TaughtParts(const Scene& scene, const Trace& trace) {
     if (task.grasp_sample < 0 || task.release_sample < task.grasp_sample ||
         task.release_sample >= static_cast<int>(task.samples.size())) {
       throw Error(where + ": task '" + task.part + "': grasp or release sample out of range");
+    }
+    if (task.finger_opening_m) {
+      const double opening = *task.finger_opening_m;
+      if (!(opening >= 0) || !std::isfinite(opening)) {
+        throw Error(where + ": task '" + task.part + "': finger_opening " + Shortest(opening) +
+                    " m is not a finite distance >= 0");
+      }
+      if (scene.robot && opening > scene.robot->gripper_opening_m) {
+        throw Error(where + ": task '" + task.part + "': finger_opening " + Shortest(opening) +
+                    " m is wider than the gripper opens (gripper_opening " +
+                    Shortest(scene.robot->gripper_opening_m) + " m in " + scene.path + ")");
+      }
     }
     scene_index.push_back(p);
   }
@@ -184,6 +197,7 @@ TaskReplay CarryPart(const TraceTask& task, const ScenePart& part, int k, int p)
   replay.part_index = k + 1;
   replay.scene_part = p;
   replay.first_sample = task.grasp_sample;
+  replay.finger_opening_m = task.finger_opening_m;
   replay.X_GP = task.samples[task.grasp_sample].X_WG.inverse() * part.X_WP_start;
   for (int s = task.grasp_sample; s <= task.release_sample; ++s) {
     replay.X_WP.push_back(task.samples[s].X_WG * replay.X_GP);
@@ -231,7 +245,7 @@ void MoveArm(const TraceTask& task, const ReplayRobot& robot, const ReplayWorld&
     tcp.push_back({task.samples[s].t_s, robot.X_WR.inverse() * task.samples[s].X_WG});
   }
   q_robot = StartConfiguration(world.world, robot, world.link_body, tcp.front().X_RG, q_robot,
-                               {held}, sweep);
+                               task.finger_opening_m, {held}, sweep);
   const robots::PathResult path = robots::FollowPath(*robot.chain, tcp, q_robot);
   for (const robots::PathEvent& e : path.unreachable) {
     replay.unreachable.push_back({e.index + replay.first_sample, e.t_s});
@@ -349,7 +363,68 @@ ReplayRobot MakeReplayRobot(const SceneRobot& scene_robot) {
     if (shapes.empty()) continue;
     robot.links.push_back({l, model.links()[l].name, std::move(shapes)});
   }
+  // The finger joints: prismatic, off the chain; those that mimic nothing take the opening.
+  const std::vector<int>& on_chain = robot.chain->joint_indices();
+  std::vector<bool> finger_joint(model.joints().size(), false);
+  for (size_t j = 0; j < model.joints().size(); ++j) {
+    const robots::Joint& joint = model.joints()[j];
+    if (joint.type != robots::JointType::kPrismatic ||
+        std::count(on_chain.begin(), on_chain.end(), static_cast<int>(j))) {
+      continue;
+    }
+    finger_joint[j] = true;
+    if (joint.position_index >= 0) robot.finger_positions.push_back(joint.position_index);
+  }
+  for (size_t l = 0; l < robot.links.size(); ++l) {
+    for (int link = robot.links[l].link; model.links()[link].parent_joint >= 0;) {
+      const int j = model.links()[link].parent_joint;
+      if (finger_joint[j]) {
+        robot.finger_links.push_back(static_cast<int>(l));
+        break;
+      }
+      link = model.joints()[j].parent_link;
+    }
+  }
   return robot;
+}
+
+std::vector<Eigen::Isometry3d> RobotLinkPoses(const ReplayRobot& robot, const Eigen::VectorXd& q,
+                                              std::optional<double> finger_opening_m) {
+  Eigen::VectorXd others;
+  if (finger_opening_m && !robot.finger_positions.empty()) {
+    others = robot.chain->model().DefaultPositions();
+    for (int i : robot.finger_positions) others[i] = *finger_opening_m / 2;
+  }
+  const std::vector<Eigen::Isometry3d> X_RL = robot.chain->LinkPoses(q, others);
+  std::vector<Eigen::Isometry3d> X_WL;
+  X_WL.reserve(robot.links.size());
+  for (const ReplayRobot::MovingLink& link : robot.links) X_WL.push_back(robot.X_WR * X_RL[link.link]);
+  return X_WL;
+}
+
+std::vector<parts::CollisionShape> FingerShapesG(const ReplayRobot& robot, double finger_opening_m) {
+  // The fingers hang off the link that carries the TCP: their pose in G is the same at any
+  // arm configuration; the chain at zero is one.
+  const Eigen::VectorXd q = Eigen::VectorXd::Zero(robot.chain->num_joints());
+  const Eigen::Isometry3d X_GW = (robot.X_WR * robot.chain->Pose(q)).inverse();
+  const std::vector<Eigen::Isometry3d> X_WL = RobotLinkPoses(robot, q, finger_opening_m);
+  std::vector<parts::CollisionShape> shapes_G;
+  for (int l : robot.finger_links) {
+    const Eigen::Isometry3d X_GL = X_GW * X_WL[l];
+    for (parts::CollisionShape shape : robot.links[l].shapes_L) {
+      std::visit(
+          [&](auto& s) {
+            if constexpr (std::is_same_v<std::decay_t<decltype(s)>, parts::ConvexPiece>) {
+              for (Eigen::Vector3d& p : s.points_P) p = X_GL * p;
+            } else {
+              s.X_PS = X_GL * s.X_PS;
+            }
+          },
+          shape);
+      shapes_G.push_back(std::move(shape));
+    }
+  }
+  return shapes_G;
 }
 
 std::vector<SweepRequest> RobotLinkSweeps(const ReplayRobot& robot, const TaskReplay& task,
@@ -363,9 +438,9 @@ std::vector<SweepRequest> RobotLinkSweeps(const ReplayRobot& robot, const TaskRe
     paths[l].ignore = ignore;
   }
   for (size_t s = 0; s + 1 < task.q.size(); ++s) {
-    const std::vector<Eigen::Isometry3d> X_RL = robot.chain->LinkPoses(task.q[s]);
+    const std::vector<Eigen::Isometry3d> X_WL = RobotLinkPoses(robot, task.q[s], task.finger_opening_m);
     for (size_t l = 0; l < robot.links.size(); ++l) {
-      paths[l].X_WB.push_back(robot.X_WR * X_RL[robot.links[l].link]);
+      paths[l].X_WB.push_back(X_WL[l]);
       paths[l].time_s.push_back(task.time_s[s]);
     }
   }

@@ -87,6 +87,9 @@ struct TaskReplay {
   std::optional<AlignmentMiss> miss;   ///< the nearest frames when there is no mate
   /// Robot joint values per path pose (empty without robot); the last repeats the release.
   std::vector<Eigen::VectorXd> q;
+  /// Distance between the finger pads from grasp to release, metres (the trace's
+  /// TraceTask::finger_opening_m); absent: the fingers closed.
+  std::optional<double> finger_opening_m;
   std::vector<robots::PathEvent> unreachable;  ///< trace sample index and time
   std::vector<robots::PathEvent> joint_jumps;
   std::vector<ReplayCollision> collisions;  ///< sorted by sample, then moving, then obstacle
@@ -106,6 +109,14 @@ struct ReplayRobot {
     std::vector<parts::CollisionShape> shapes_L;
   };
   std::vector<MovingLink> links;
+  /// The finger joints: the independent prismatic joints that are not on the chain, as
+  /// indices into the model's positions vector (RobotModel::PositionIndex). Each finger moves
+  /// along its joint's axis by half the opening (the shipped gripper: finger_left_joint, the
+  /// right finger mimicking it), so the pads stand `opening` apart. Empty for a robot with
+  /// rigid fingers: an opening then moves no link.
+  std::vector<int> finger_positions;
+  /// Indices into `links` of the links that a finger joint (or a joint mimicking one) moves.
+  std::vector<int> finger_links;
 };
 
 struct ReplayResult {
@@ -150,9 +161,21 @@ int TraceSample(const TaskReplay& task, int path_sample);
 /// scene holds none. Throws asmv::Error naming the URDF when it or a mesh cannot be read.
 ReplayRobot MakeReplayRobot(const SceneRobot& scene_robot);
 
+/// X_WL of every link of `robot.links` (same order) with the chain at joint values `q` and
+/// the finger pads `finger_opening_m` apart (metres; absent: closed, every finger joint at
+/// its value nearest 0 within its limits).
+std::vector<Eigen::Isometry3d> RobotLinkPoses(const ReplayRobot& robot, const Eigen::VectorXd& q,
+                                              std::optional<double> finger_opening_m);
+
+/// The collision shapes of the robot's finger links (ReplayRobot::finger_links) with the pads
+/// `finger_opening_m` apart (metres), in the TCP frame G: the fingers as the replay, plan and
+/// validate move them. Empty for a robot without finger joints.
+std::vector<parts::CollisionShape> FingerShapesG(const ReplayRobot& robot, double finger_opening_m);
+
 /// The paths of the robot's moving links during `task`: one request per link of
 /// `robot.links` (for body `link_bodies[l]`, ignoring `ignore`), with the link frame's pose
-/// X_WL at every joint sample of the task from grasp to release. The last entry of
+/// X_WL at every joint sample of the task from grasp to release, the fingers at the task's
+/// finger_opening_m (RobotLinkPoses). The last entry of
 /// task.q, the snap into the final pose, moves the part and not the arm, and is left out.
 /// task.q and task.time_s must have the same length (one per path pose).
 std::vector<SweepRequest> RobotLinkSweeps(const ReplayRobot& robot, const TaskReplay& task,
@@ -160,7 +183,9 @@ std::vector<SweepRequest> RobotLinkSweeps(const ReplayRobot& robot, const TaskRe
                                           const std::set<ObstacleId>& ignore);
 
 /// Replays `trace` in `scene`. Throws asmv::Error (naming the trace) when the trace does not
-/// teach every part of the scene exactly once, or a grasp or release index is out of range.
+/// teach every part of the scene exactly once, a grasp or release index is out of range, or
+/// a task's finger opening is negative, not finite or wider than the scene robot's
+/// gripper_opening_m.
 /// Unreachable samples, collisions and releases far from any reference frame are results.
 ReplayResult Replay(const Scene& scene, const Trace& trace, const ReplayOptions& options = {});
 

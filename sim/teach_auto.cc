@@ -83,8 +83,7 @@ constexpr int kMaxGraspCandidates = 200;
 constexpr double kRoundHoldCos = 0.866;
 constexpr double kRoundClosingAngles_deg[] = {0, 90, 45, 135};
 // Approaching along its axis, the fingertips go as deep as for planar faces, then only this
-// share of the way down the feature (above a shaft that ends inside its bore, where the
-// fingers as the replay models them, closed at the TCP, would meet it).
+// share of the way down the feature (where deeper fingers would meet what stands beside it).
 constexpr double kRoundTipShares[] = {0.75, 0.5, 0.25};
 // Two-move removals: the first move goes this share, 1/4 to 4/4, of its free stretch (less a
 // 1 mm back-off so that it ends clear), and a stretch shorter than 5 mm is not tried.
@@ -496,33 +495,6 @@ std::vector<GraspCandidate> RoundGraspCandidates(const ScenePart& part,
   return out;
 }
 
-// The fingers as the replay and the sweeps of plan and validate model them: closed (joint
-// value 0), side by side at the TCP, in G.
-std::vector<parts::CollisionShape> ClosedFingerShapes() {
-  std::vector<parts::CollisionShape> shapes;
-  for (double side : {-1.0, 1.0}) {
-    parts::BoxShape box;
-    box.half_extents_m = Vector3d(0.01, 0.0075, 0.03);
-    box.X_PS = Translation(Vector3d(0, side * 0.0075, -0.015));
-    shapes.push_back(box);
-  }
-  return shapes;
-}
-
-// The two fingers (robots/ur5e/ur5e_gripper.urdf: boxes 20 x 15 x 60 mm, from 45 mm behind
-// the TCP to 15 mm past it along its z) closed on a part `width_m` wide, in the TCP frame G,
-// each kFingerLift_m off its face.
-std::vector<parts::CollisionShape> FingerShapes(double width_m) {
-  std::vector<parts::CollisionShape> shapes;
-  for (double side : {-1.0, 1.0}) {
-    parts::BoxShape box;
-    box.half_extents_m = Vector3d(0.01, 0.0075, 0.03);
-    box.X_PS = Translation(Vector3d(0, side * (width_m / 2 + 0.0075 + kFingerLift_m), -0.015));
-    shapes.push_back(box);
-  }
-  return shapes;
-}
-
 // The TCP path of `task` in the robot base R: the keyframe motion sampled at the file's rate
 // with no hand noise (what `asmv trace synth` makes, less the tremor).
 std::vector<robots::TimedPose> TcpPath(const KeyframeTask& task, const KeyframeFile& file,
@@ -801,7 +773,6 @@ TeachResult TeachAuto(const Scene& input, const TeachOptions& options) {
   double next_x[2] = {kStartFirstX_m, -kStartFirstX_m};
   result.keyframes.tasks.clear();
   Eigen::VectorXd q = Eigen::VectorXd::Zero(arm.chain->num_joints());  // as the replay starts
-  const BodyId closed_fingers = world.AddMovingBody("closed fingers", ClosedFingerShapes());
   for (int k = 0; k < n; ++k) {
     ScenePart& part = scene.parts[k];
     if (!input.robot) {
@@ -860,14 +831,19 @@ TeachResult TeachAuto(const Scene& input, const TeachOptions& options) {
                       across.begin() + std::min<size_t>(across.size(), kMaxGraspCandidates));
     std::optional<TaughtGrasp> chosen, fallback;
     Eigen::VectorXd fallback_q;
-    std::map<double, BodyId> fingers_of;  // by width
+    // The fingers by opening: kFingerLift_m off each face for the clearance checks, and on
+    // the faces (the grasp's width) as the replay, plan and validate move them.
+    std::map<double, BodyId> fingers_of;
+    const auto fingers_at = [&](double opening_m) {
+      if (!fingers_of.count(opening_m)) {
+        fingers_of[opening_m] =
+            world.AddMovingBody(part.id + " fingers", FingerShapesG(arm, opening_m));
+      }
+      return fingers_of.at(opening_m);
+    };
     for (int c = 0; c < static_cast<int>(candidates.size()) && !chosen; ++c) {
       const GraspCandidate& candidate = candidates[c];
-      if (!fingers_of.count(candidate.width_m)) {
-        fingers_of[candidate.width_m] =
-            world.AddMovingBody(part.id + " fingers", FingerShapes(candidate.width_m));
-      }
-      const BodyId fingers = fingers_of.at(candidate.width_m);
+      const BodyId fingers = fingers_at(candidate.width_m + 2 * kFingerLift_m);
       const Isometry3d X_PG = X_WP.inverse() * candidate.X_WG;
       const std::vector<Penetration> self =
           world.Penetrations(fingers, candidate.X_WG, only_self, sweep);
@@ -900,14 +876,15 @@ TeachResult TeachAuto(const Scene& input, const TeachOptions& options) {
                         c,
                         candidate.radius_m,
                         {}};
-      // Plan and validate sweep the fingers closed at the TCP (inside the part, which they
-      // ignore): a grasp they pass too is preferred (e.g. above a shaft that ends inside a
-      // round part's bore); the first that only they refute is kept in case none does.
-      request.body = closed_fingers;
-      const SweepResult closed = world.Sweep(request, sweep);
-      if (!closed.hits.empty()) {
+      // Plan and validate sweep the fingers with their pads on the faces (on the part, which
+      // they ignore), not kFingerLift_m off them: a grasp they pass too is preferred; the
+      // first that only they refute (something within kFingerLift_m of a face) is kept in
+      // case none does.
+      request.body = fingers_at(candidate.width_m);
+      const SweepResult modelled = world.Sweep(request, sweep);
+      if (!modelled.hits.empty()) {
         if (!fallback) {
-          grasp.closed_fingers_meet = closed.hits.front().obstacle_name;
+          grasp.modelled_fingers_meet = modelled.hits.front().obstacle_name;
           fallback = grasp;
           fallback_q = followed.samples.back().q;
         }
@@ -931,6 +908,7 @@ TeachResult TeachAuto(const Scene& input, const TeachOptions& options) {
                        : std::string()));
     }
     task.X_PG = chosen->X_PG;
+    task.finger_opening_m = chosen->width_m;
     result.grasps.push_back(*chosen);
   }
   result.keyframes.path = "";
@@ -949,8 +927,9 @@ std::string FormatKeyframesYaml(const KeyframeFile& keyframes,
       << "tasks:\n";
   for (const KeyframeTask& task : keyframes.tasks) {
     out << "  - part: " << task.part << "\n"
-        << "    grasp: " << FormatYamlPose(task.X_PG, 1.0, 6) << "\n"
-        << "    keyframes:\n";
+        << "    grasp: " << FormatYamlPose(task.X_PG, 1.0, 6) << "\n";
+    if (task.finger_opening_m) out << "    finger_opening: " << Shortest(*task.finger_opening_m) << "\n";
+    out << "    keyframes:\n";
     for (const Keyframe& k : task.keyframes) {
       out << "      - {t: " << Trimmed(k.t_s, 3)
           << ", position: " << FormatYamlTriple(k.X_WP.translation(), 6)

@@ -6,7 +6,8 @@
 // the insertions. Each part is then grasped on a pair of parallel faces or across a cylinder
 // (parts/round_features.h) along a diameter, those candidates in that order, checked for
 // finger clearance and for reach by the robot's IK along its whole path; the first whose
-// fingers are also clear as plan and validate model them (closed at the TCP) is taken. Keyframe format: docs/formats.md,
+// fingers are also clear as plan and validate model them (the pads on the faces) is taken.
+// Each task's keyframes carry the grasp's finger opening. Keyframe format: docs/formats.md,
 // "Keyframe file".
 //
 // Frames: W world, T table, R robot base, P part, G TCP, F mate frame. Metres, radians.
@@ -57,9 +58,10 @@ struct TaughtGrasp {
   /// Across a round feature (an outward cylinder) of this radius, metres; 0: on a pair of
   /// parallel planar faces.
   double radius_m = 0;
-  /// Empty, or the obstacle that the fingers as plan and validate model them (closed side by
-  /// side at the TCP) meet along the path: taken when no candidate clear of that passed.
-  std::string closed_fingers_meet;
+  /// Empty, or the obstacle that the fingers as plan and validate model them (open to
+  /// `width_m`, the pads on the part; KeyframeTask::finger_opening_m) meet along the path:
+  /// taken when no candidate clear of that passed.
+  std::string modelled_fingers_meet;
 };
 
 struct TeachResult {
@@ -78,8 +80,10 @@ struct TeachResult {
 /// part and of the parts inserted before it along the whole path, and whose path the arm
 /// follows by nearest-solution IK (robots::FollowPath over the keyframe motion sampled at the
 /// keyframe rate, without hand noise), is taken; the first of those whose fingers as plan and
-/// validate model them (closed at the TCP) are clear too, when there is one (else
-/// TaughtGrasp::closed_fingers_meet says what they meet). Throws asmv::Error when a part has no
+/// validate model them (open to the grasp's width) are clear too, when there is one (else
+/// TaughtGrasp::modelled_fingers_meet says what they meet). The fingers are the robot's
+/// finger links (FingerShapesG), 2 mm off each face for the clearance
+/// checks; each task's finger opening is its grasp's width. Throws asmv::Error when a part has no
 /// assembled pose; when no part of what remains can leave it (the message names every
 /// remaining part with the directions tried); when a part has no grasp that passes (the
 /// message names it and says what each candidate met); when the robot's URDF cannot be read.

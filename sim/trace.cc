@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "sim/trace_internal.h"
 #include "tools/base/file_read.h"
 #include "tools/base/error.h"
 #include "tools/base/fnv1a.h"
@@ -99,6 +100,24 @@ std::vector<TraceSample> ReadCsv(const std::string& path, const std::string& byt
 
 }  // namespace
 
+namespace internal {
+
+double ReadFingerOpening(const YamlFile& file, const YAML::Node& node,
+                         std::optional<double> max_opening_m) {
+  const double opening = file.As<double>(node, "a finger opening in metres");
+  if (!(opening >= 0) || !std::isfinite(opening)) {
+    file.Fail(node, "finger_opening must be a finite distance >= 0 (metres between the pads)");
+  }
+  if (max_opening_m && opening > *max_opening_m) {
+    file.Fail(node, "finger_opening " + Shortest(opening) +
+                        " m is wider than the gripper opens (gripper_opening " +
+                        Shortest(*max_opening_m) + " m)");
+  }
+  return opening;
+}
+
+}  // namespace internal
+
 Trace LoadTrace(const std::string& path, const TraceLoadOptions& options) {
   const YamlFile file = YamlFile::Load(path);
   const YAML::Node& root = file.root();
@@ -114,7 +133,7 @@ Trace LoadTrace(const std::string& path, const TraceLoadOptions& options) {
   std::set<std::string> seen;
   for (const YAML::Node& node : tasks) {
     file.RejectUnknownKeys(node, {"part", "samples", "samples_bytes", "samples_fnv1a",
-                                  "grasp_sample", "release_sample"});
+                                  "grasp_sample", "release_sample", "finger_opening"});
     TraceTask task;
     const YAML::Node part = file.Required(node, "part");
     task.part = file.As<std::string>(part, "a part id");
@@ -168,6 +187,9 @@ Trace LoadTrace(const std::string& path, const TraceLoadOptions& options) {
                              std::to_string(task.grasp_sample) + ".." + std::to_string(count - 1) +
                              " (after the grasp, within " + task.samples_file + ")");
     }
+    if (const YAML::Node opening = node["finger_opening"]) {
+      task.finger_opening_m = internal::ReadFingerOpening(file, opening, options.max_finger_opening_m);
+    }
     trace.tasks.push_back(std::move(task));
   }
   return trace;
@@ -198,6 +220,7 @@ std::string FormatTraceYaml(const Trace& trace) {
         << "    samples_fnv1a: \"" << Fingerprint(csv) << "\"\n"
         << "    grasp_sample: " << task.grasp_sample << "\n"
         << "    release_sample: " << task.release_sample << "\n";
+    if (task.finger_opening_m) out << "    finger_opening: " << Shortest(*task.finger_opening_m) << "\n";
   }
   return out.str();
 }

@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,9 @@ struct TraceTask {
   std::vector<TraceSample> samples;  ///< times strictly increasing
   int grasp_sample = 0;
   int release_sample = 0;  ///< grasp_sample <= release_sample < samples.size()
+  /// Distance between the finger pads from grasp to release, metres (the fingers open across
+  /// the part); absent: the fingers closed, as a hand on a tracker records no opening.
+  std::optional<double> finger_opening_m;
 };
 
 /// A whole teaching trace, tasks in taught order.
@@ -39,13 +43,17 @@ struct TraceLoadOptions {
   /// A quaternion whose length differs from 1 by more than this is an error (a sample
   /// written with 9 significant digits is within 1e-8; anything far off is corrupt).
   double quaternion_norm_tolerance = 1e-3;
+  /// The widest finger opening a task may give, metres (the scene robot's gripper_opening);
+  /// absent: any finite opening >= 0.
+  std::optional<double> max_finger_opening_m;
 };
 
 /// Reads trace.yaml and its CSV files (paths relative to the YAML file). Throws asmv::Error
 /// naming the file and line (YAML line:column, CSV line) for: unknown keys or parts, a
 /// missing or unreadable CSV, a wrong header, a row without 8 numbers, a NaN or infinite
 /// value, time not strictly increasing, a quaternion far from unit length, grasp or
-/// release sample out of range or in the wrong order, a part taught twice, a CSV whose size
+/// release sample out of range or in the wrong order, a finger opening that is not a finite
+/// number >= 0 or is wider than `max_finger_opening_m`, a part taught twice, a CSV whose size
 /// or fingerprint differs from the one the trace records (`samples_bytes`, `samples_fnv1a`,
 /// checked when present: a CSV of another run or changed since).
 Trace LoadTrace(const std::string& path, const TraceLoadOptions& options = {});

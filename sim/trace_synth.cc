@@ -7,6 +7,7 @@
 #include <random>
 #include <set>
 
+#include "sim/trace_internal.h"
 #include "tools/base/error.h"
 #include "tools/base/number_format.h"
 #include "tools/base/yaml_input.h"
@@ -156,6 +157,7 @@ TraceTask SynthesizeTask(const KeyframeTask& task, double rate_hz, const HandNoi
     sample.X_WG = X_WP * task.X_PG;
     out.samples.push_back(sample);
   }
+  out.finger_opening_m = task.finger_opening_m;
   out.grasp_sample = 0;
   out.release_sample = static_cast<int>(out.samples.size()) - 1;
   return out;
@@ -198,12 +200,15 @@ KeyframeFile KeyframesFromYaml(const YamlFile& file, const std::string& path) {
   if (!tasks.IsSequence() || tasks.size() == 0) file.Fail(tasks, "expected a non-empty list of tasks");
   std::set<std::string> seen;
   for (const YAML::Node& node : tasks) {
-    file.RejectUnknownKeys(node, {"part", "grasp", "keyframes"});
+    file.RejectUnknownKeys(node, {"part", "grasp", "finger_opening", "keyframes"});
     KeyframeTask task;
     const YAML::Node part = file.Required(node, "part");
     task.part = file.As<std::string>(part, "a part id");
     if (!seen.insert(task.part).second) file.Fail(part, "part '" + task.part + "' is listed twice");
     task.X_PG = ReadPose(file, file.Required(node, "grasp"), {"position", "rpy_deg"});
+    if (const YAML::Node opening = node["finger_opening"]) {
+      task.finger_opening_m = internal::ReadFingerOpening(file, opening, std::nullopt);
+    }
     const YAML::Node keyframes = file.Required(node, "keyframes");
     if (!keyframes.IsSequence() || keyframes.size() < 2) {
       file.Fail(keyframes, "expected at least 2 keyframes (the pick and the goal)");

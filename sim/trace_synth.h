@@ -30,6 +30,9 @@ struct KeyframeTask {
   std::string part;
   Eigen::Isometry3d X_PG = Eigen::Isometry3d::Identity();  ///< TCP frame G in the part frame
   std::vector<Keyframe> keyframes;                         ///< at least 2, times increasing
+  /// Distance between the finger pads while the part is held, metres; absent: the fingers
+  /// closed. The trace's task carries it (TraceTask::finger_opening_m).
+  std::optional<double> finger_opening_m;
 };
 
 /// Hand noise. Zero everywhere gives the exact keyframe motion.
@@ -58,7 +61,8 @@ struct KeyframeFile {
 
 /// Reads a keyframe file. Throws asmv::Error with file:line:column for unknown keys, a
 /// missing task field, fewer than 2 keyframes, times not increasing, a non-positive rate, a
-/// negative noise amplitude, a part listed twice.
+/// negative noise amplitude, a finger opening that is not a finite number >= 0, a part
+/// listed twice.
 KeyframeFile LoadKeyframes(const std::string& path);
 /// A keyframe file's `text`, read as LoadKeyframes reads the file at `path` (which names it
 /// in messages and is the result's path).
@@ -79,7 +83,8 @@ struct SynthOptions {
 /// time to the last (the last exactly at the goal time), TCP poses X_WG = X_WP(t) * X_PG
 /// with noise; grasp at sample 0, release at the last sample. Motion between keyframes is
 /// minimum-jerk (position and rotation angle follow 10s^3 - 15s^4 + 6s^5), so it starts
-/// and stops smoothly at each keyframe. The same keyframes, seed and rate give the same
+/// and stops smoothly at each keyframe; each task's finger opening as its keyframes give it.
+/// The same keyframes, seed and rate give the same
 /// trace, to the bit. Throws asmv::Error naming the keyframe file when the trace would have
 /// more than `options.max_samples` samples.
 Trace SynthesizeTrace(const KeyframeFile& keyframes, const SynthOptions& options = {});

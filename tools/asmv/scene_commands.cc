@@ -507,6 +507,7 @@ void CheckScene(const CheckOptions& options) {
     if (fs::exists(scene.trace_path)) {
       sim::TraceLoadOptions trace_options;
       for (const sim::ScenePart& part : scene.parts) trace_options.known_parts.push_back(part.id);
+      if (scene.robot) trace_options.max_finger_opening_m = scene.robot->gripper_opening_m;
       const sim::Trace trace = sim::LoadTrace(scene.trace_path, trace_options);
       std::cout << "trace " << scene.trace_path << " (" << trace.tasks.size() << " tasks)\n";
     } else {

@@ -66,11 +66,11 @@ void RunTeachAuto(const TeachArguments& args) {
                        ", closing along " + sim::FormatYamlTriple(grasp.closing_W, 3) +
                        ", approaching along " + sim::FormatYamlTriple(grasp.approach_W, 3) + " (" +
                        std::to_string(grasp.tried) + " candidates refused before it)" +
-                       (grasp.closed_fingers_meet.empty()
+                       (grasp.modelled_fingers_meet.empty()
                             ? std::string()
                             : "; no candidate keeps the fingers as plan and validate model "
-                              "them (closed at the TCP) clear: they meet " +
-                                  grasp.closed_fingers_meet));
+                              "them (the pads on the part) clear: they meet " +
+                                  grasp.modelled_fingers_meet));
   }
   sim::SceneWriteOptions write;
   write.header_comments = {
