@@ -32,10 +32,10 @@ constexpr double kThinLeafArea = 0.5;
 // small share beside the face it rests on), the normals there spread (the smaller
 // eigenvalue of their in-plane scatter is at least kMinSpread of their area: the two
 // parallel faces of a slot give 0, a notch's four faces or a bore 0.5), and nearly all the
-// contact is around the axis or across it (shoulders, the floor of a blind hole).
+// contact is around the axis or across it (kMinConsistentShare: shoulders, the floor of a
+// blind hole); kMinSpread and kMinConsistentShare as for round features
+// (parts/round_features.h).
 constexpr double kMinSideShare = 0.05;
-constexpr double kMinSpread = 0.1;
-constexpr double kMinConsistentShare = 0.9;
 // A sample whose distance to the other surface exceeds its distance to the nearest face's
 // plane by more than this share of the gap lies beside the face, not over it.
 constexpr double kBesideEdge = 1e-3;

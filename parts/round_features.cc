@@ -12,16 +12,13 @@ using Eigen::Vector2d;
 using Eigen::Vector3d;
 
 // A cylinder's band: its samples within this share of its mean radius of the axis (the
-// facets of a 10-gon and finer; a gear's teeth spread over more), nine tenths of its area
-// consistent, and covering at least kMinCoveredSectors of kSectors equal sectors around it
-// (a bore all round, a shaft in a split bearing; not the few teeth where two gears mesh).
+// facets of a 10-gon and finer; a gear's teeth spread over more), kMinConsistentShare of its
+// area consistent, and covering at least kMinCoveredSectors of kSectors equal sectors around
+// it (a bore all round, a shaft in a split bearing; not the few teeth where two gears mesh).
+// Normals around an axis spread at least kMinSpread (parts/round_features.h).
 constexpr double kMaxRadiusSpread = 0.05;
-constexpr double kMinConsistentShare = 0.9;
 constexpr int kSectors = 12;
 constexpr int kMinCoveredSectors = 9;
-// Normals around an axis must spread at least this much (FitAxisPoint's spread): a slot's two
-// faces give 0, a bore or a notch's four faces 0.5.
-constexpr double kMinSpread = 0.1;
 // Axes within about 1 degree of one before are the same axis.
 constexpr double kSameAxisCos = 0.99985;
 // CrossMesh: a line within this sine of a triangle's plane is parallel to it (far below any

@@ -34,6 +34,14 @@ Eigen::Matrix3d FrameAxesAbout(const Eigen::Vector3d& z);
 Eigen::Vector2d FitAxisPoint(const std::vector<SurfaceSample>& band, const Eigen::Matrix3d& R,
                              double* spread = nullptr);
 
+/// Normals around an axis must spread at least this much (FitAxisPoint's `spread`) for the
+/// axis to be fixed by them: a slot's two parallel faces give 0, a notch's four faces or a
+/// bore 0.5. Shared by round features and coaxial mates.
+inline constexpr double kMinSpread = 0.1;
+/// The share of a band's (or a contact's) area that must agree with the round reading of it:
+/// nine tenths.
+inline constexpr double kMinConsistentShare = 0.9;
+
 /// A band of surface measured as a cylinder about an axis.
 struct CylinderBand {
   double radius_m = 0;  ///< area-weighted mean distance of the samples from the axis

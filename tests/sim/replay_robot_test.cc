@@ -3,7 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <map>
 #include <memory>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "robots/robot_model.h"
 #include "sim/replay.h"
@@ -102,6 +107,73 @@ TEST(RobotLinkSweepsTest, ATaskWithoutJointSamplesGivesEmptyPaths) {
   const std::vector<SweepRequest> paths = RobotLinkSweeps(robot, TaskReplay{}, {0}, {});
   ASSERT_EQ(paths.size(), 1u);
   EXPECT_TRUE(paths[0].X_WB.empty());
+}
+
+// The shipped gripper (robots/ur5e/ur5e_gripper.urdf): each finger's prismatic joint sits
+// 0.07 m out of the flange, the TCP 0.115 m out, so a finger link frame is 0.045 m behind the
+// TCP along its z; the joints move the fingers along +y and -y of the TCP by half the opening
+// each, the pads (the inner faces of the 15 mm boxes, centred 7.5 mm outside the link frame)
+// then `opening` apart.
+TEST(RobotLinkPosesTest, TheFingersStandHalfTheOpeningEachSideOfTheTcp) {
+  SceneRobot scene_robot;
+  scene_robot.urdf_path = ::asmv::testing::SourceDir() + "/robots/ur5e/ur5e_gripper.urdf";
+  scene_robot.X_WR = At(0.1, 0.2, 0);
+  const ReplayRobot robot = MakeReplayRobot(scene_robot);
+  EXPECT_EQ(robot.finger_positions,
+            std::vector<int>{robot.chain->model().PositionIndex("finger_left_joint")});
+  std::map<std::string, int> link;  // index into robot.links by name
+  for (size_t l = 0; l < robot.links.size(); ++l) link[robot.links[l].name] = static_cast<int>(l);
+  ASSERT_TRUE(link.count("finger_left") && link.count("finger_right"));
+  std::vector<int> fingers = {link["finger_left"], link["finger_right"]};
+  std::sort(fingers.begin(), fingers.end());
+  EXPECT_EQ(robot.finger_links, fingers);
+
+  // Any arm configuration: the fingers are fixed in the TCP frame G.
+  Eigen::VectorXd q(6);
+  q << 0.3, -1.2, 1.4, -1.7, -1.57, 0.4;
+  const Eigen::Isometry3d X_WG = scene_robot.X_WR * robot.chain->Pose(q);
+  TaskReplay task;
+  task.q = {q, q};
+  task.time_s = {0.0, 0.0};
+  std::vector<BodyId> bodies(robot.links.size());
+  for (size_t l = 0; l < bodies.size(); ++l) bodies[l] = static_cast<BodyId>(l);
+  const auto finger_in_G = [&](const std::optional<double>& opening, const char* name) {
+    task.finger_opening_m = opening;
+    const std::vector<SweepRequest> paths = RobotLinkSweeps(robot, task, bodies, {});
+    return Eigen::Vector3d((X_WG.inverse() * paths[link[name]].X_WB[0]).translation());
+  };
+  constexpr double kFk = 1e-12;  // forward kinematics through six joints, metre scale
+  EXPECT_TRUE(finger_in_G(0.04, "finger_left").isApprox(Eigen::Vector3d(0, 0.02, -0.045), kFk));
+  EXPECT_TRUE(finger_in_G(0.04, "finger_right").isApprox(Eigen::Vector3d(0, -0.02, -0.045), kFk));
+  // Absent: closed, both link frames on the TCP's axis.
+  EXPECT_LT((finger_in_G(std::nullopt, "finger_left") - Eigen::Vector3d(0, 0, -0.045)).norm(), kFk);
+  EXPECT_LT((finger_in_G(std::nullopt, "finger_right") - Eigen::Vector3d(0, 0, -0.045)).norm(), kFk);
+
+  // The same fingers as shapes in G: the boxes' centres 7.5 mm outside the link frames,
+  // 0.03 m along z (0.015 m short of the TCP, fingertips 0.015 m past it).
+  const std::vector<parts::CollisionShape> shapes = FingerShapesG(robot, 0.04);
+  ASSERT_EQ(shapes.size(), 2u);
+  std::vector<double> y;
+  for (const parts::CollisionShape& shape : shapes) {
+    const auto* box = std::get_if<parts::BoxShape>(&shape);
+    ASSERT_NE(box, nullptr);
+    EXPECT_TRUE(box->half_extents_m.isApprox(Eigen::Vector3d(0.01, 0.0075, 0.03)));
+    EXPECT_NEAR(box->X_PS.translation().x(), 0, kFk);
+    EXPECT_NEAR(box->X_PS.translation().z(), -0.015, kFk);
+    y.push_back(box->X_PS.translation().y());
+  }
+  std::sort(y.begin(), y.end());
+  EXPECT_NEAR(y[0], -0.0275, kFk);
+  EXPECT_NEAR(y[1], 0.0275, kFk);
+}
+
+TEST(RobotLinkPosesTest, ARobotWithoutFingerJointsIgnoresTheOpening) {
+  const ReplayRobot robot = MakeReplayRobot(Turntable());
+  EXPECT_TRUE(robot.finger_positions.empty());
+  EXPECT_TRUE(robot.finger_links.empty());
+  const Eigen::VectorXd q = Eigen::VectorXd::Constant(1, 0.5);
+  EXPECT_TRUE(RobotLinkPoses(robot, q, 0.05)[0].isApprox(RobotLinkPoses(robot, q, std::nullopt)[0]));
+  EXPECT_TRUE(FingerShapesG(robot, 0.05).empty());
 }
 
 }  // namespace

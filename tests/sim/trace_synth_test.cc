@@ -139,5 +139,28 @@ TEST(TraceSynthTest, BadKeyframeFilesAreNamed) {
               ThrowsMessage<Error>(AllOf(HasSubstr("keyframes.yaml:4:"), HasSubstr("[x, y, z]"))));
 }
 
+// A task's finger opening goes from the keyframes into its trace task unchanged; a bad one
+// is refused with the file, line and column (line 5, its value at column 21).
+TEST(TraceSynthTest, FingerOpeningGoesIntoTheTrace) {
+  std::string text = kKeyframes;
+  const std::string grasp_line = "    grasp: {position: [0, 0, 0.02], rpy_deg: [180, 0, 0]}\n";
+  const auto with_opening = [&](const std::string& value) {
+    std::string t = text;
+    t.insert(t.find(grasp_line) + grasp_line.size(), "    finger_opening: " + value + "\n");
+    return t;
+  };
+  const KeyframeFile file = Load(with_opening("0.034"));
+  ASSERT_TRUE(file.tasks[0].finger_opening_m);
+  EXPECT_EQ(*file.tasks[0].finger_opening_m, 0.034);
+  const Trace trace = SynthesizeTrace(file);
+  EXPECT_EQ(trace.tasks[0].finger_opening_m, 0.034);
+  EXPECT_FALSE(SynthesizeTrace(Load()).tasks[0].finger_opening_m);  // closed, as before
+  for (const char* bad : {"-1e-3", ".inf", "[0.03]"}) {
+    EXPECT_THAT([&] { Load(with_opening(bad)); },
+                ThrowsMessage<Error>(AllOf(HasSubstr("keyframes.yaml:8:21"), HasSubstr("finger"))))
+        << bad;
+  }
+}
+
 }  // namespace
 }  // namespace asmv::sim

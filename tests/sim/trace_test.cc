@@ -171,5 +171,41 @@ TEST(TraceTest, MissingCsvAndUnknownKeysAreNamed) {
               ThrowsMessage<Error>(HasSubstr("did you mean 'grasp_sample'")));
 }
 
+// A task's finger opening (metres between the pads) is read, written back exactly, and a
+// bad one is refused with the file, line and column.
+TEST(TraceTest, FingerOpeningIsReadWrittenAndChecked) {
+  const Trace trace = LoadTrace(WriteTrace(kGoodCsv, TraceYaml() + "    finger_opening: 0.04\n"));
+  ASSERT_TRUE(trace.tasks[0].finger_opening_m);
+  EXPECT_EQ(*trace.tasks[0].finger_opening_m, 0.04);
+  EXPECT_FALSE(LoadTrace(WriteTrace(kGoodCsv)).tasks[0].finger_opening_m);  // closed
+
+  Trace written = trace;
+  written.tasks[0].samples_file = "peg.csv";
+  *written.tasks[0].finger_opening_m = 0.1 / 3;  // not exact in decimal: shortest round trip
+  const std::string dir = MakeTempDir();
+  WriteFile(dir + "/peg.csv", FormatTraceCsv(written.tasks[0]));
+  WriteFile(dir + "/trace.yaml", FormatTraceYaml(written));
+  EXPECT_EQ(LoadTrace(dir + "/trace.yaml").tasks[0].finger_opening_m, 0.1 / 3);
+
+  // The opening is line 7 of the YAML, its value at column 21.
+  for (const char* bad : {"-0.001", ".nan", "wide"}) {
+    EXPECT_THAT([&] { LoadTrace(WriteTrace(kGoodCsv, TraceYaml() + "    finger_opening: " + bad + "\n")); },
+                ThrowsMessage<Error>(AllOf(HasSubstr("trace.yaml:7:21"), HasSubstr("finger"))))
+        << bad;
+  }
+  TraceLoadOptions gripper;
+  gripper.max_finger_opening_m = 0.08;
+  EXPECT_THAT([&] {
+    LoadTrace(WriteTrace(kGoodCsv, TraceYaml() + "    finger_opening: 0.09\n"), gripper);
+  },
+              ThrowsMessage<Error>(AllOf(HasSubstr("trace.yaml:7:21"),
+                                         HasSubstr("0.09 m is wider than the gripper opens "
+                                                   "(gripper_opening 0.08 m)"))));
+  EXPECT_EQ(LoadTrace(WriteTrace(kGoodCsv, TraceYaml() + "    finger_opening: 0.08\n"), gripper)
+                .tasks[0]
+                .finger_opening_m,
+            0.08);
+}
+
 }  // namespace
 }  // namespace asmv::sim

@@ -27,4 +27,10 @@ asmv_add_test(mpi_validate_test SOURCES mpi_validate_test.cc LIBS nlohmann_json:
 if(ASMV_WITH_MPI)
   target_compile_definitions(mpi_validate_test PRIVATE ASMV_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()
-asmv_add_test(teach_command_test SOURCES teach_command_test.cc LIBS asmv::sim)
+# The IndustReal gears decompose for about 5.4 minutes on 2 threads with a fresh cache (CI's):
+# registered on their own, with 2 processors and a timeout three times what they take.
+asmv_add_test(teach_command_test SOURCES teach_command_test.cc LIBS asmv::sim
+              FILTER "-TeachAutoTest.IndustRealGearsAreTaughtBaseFirst")
+gtest_discover_tests(teach_command_test DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+                     TEST_FILTER "TeachAutoTest.IndustRealGearsAreTaughtBaseFirst"
+                     PROPERTIES PROCESSORS 2 TIMEOUT 1800)

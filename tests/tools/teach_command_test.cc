@@ -5,9 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <optional>
 #include <regex>
 #include <string>
@@ -36,24 +36,29 @@ struct Taught {
   std::string plan_out;
 };
 
-// scene init, teach auto (which writes the trace too) and plan in a fresh folder, the
-// commands run in `environment`.
-Taught TeachAndPlan(const std::vector<std::string>& init_args,
-                    const testing::CommandEnvironment& environment = {}) {
+// scene init, teach auto (which writes the trace too) and plan in a fresh folder; with
+// `decompose_jobs`, `scene check --jobs` first, which decomposes the parts on that many
+// threads into the cache the later commands read.
+Taught TeachAndPlan(const std::vector<std::string>& init_args, int decompose_jobs = 0) {
   const std::string dir = testing::MakeTempDir();
   Taught taught;
   taught.file = dir + "/scene.yaml";
   std::vector<std::string> args = {"scene", "init"};
   args.insert(args.end(), init_args.begin(), init_args.end());
   args.insert(args.end(), {"--assembled", "-o", taught.file});
-  const auto init = RunAsmv(args, environment);
+  const auto init = RunAsmv(args);
   EXPECT_EQ(init.exit_code, 0) << init.err;
   EXPECT_THAT(init.err, HasSubstr("mates inferred"));
-  const auto teach = RunAsmv({"teach", "auto", taught.file}, environment);
+  if (decompose_jobs > 0) {
+    const auto check =
+        RunAsmv({"scene", "check", taught.file, "--jobs", std::to_string(decompose_jobs)});
+    EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
+  }
+  const auto teach = RunAsmv({"teach", "auto", taught.file});
   EXPECT_EQ(teach.exit_code, 0) << teach.err;
   std::cout << teach.out;  // the order, removals, grasps and the time taken, as figures
   taught.teach_out = teach.out;
-  const auto plan = RunAsmv({"plan", taught.file}, environment);
+  const auto plan = RunAsmv({"plan", taught.file});
   EXPECT_EQ(plan.exit_code, 0) << plan.out << plan.err;
   std::cout << plan.out;
   taught.plan_out = plan.out;
@@ -149,21 +154,16 @@ TEST(TeachAutoTest, AsapBeamIsTaughtBaseFirstThenPostsThenBeams) {
   EXPECT_EQ(rows, 6) << validate.out;
 }
 
-// Disabled: teach auto sweeps each part with its convex pieces, and the decomposition of the
-// 15k-40k-triangle gears is too slow for a test with a cold cache (5.4 minutes for the set
-// with --jobs 2 on two loaded cores; 26-164 s a part on one idle core). With the pieces
-// cached it runs in a few minutes: give a warm cache in ASMV_CACHE_DIR (`asmv scene init DIR
-// --assembled -o S/scene.yaml` and `asmv scene check S/scene.yaml --jobs 2` once) and run it
-// with --gtest_also_run_disabled_tests.
-TEST(TeachAutoTest, DISABLED_IndustRealGearsAreTaughtBaseFirst) {
+// The IndustReal gear set, from its meshes with no hand edits. Teach auto sweeps each part
+// with its convex pieces, and decomposing the 15k-40k-triangle gears takes about 5.4 minutes
+// with --jobs 2 and a fresh cache (CI's): `scene check --jobs 2` decomposes them on two
+// threads into the cache the later commands read. CTest gives this test 2 processors and a
+// long timeout (tests/tools/CMakeLists.txt).
+TEST(TeachAutoTest, IndustRealGearsAreTaughtBaseFirst) {
   ASMV_REQUIRE_SHARED_DATA();
-  testing::CommandEnvironment environment;
-  if (const char* cache = std::getenv("ASMV_CACHE_DIR")) {
-    environment.set.emplace_back("ASMV_CACHE_DIR", cache);
-  }
   const Taught taught = TeachAndPlan(
       {testing::SharedDataDir() + "/isaacgymenvs/assets/industreal/mesh/industreal_gears"},
-      environment);
+      /*decompose_jobs=*/2);
   const sim::Scene& scene = taught.scene;
   ASSERT_EQ(scene.parts.size(), 4u);
   // reference/assembly_ground_truth.json: base fixed, each gear lowered along -z onto its
@@ -174,34 +174,70 @@ TEST(TeachAutoTest, DISABLED_IndustRealGearsAreTaughtBaseFirst) {
     EXPECT_GT(Position(scene, gear), 0) << gear;
     EXPECT_THAT(taught.teach_out, HasSubstr(std::string(gear) + ": leaves along [0, 0, 1] (up)"));
     // No planar pair holds a gear (its top and bottom faces, the base under it): each is
-    // grasped across a round feature, from above.
+    // grasped across a round feature, from above, the fingers open across it and clear of
+    // the base's shaft in its bore.
     EXPECT_THAT(taught.teach_out,
                 ::testing::ContainsRegex(std::string(gear) + ": across [0-9.]+ m \\(a cylinder of "
                                                              "radius [0-9.]+ m\\), closing along "
                                                              "\\[[-0-9., ]+\\], approaching along "
-                                                             "\\[0, 0, -1\\][^\n]*they meet "
-                                                             "industreal_gear_base\n"));
+                                                             "\\[0, 0, -1\\][^\n;]*\n"));
   }
+  EXPECT_THAT(taught.teach_out, Not(HasSubstr("they meet")));
   // The precedence from that one sequence: each gear mates onto the base (its bore on a
   // shaft); its path is straight down the shaft, along the teeth of the gears beside it
   // (0.19 mm apart, parallel to the path), so no gear blocks another: 3 gears in any order
   // after the base, 3! = 6.
   EXPECT_THAT(taught.plan_out, HasSubstr("feasible sequences: 6\n"));
-  const auto validate = RunAsmv({"validate", taught.file, "--all", "--jobs", "2"}, environment);
+  const auto validate = RunAsmv({"validate", taught.file, "--all", "--jobs", "2"});
   ASSERT_EQ(validate.exit_code, 0) << validate.out << validate.err;
   std::cout << validate.out;
   const std::optional<VerdictCounts> counts = ParseVerdictCounts(validate.out);
   ASSERT_TRUE(counts) << validate.out;
   EXPECT_EQ(counts->total(), 6);
   EXPECT_EQ(counts->unreachable, 0);  // every grasp followed by IK along its whole path
-  // Every sequence is blocked at its first gear, by the fingers as plan and validate model
-  // them: closed side by side at the TCP, which is on the gear's axis, so they stand across
-  // the base's shaft (radius 4.5 mm, up through the whole bore: the depth reported). Teach
-  // auto grasps the gear with the fingers open across it, clear of the shaft, and says that
-  // no candidate keeps the closed model clear (checked above); the verdicts follow the
-  // replay's finger model.
-  EXPECT_EQ(counts->blocked, 6);
-  EXPECT_THAT(validate.out, HasSubstr("blocked, the robot's finger_"));
+  // Each gear rests on its shaft's shoulder, centred on the shaft: stable in every order.
+  EXPECT_EQ(counts->unstable, 0);
+  EXPECT_EQ(counts->diverged, 0);
+  // The blocked orders, by hand from the meshes (part frames: the gears' axes at x = 50.75
+  // (small), 20.25 (medium) and -30.25 mm (large), each gear's teeth at z 5..15 mm, its hub
+  // at z 15..25 mm of radius 8, 15 and 17.5 mm). Each gear is grasped across its hub from
+  // above, the fingertips at z 17.4 mm: above the neighbours' teeth, beside their hubs. The
+  // small gear's fingers close along x, towards the medium gear: the finger on that side
+  // spans x 27.75..42.75 mm, and the medium gear's hub reaches x = 20.25 + 15 = 35.25 mm,
+  // 7.5 mm into it. So every order placing the medium gear before the small one (3 of the 6)
+  // is blocked placing the small gear, by a finger in the medium gear; the taught order,
+  // small first, is not. The large gear's fingers also close along x: the one towards the
+  // medium gear ends at x = -30.25 + 17.5 + 15 = 2.25 mm, 3 mm short of the medium hub (at
+  // 20.25 - 15 = 5.25 mm); the medium gear's close diagonally, 3.6 mm clear of the small
+  // gear's hub. Those orders are valid.
+  EXPECT_EQ(counts->valid, 3);
+  EXPECT_EQ(counts->blocked, 3);
+  std::map<int, bool> medium_before_small;  // by plan's rank
+  const std::regex listed(R"(\n(\d+)  (industreal_gear_\w+( industreal_gear_\w+)*))");
+  for (std::sregex_iterator it(taught.plan_out.begin(), taught.plan_out.end(), listed), end;
+       it != end; ++it) {
+    const std::string order = (*it)[2];
+    medium_before_small[std::stoi((*it)[1])] =
+        order.find("industreal_gear_medium") < order.find("industreal_gear_small");
+  }
+  ASSERT_EQ(medium_before_small.size(), 6u) << taught.plan_out;
+  const std::regex row(R"(\n(\d+)\s+(\w+)\s+(\S+)\s+(\S+)\s+([^\n]*))");
+  int rows = 0;
+  for (std::sregex_iterator it(validate.out.begin(), validate.out.end(), row), end; it != end;
+       ++it, ++rows) {
+    const int rank = std::stoi((*it)[1]);
+    const std::string verdict = (*it)[2], part = (*it)[4], cause = (*it)[5];
+    if (medium_before_small.at(rank)) {
+      EXPECT_EQ(verdict, "blocked") << rank;
+      EXPECT_EQ(part, "industreal_gear_small") << cause;
+      EXPECT_THAT(cause, ::testing::ContainsRegex("the robot's finger_(left|right), placing "
+                                                  "industreal_gear_small, runs into "
+                                                  "industreal_gear_medium"));
+    } else {
+      EXPECT_EQ(verdict, "valid") << rank << " " << cause;
+    }
+  }
+  EXPECT_EQ(rows, 6) << validate.out;
 }
 
 // A box of size `size_mm` (x, y, z) with its lower corner at `corner_mm`, in metres.
@@ -264,9 +300,8 @@ TEST(TeachAutoTest, ARingOnAShaftIsGraspedAcrossItsCylinder) {
   // is not square to the approach, from the side the lower finger goes into the base. Across
   // its cylinder from above: the closing line along x (the robot's left, [-1, 0, 0]) passes
   // through the 64-gon's vertices at angles 0 and 180 degrees, so the width is the diameter,
-  // 2 x 20 = 40 mm. The fingers as the replay models them, closed at the TCP, meet the shaft
-  // with the fingertips 2 mm above the ring's bottom (z 12 mm) or 3/4 of the way down (12.5
-  // mm); halfway down (15 mm) they are 2 mm above it. The cylinder's radius is the mean
+  // 2 x 20 = 40 mm, and the fingers open 40 mm across it, 15.5 mm clear of the shaft. The
+  // cylinder's radius is the mean
   // distance of its side triangles' centroids, (2 v_k + v_k+1) / 3 and the like:
   // 20 mm x sqrt(5 + 4 cos(2 pi / 64)) / 3 = 19.979 mm.
   const std::string dir = testing::MakeTempDir();
@@ -289,13 +324,61 @@ TEST(TeachAutoTest, ARingOnAShaftIsGraspedAcrossItsCylinder) {
         "approaching along [0, 0, -1]"}) {
     EXPECT_THAT(teach.out, HasSubstr(expected));
   }
-  // Plan and validate sweep the fingers as they model them: clear of the shaft.
+  // Plan and validate sweep the fingers open to the grasp's width: clear of the shaft.
   const auto plan = RunAsmv({"plan", dir + "/scene.yaml"});
   EXPECT_EQ(plan.exit_code, 0) << plan.out << plan.err;
   EXPECT_THAT(plan.out, Not(HasSubstr("collides")));
   const auto validate = RunAsmv({"validate", dir + "/scene.yaml", "--all"});
   EXPECT_EQ(validate.exit_code, 0) << validate.out << validate.err;
   EXPECT_THAT(validate.out, HasSubstr("all feasible sequences: 1 valid, 0 unreachable"));
+}
+
+TEST(TeachAutoTest, TheFingersOpenAcrossARingClearThePostThroughIt) {
+  // The ring of the test above (outer radius 20 mm, bore 5 mm, z 10..20 mm, 64 facets) over a
+  // post of radius 4.5 mm through its whole bore and 10 mm above it (z 10..30 mm) on the
+  // 100 x 100 x 10 mm base. Grasped across its cylinder from above, the TCP on its axis, the
+  // fingertips 15 mm past the TCP and 2 mm above the ring's bottom (z 12 mm; the release up
+  // to 3 mm short of that). Open 40 mm across the ring, each finger (15 mm thick, 20 mm wide)
+  // spans 20..35 mm from the axis: 15.5 mm clear of the post. Closed, as the replay modelled
+  // them without an opening, the two fingers stand side by side on the axis, 30 x 20 mm
+  // across, from z 12 mm (15 mm at the most) up: the post (within 4.5 mm of the axis, up to
+  // z 30 mm) is inside them, 4.5 mm deep across and 15 mm or more along the axis.
+  const std::string dir = testing::MakeTempDir();
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  parts::TriangleMesh base = BoxAt({-50, -50, 0}, {100, 100, 10});
+  X.translation() = Eigen::Vector3d(0, 0, 0.02);
+  AppendMesh(parts::TransformMesh(X, parts::MakeCylinder(0.0045, 0.02, 32)), base);
+  parts::WriteBinaryStl(base, dir + "/base.stl");
+  X.translation() = Eigen::Vector3d(0, 0, 0.015);
+  parts::WriteBinaryStl(parts::TransformMesh(X, parts::MakeTube(0.005, 0.02, 0.01, 64)),
+                        dir + "/ring.stl");
+  const std::string scene = dir + "/scene.yaml";
+  ASSERT_EQ(RunAsmv({"scene", "init", dir + "/base.stl", dir + "/ring.stl", "--assembled", "-o",
+                     scene})
+                .exit_code,
+            0);
+  const auto teach = RunAsmv({"teach", "auto", scene});
+  ASSERT_EQ(teach.exit_code, 0) << teach.err;
+  EXPECT_THAT(teach.out, HasSubstr("ring: across 0.04 m (a cylinder of radius 0.01998 m)"));
+  const std::string trace = testing::ReadFile(dir + "/trace.yaml");
+  std::smatch opening;
+  ASSERT_TRUE(std::regex_search(
+      trace, opening, std::regex("part: ring\n(    [^\n]*\n)*    finger_opening: ([0-9.e-]+)")))
+      << trace;
+  constexpr double kStlRounding_m = 1e-8;  // STL stores single-precision coordinates
+  EXPECT_NEAR(std::stod(opening[2]), 0.04, kStlRounding_m);
+  const auto open = RunAsmv({"validate", scene, "--all"});
+  EXPECT_EQ(open.exit_code, 0) << open.out << open.err;
+  EXPECT_THAT(open.out, HasSubstr("all feasible sequences: 1 valid, 0 unreachable, 0 blocked"));
+  // The same trace with the fingers closed: the ring's step is blocked by a finger in the post.
+  testing::WriteFile(dir + "/trace.yaml",
+                     std::regex_replace(trace, std::regex("    finger_opening: [^\n]*\n"), ""));
+  const auto closed = RunAsmv({"validate", scene, "--all"});
+  EXPECT_EQ(closed.exit_code, 0) << closed.out << closed.err;
+  EXPECT_THAT(closed.out, HasSubstr("all feasible sequences: 0 valid, 0 unreachable, 1 blocked"));
+  EXPECT_THAT(closed.out,
+              ::testing::ContainsRegex("the robot's finger_(left|right), placing ring, runs into "
+                                       "base"));
 }
 
 TEST(TeachAutoTest, APartWithNoGraspIsNamedWithWhatWasTried) {
