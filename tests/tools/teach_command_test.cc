@@ -221,7 +221,8 @@ TEST(TeachAutoTest, IndustRealGearsAreTaughtBaseFirst) {
         order.find("industreal_gear_medium") < order.find("industreal_gear_small");
   }
   ASSERT_EQ(medium_before_small.size(), 6u) << taught.plan_out;
-  const std::regex row(R"(\n(\d+)\s+(\w+)\s+(\S+)\s+(\S+)\s+([^\n]*))");
+  // Rows: rank, verdict, step, part, cause ("-" and no cause for a valid one).
+  const std::regex row(R"(\n(\d+) +(\w+) +(\S+) +(\S+) *([^\n]*))");
   int rows = 0;
   for (std::sregex_iterator it(validate.out.begin(), validate.out.end(), row), end; it != end;
        ++it, ++rows) {
@@ -292,6 +293,25 @@ TEST(TeachAutoTest, ABlockUnderARoofLeavesSidewaysThenUp) {
   EXPECT_THAT(plan.out, HasSubstr("block.on_tray -> tray.mate_block"));
 }
 
+// A folder with a scene (`scene init --assembled`) of a ring (outer radius 20 mm, bore 5 mm,
+// z 10..20 mm, 64 facets round) on a shaft of radius 4.5 mm standing `shaft_m` from the top
+// of a 100 x 100 x 10 mm base; "" (and a test failure) when scene init fails.
+std::string RingOnAShaft(double shaft_m) {
+  const std::string dir = testing::MakeTempDir();
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  parts::TriangleMesh base = BoxAt({-50, -50, 0}, {100, 100, 10});
+  X.translation() = Eigen::Vector3d(0, 0, 0.01 + shaft_m / 2);
+  AppendMesh(parts::TransformMesh(X, parts::MakeCylinder(0.0045, shaft_m, 32)), base);
+  parts::WriteBinaryStl(base, dir + "/base.stl");
+  X.translation() = Eigen::Vector3d(0, 0, 0.015);
+  parts::WriteBinaryStl(parts::TransformMesh(X, parts::MakeTube(0.005, 0.02, 0.01, 64)),
+                        dir + "/ring.stl");
+  const auto init = RunAsmv({"scene", "init", dir + "/base.stl", dir + "/ring.stl", "--assembled",
+                             "-o", dir + "/scene.yaml"});
+  EXPECT_EQ(init.exit_code, 0) << init.err;
+  return init.exit_code == 0 ? dir : std::string();
+}
+
 TEST(TeachAutoTest, ARingOnAShaftIsGraspedAcrossItsCylinder) {
   // A ring (outer radius 20 mm, bore 5 mm, 10 mm high, z 10..20 mm, 64 facets round) on a
   // shaft of radius 4.5 mm that stands 3 mm into its bore (z 10..13 mm) from a
@@ -304,18 +324,8 @@ TEST(TeachAutoTest, ARingOnAShaftIsGraspedAcrossItsCylinder) {
   // cylinder's radius is the mean
   // distance of its side triangles' centroids, (2 v_k + v_k+1) / 3 and the like:
   // 20 mm x sqrt(5 + 4 cos(2 pi / 64)) / 3 = 19.979 mm.
-  const std::string dir = testing::MakeTempDir();
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  parts::TriangleMesh base = BoxAt({-50, -50, 0}, {100, 100, 10});
-  X.translation() = Eigen::Vector3d(0, 0, 0.0115);
-  AppendMesh(parts::TransformMesh(X, parts::MakeCylinder(0.0045, 0.003, 32)), base);
-  parts::WriteBinaryStl(base, dir + "/base.stl");
-  X.translation() = Eigen::Vector3d(0, 0, 0.015);
-  parts::WriteBinaryStl(parts::TransformMesh(X, parts::MakeTube(0.005, 0.02, 0.01, 64)),
-                        dir + "/ring.stl");
-  const auto init = RunAsmv({"scene", "init", dir + "/base.stl", dir + "/ring.stl", "--assembled",
-                             "-o", dir + "/scene.yaml"});
-  ASSERT_EQ(init.exit_code, 0) << init.err;
+  const std::string dir = RingOnAShaft(0.003);
+  ASSERT_FALSE(dir.empty());
   const auto teach = RunAsmv({"teach", "auto", dir + "/scene.yaml"});
   ASSERT_EQ(teach.exit_code, 0) << teach.err;
   for (const char* expected :
@@ -343,20 +353,9 @@ TEST(TeachAutoTest, TheFingersOpenAcrossARingClearThePostThroughIt) {
   // them without an opening, the two fingers stand side by side on the axis, 30 x 20 mm
   // across, from z 12 mm (15 mm at the most) up: the post (within 4.5 mm of the axis, up to
   // z 30 mm) is inside them, 4.5 mm deep across and 15 mm or more along the axis.
-  const std::string dir = testing::MakeTempDir();
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  parts::TriangleMesh base = BoxAt({-50, -50, 0}, {100, 100, 10});
-  X.translation() = Eigen::Vector3d(0, 0, 0.02);
-  AppendMesh(parts::TransformMesh(X, parts::MakeCylinder(0.0045, 0.02, 32)), base);
-  parts::WriteBinaryStl(base, dir + "/base.stl");
-  X.translation() = Eigen::Vector3d(0, 0, 0.015);
-  parts::WriteBinaryStl(parts::TransformMesh(X, parts::MakeTube(0.005, 0.02, 0.01, 64)),
-                        dir + "/ring.stl");
+  const std::string dir = RingOnAShaft(0.02);
+  ASSERT_FALSE(dir.empty());
   const std::string scene = dir + "/scene.yaml";
-  ASSERT_EQ(RunAsmv({"scene", "init", dir + "/base.stl", dir + "/ring.stl", "--assembled", "-o",
-                     scene})
-                .exit_code,
-            0);
   const auto teach = RunAsmv({"teach", "auto", scene});
   ASSERT_EQ(teach.exit_code, 0) << teach.err;
   EXPECT_THAT(teach.out, HasSubstr("ring: across 0.04 m (a cylinder of radius 0.01998 m)"));
