@@ -2,6 +2,8 @@
 
 #include "sim/replay.h"
 
+#include <cmath>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -124,6 +126,28 @@ TEST(ReplayTest, TraceMustTeachEveryPartOnce) {
   trace = MakeTrace();
   trace.tasks[2].part = "cover";
   EXPECT_THAT([&] { Replay(scene, trace); }, ::testing::ThrowsMessage<Error>(HasSubstr("unknown part 'cover'")));
+}
+
+TEST(ReplayTest, FingerOpeningIsCarriedAndChecked) {
+  Scene scene = MakeScene();  // no robot: any finite opening >= 0
+  Trace trace = MakeTrace();
+  trace.tasks[1].finger_opening_m = 0.03;
+  const ReplayResult replay = Replay(scene, trace);
+  EXPECT_FALSE(replay.tasks[0].finger_opening_m);
+  EXPECT_EQ(replay.tasks[1].finger_opening_m, 0.03);
+  for (double bad : {-1e-3, std::nan("")}) {
+    trace.tasks[1].finger_opening_m = bad;
+    EXPECT_THAT([&] { Replay(scene, trace); },
+                ::testing::ThrowsMessage<Error>(AllOf(HasSubstr("task 'pin'"),
+                                                      HasSubstr("not a finite distance >= 0"))));
+  }
+  // With a robot, no wider than its gripper opens (checked before the robot is read).
+  scene.robot.emplace();
+  scene.robot->gripper_opening_m = 0.02;
+  trace.tasks[1].finger_opening_m = 0.03;
+  EXPECT_THAT([&] { Replay(scene, trace); },
+              ::testing::ThrowsMessage<Error>(
+                  AllOf(HasSubstr("task 'pin'"), HasSubstr("wider than the gripper opens"))));
 }
 
 }  // namespace

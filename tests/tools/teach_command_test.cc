@@ -369,6 +369,15 @@ TEST(TeachAutoTest, TheFingersOpenAcrossARingClearThePostThroughIt) {
   const auto open = RunAsmv({"validate", scene, "--all"});
   EXPECT_EQ(open.exit_code, 0) << open.out << open.err;
   EXPECT_THAT(open.out, HasSubstr("all feasible sequences: 1 valid, 0 unreachable, 0 blocked"));
+  // An opening wider than the gripper opens (its 0.16 m) is refused with its place: the
+  // ring's is line 17 of the trace, its value at column 21.
+  testing::WriteFile(dir + "/trace.yaml",
+                     std::regex_replace(trace, std::regex("finger_opening: 0.0399[0-9]*"),
+                                        "finger_opening: 0.2"));
+  const auto wide = RunAsmv({"validate", scene, "--all"});
+  EXPECT_EQ(wide.exit_code, 1);
+  EXPECT_THAT(wide.err, HasSubstr("trace.yaml:17:21: finger_opening 0.2 m is wider than the "
+                                  "gripper opens (gripper_opening 0.16 m)"));
   // The same trace with the fingers closed: the ring's step is blocked by a finger in the post.
   testing::WriteFile(dir + "/trace.yaml",
                      std::regex_replace(trace, std::regex("    finger_opening: [^\n]*\n"), ""));
