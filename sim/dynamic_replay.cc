@@ -114,7 +114,8 @@ class TaskMotion {
     Eigen::Isometry3d X_WG;
     if (robot_) {
       const Eigen::VectorXd q = Q(tau);
-      const std::vector<Eigen::Isometry3d> X_WL = RobotLinkPoses(*robot_, q, task_.finger_opening_m);
+      const std::vector<Eigen::Isometry3d> X_WL =
+          RobotLinkPoses(*robot_, q, task_.finger_opening_m);
       for (size_t l = 0; l < robot_->links.size(); ++l) move(arm.links[l], X_WL[l]);
       X_WG = robot_->X_WR * robot_->chain->Pose(q);
     } else {

@@ -73,9 +73,10 @@ bool LinkMoves(const robots::RobotModel& model, int link) {
 }
 
 // Total penetration depth of the robot's moving links into the world at joint values q.
-double RobotPenetration(const CollisionWorld& world, const ReplayRobot& robot, const std::vector<BodyId>& link_body,
-                        const Eigen::VectorXd& q, std::optional<double> finger_opening_m,
-                        const std::set<ObstacleId>& ignore, const SweepOptions& options) {
+double RobotPenetration(const CollisionWorld& world, const ReplayRobot& robot,
+                        const std::vector<BodyId>& link_body, const Eigen::VectorXd& q,
+                        std::optional<double> finger_opening_m, const std::set<ObstacleId>& ignore,
+                        const SweepOptions& options) {
   const std::vector<Eigen::Isometry3d> X_WL = RobotLinkPoses(robot, q, finger_opening_m);
   double total = 0;
   for (size_t l = 0; l < robot.links.size(); ++l) {
@@ -92,9 +93,11 @@ double RobotPenetration(const CollisionWorld& world, const ReplayRobot& robot, c
 // path from there keeps the branch (an arm folded through the table is a valid IK
 // solution, but not the one a robot would take).
 Eigen::VectorXd StartConfiguration(const CollisionWorld& world, const ReplayRobot& robot,
-                                   const std::vector<BodyId>& link_body, const Eigen::Isometry3d& X_RG,
-                                   const Eigen::VectorXd& previous, std::optional<double> finger_opening_m,
-                                   const std::set<ObstacleId>& ignore, const SweepOptions& options) {
+                                   const std::vector<BodyId>& link_body,
+                                   const Eigen::Isometry3d& X_RG, const Eigen::VectorXd& previous,
+                                   std::optional<double> finger_opening_m,
+                                   const std::set<ObstacleId>& ignore,
+                                   const SweepOptions& options) {
   constexpr int kSeeds = 24;
   const robots::KinematicChain& chain = *robot.chain;
   std::mt19937_64 generator(1);  // fixed: the same choice on every run
@@ -115,7 +118,8 @@ Eigen::VectorXd StartConfiguration(const CollisionWorld& world, const ReplayRobo
   for (const Eigen::VectorXd& seed : seeds) {
     const robots::IkResult solved = robots::SolveIk(chain, X_RG, seed, ik);
     if (!solved.solved()) continue;
-    const double penetration = RobotPenetration(world, robot, link_body, solved.q, finger_opening_m, ignore, options);
+    const double penetration =
+        RobotPenetration(world, robot, link_body, solved.q, finger_opening_m, ignore, options);
     const double distance = (solved.q - previous).norm();
     if (!best || penetration < best_penetration || (penetration == best_penetration && distance < best_distance)) {
       best = solved.q;
@@ -398,11 +402,13 @@ std::vector<Eigen::Isometry3d> RobotLinkPoses(const ReplayRobot& robot, const Ei
   const std::vector<Eigen::Isometry3d> X_RL = robot.chain->LinkPoses(q, others);
   std::vector<Eigen::Isometry3d> X_WL;
   X_WL.reserve(robot.links.size());
-  for (const ReplayRobot::MovingLink& link : robot.links) X_WL.push_back(robot.X_WR * X_RL[link.link]);
+  for (const ReplayRobot::MovingLink& link : robot.links)
+    X_WL.push_back(robot.X_WR * X_RL[link.link]);
   return X_WL;
 }
 
-std::vector<parts::CollisionShape> FingerShapesG(const ReplayRobot& robot, double finger_opening_m) {
+std::vector<parts::CollisionShape> FingerShapesG(const ReplayRobot& robot,
+                                                 double finger_opening_m) {
   // The fingers hang off the link that carries the TCP: their pose in G is the same at any
   // arm configuration; the chain at zero is one.
   const Eigen::VectorXd q = Eigen::VectorXd::Zero(robot.chain->num_joints());
@@ -438,7 +444,8 @@ std::vector<SweepRequest> RobotLinkSweeps(const ReplayRobot& robot, const TaskRe
     paths[l].ignore = ignore;
   }
   for (size_t s = 0; s + 1 < task.q.size(); ++s) {
-    const std::vector<Eigen::Isometry3d> X_WL = RobotLinkPoses(robot, task.q[s], task.finger_opening_m);
+    const std::vector<Eigen::Isometry3d> X_WL =
+        RobotLinkPoses(robot, task.q[s], task.finger_opening_m);
     for (size_t l = 0; l < robot.links.size(); ++l) {
       paths[l].X_WB.push_back(X_WL[l]);
       paths[l].time_s.push_back(task.time_s[s]);

@@ -928,7 +928,8 @@ std::string FormatKeyframesYaml(const KeyframeFile& keyframes,
   for (const KeyframeTask& task : keyframes.tasks) {
     out << "  - part: " << task.part << "\n"
         << "    grasp: " << FormatYamlPose(task.X_PG, 1.0, 6) << "\n";
-    if (task.finger_opening_m) out << "    finger_opening: " << Shortest(*task.finger_opening_m) << "\n";
+    if (task.finger_opening_m)
+      out << "    finger_opening: " << Shortest(*task.finger_opening_m) << "\n";
     out << "    keyframes:\n";
     for (const Keyframe& k : task.keyframes) {
       out << "      - {t: " << Trimmed(k.t_s, 3)

@@ -4,17 +4,17 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <string_view>
 #include <filesystem>
 #include <set>
 #include <sstream>
+#include <string_view>
 
 #include "sim/trace_internal.h"
-#include "tools/base/file_read.h"
 #include "tools/base/error.h"
+#include "tools/base/file_read.h"
 #include "tools/base/fnv1a.h"
-#include "tools/base/yaml_input.h"
 #include "tools/base/number_format.h"
+#include "tools/base/yaml_input.h"
 
 namespace asmv::sim {
 namespace {
@@ -188,7 +188,8 @@ Trace LoadTrace(const std::string& path, const TraceLoadOptions& options) {
                              " (after the grasp, within " + task.samples_file + ")");
     }
     if (const YAML::Node opening = node["finger_opening"]) {
-      task.finger_opening_m = internal::ReadFingerOpening(file, opening, options.max_finger_opening_m);
+      task.finger_opening_m =
+          internal::ReadFingerOpening(file, opening, options.max_finger_opening_m);
     }
     trace.tasks.push_back(std::move(task));
   }
@@ -220,7 +221,8 @@ std::string FormatTraceYaml(const Trace& trace) {
         << "    samples_fnv1a: \"" << Fingerprint(csv) << "\"\n"
         << "    grasp_sample: " << task.grasp_sample << "\n"
         << "    release_sample: " << task.release_sample << "\n";
-    if (task.finger_opening_m) out << "    finger_opening: " << Shortest(*task.finger_opening_m) << "\n";
+    if (task.finger_opening_m)
+      out << "    finger_opening: " << Shortest(*task.finger_opening_m) << "\n";
   }
   return out.str();
 }

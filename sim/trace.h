@@ -4,7 +4,6 @@
 // "Trace and keyframe files".
 
 #include <Eigen/Geometry>
-
 #include <map>
 #include <optional>
 #include <string>

@@ -8,10 +8,10 @@
 #include <set>
 
 #include "sim/trace_internal.h"
+#include "tools/base/constants.h"
 #include "tools/base/error.h"
 #include "tools/base/number_format.h"
 #include "tools/base/yaml_input.h"
-#include "tools/base/constants.h"
 
 namespace asmv::sim {
 namespace {

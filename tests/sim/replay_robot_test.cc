@@ -147,7 +147,8 @@ TEST(RobotLinkPosesTest, TheFingersStandHalfTheOpeningEachSideOfTheTcp) {
   EXPECT_TRUE(finger_in_G(0.04, "finger_right").isApprox(Eigen::Vector3d(0, -0.02, -0.045), kFk));
   // Absent: closed, both link frames on the TCP's axis.
   EXPECT_LT((finger_in_G(std::nullopt, "finger_left") - Eigen::Vector3d(0, 0, -0.045)).norm(), kFk);
-  EXPECT_LT((finger_in_G(std::nullopt, "finger_right") - Eigen::Vector3d(0, 0, -0.045)).norm(), kFk);
+  EXPECT_LT((finger_in_G(std::nullopt, "finger_right") - Eigen::Vector3d(0, 0, -0.045)).norm(),
+            kFk);
 
   // The same fingers as shapes in G: the boxes' centres 7.5 mm outside the link frames,
   // 0.03 m along z (0.015 m short of the TCP, fingertips 0.015 m past it).
@@ -172,7 +173,8 @@ TEST(RobotLinkPosesTest, ARobotWithoutFingerJointsIgnoresTheOpening) {
   EXPECT_TRUE(robot.finger_positions.empty());
   EXPECT_TRUE(robot.finger_links.empty());
   const Eigen::VectorXd q = Eigen::VectorXd::Constant(1, 0.5);
-  EXPECT_TRUE(RobotLinkPoses(robot, q, 0.05)[0].isApprox(RobotLinkPoses(robot, q, std::nullopt)[0]));
+  EXPECT_TRUE(
+      RobotLinkPoses(robot, q, 0.05)[0].isApprox(RobotLinkPoses(robot, q, std::nullopt)[0]));
   EXPECT_TRUE(FingerShapesG(robot, 0.05).empty());
 }
 

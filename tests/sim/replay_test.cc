@@ -2,13 +2,13 @@
 
 #include "sim/replay.h"
 
-#include <cmath>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "tools/base/error.h"
+#include <cmath>
+
 #include "tests/sim/hand_scene.h"
+#include "tools/base/error.h"
 
 namespace asmv::sim {
 namespace {
@@ -138,8 +138,8 @@ TEST(ReplayTest, FingerOpeningIsCarriedAndChecked) {
   for (double bad : {-1e-3, std::nan("")}) {
     trace.tasks[1].finger_opening_m = bad;
     EXPECT_THAT([&] { Replay(scene, trace); },
-                ::testing::ThrowsMessage<Error>(AllOf(HasSubstr("task 'pin'"),
-                                                      HasSubstr("not a finite distance >= 0"))));
+                ::testing::ThrowsMessage<Error>(
+                    AllOf(HasSubstr("task 'pin'"), HasSubstr("not a finite distance >= 0"))));
   }
   // With a robot, no wider than its gripper opens (checked before the robot is read).
   scene.robot.emplace();

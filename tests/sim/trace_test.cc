@@ -189,18 +189,18 @@ TEST(TraceTest, FingerOpeningIsReadWrittenAndChecked) {
 
   // The opening is line 7 of the YAML, its value at column 21.
   for (const char* bad : {"-0.001", ".nan", "wide"}) {
-    EXPECT_THAT([&] { LoadTrace(WriteTrace(kGoodCsv, TraceYaml() + "    finger_opening: " + bad + "\n")); },
-                ThrowsMessage<Error>(AllOf(HasSubstr("trace.yaml:7:21"), HasSubstr("finger"))))
+    EXPECT_THAT(
+        [&] { LoadTrace(WriteTrace(kGoodCsv, TraceYaml() + "    finger_opening: " + bad + "\n")); },
+        ThrowsMessage<Error>(AllOf(HasSubstr("trace.yaml:7:21"), HasSubstr("finger"))))
         << bad;
   }
   TraceLoadOptions gripper;
   gripper.max_finger_opening_m = 0.08;
-  EXPECT_THAT([&] {
-    LoadTrace(WriteTrace(kGoodCsv, TraceYaml() + "    finger_opening: 0.09\n"), gripper);
-  },
-              ThrowsMessage<Error>(AllOf(HasSubstr("trace.yaml:7:21"),
-                                         HasSubstr("0.09 m is wider than the gripper opens "
-                                                   "(gripper_opening 0.08 m)"))));
+  EXPECT_THAT(
+      [&] { LoadTrace(WriteTrace(kGoodCsv, TraceYaml() + "    finger_opening: 0.09\n"), gripper); },
+      ThrowsMessage<Error>(
+          AllOf(HasSubstr("trace.yaml:7:21"), HasSubstr("0.09 m is wider than the gripper opens "
+                                                        "(gripper_opening 0.08 m)"))));
   EXPECT_EQ(LoadTrace(WriteTrace(kGoodCsv, TraceYaml() + "    finger_opening: 0.08\n"), gripper)
                 .tasks[0]
                 .finger_opening_m,

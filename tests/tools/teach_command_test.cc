@@ -371,9 +371,9 @@ TEST(TeachAutoTest, TheFingersOpenAcrossARingClearThePostThroughIt) {
   EXPECT_THAT(open.out, HasSubstr("all feasible sequences: 1 valid, 0 unreachable, 0 blocked"));
   // An opening wider than the gripper opens (its 0.16 m) is refused with its place: the
   // ring's is line 17 of the trace, its value at column 21.
-  testing::WriteFile(dir + "/trace.yaml",
-                     std::regex_replace(trace, std::regex("finger_opening: 0.0399[0-9]*"),
-                                        "finger_opening: 0.2"));
+  testing::WriteFile(
+      dir + "/trace.yaml",
+      std::regex_replace(trace, std::regex("finger_opening: 0.0399[0-9]*"), "finger_opening: 0.2"));
   const auto wide = RunAsmv({"validate", scene, "--all"});
   EXPECT_EQ(wide.exit_code, 1);
   EXPECT_THAT(wide.err, HasSubstr("trace.yaml:17:21: finger_opening 0.2 m is wider than the "
