@@ -121,7 +121,8 @@ Eigen::VectorXd StartConfiguration(const CollisionWorld& world, const ReplayRobo
     const double penetration =
         RobotPenetration(world, robot, link_body, solved.q, finger_opening_m, ignore, options);
     const double distance = (solved.q - previous).norm();
-    if (!best || penetration < best_penetration || (penetration == best_penetration && distance < best_distance)) {
+    if (!best || penetration < best_penetration ||
+        (penetration == best_penetration && distance < best_distance)) {
       best = solved.q;
       best_penetration = penetration;
       best_distance = distance;
@@ -275,7 +276,8 @@ namespace {
 // The pieces of a decomposition that span a volume (a sliver that spans none adds nothing
 // to the solid and cannot be swept), with a warning naming the part for those left out and
 // for a decomposition stopped by its work budget.
-std::vector<parts::CollisionShape> UsablePieces(const ScenePart& part, parts::Decomposition decomposition) {
+std::vector<parts::CollisionShape> UsablePieces(const ScenePart& part,
+                                                parts::Decomposition decomposition) {
   std::vector<parts::CollisionShape> shapes;
   int flat = 0;
   for (parts::ConvexPiece& piece : decomposition.pieces) {
@@ -286,7 +288,8 @@ std::vector<parts::CollisionShape> UsablePieces(const ScenePart& part, parts::De
     shapes.push_back(std::move(piece));
   }
   if (flat > 0) {
-    log::Warning(part.mesh_path + ": " + std::to_string(flat) + " flat convex piece(s) of the decomposition left out");
+    log::Warning(part.mesh_path + ": " + std::to_string(flat) +
+                 " flat convex piece(s) of the decomposition left out");
   }
   if (decomposition.fidelity.work_budget_exhausted) {
     log::Warning(part.mesh_path + ": the convex decomposition stopped at its work budget (" +
@@ -407,8 +410,8 @@ std::vector<Eigen::Isometry3d> RobotLinkPoses(const ReplayRobot& robot, const Ei
   return X_WL;
 }
 
-std::vector<parts::CollisionShape> FingerShapesG(const ReplayRobot& robot,
-                                                 double finger_opening_m) {
+std::vector<parts::CollisionShape> FingerShapesInTcpFrame(const ReplayRobot& robot,
+                                                          double finger_opening_m) {
   // The fingers hang off the link that carries the TCP: their pose in G is the same at any
   // arm configuration; the chain at zero is one.
   const Eigen::VectorXd q = Eigen::VectorXd::Zero(robot.chain->num_joints());

@@ -84,7 +84,7 @@ struct TaskReplay {
   /// the part that, once snapped, coincide with free reference frames (a cover resting on
   /// three posts mates with all three).
   std::vector<Mate> mates;
-  std::optional<AlignmentMiss> miss;   ///< the nearest frames when there is no mate
+  std::optional<AlignmentMiss> miss;  ///< the nearest frames when there is no mate
   /// Robot joint values per path pose (empty without robot); the last repeats the release.
   std::vector<Eigen::VectorXd> q;
   /// Distance between the finger pads from grasp to release, metres (the trace's
@@ -170,7 +170,8 @@ std::vector<Eigen::Isometry3d> RobotLinkPoses(const ReplayRobot& robot, const Ei
 /// The collision shapes of the robot's finger links (ReplayRobot::finger_links) with the pads
 /// `finger_opening_m` apart (metres), in the TCP frame G: the fingers as the replay, plan and
 /// validate move them. Empty for a robot without finger joints.
-std::vector<parts::CollisionShape> FingerShapesG(const ReplayRobot& robot, double finger_opening_m);
+std::vector<parts::CollisionShape> FingerShapesInTcpFrame(const ReplayRobot& robot,
+                                                          double finger_opening_m);
 
 /// The paths of the robot's moving links during `task`: one request per link of
 /// `robot.links` (for body `link_bodies[l]`, ignoring `ignore`), with the link frame's pose

@@ -837,7 +837,7 @@ TeachResult TeachAuto(const Scene& input, const TeachOptions& options) {
     const auto fingers_at = [&](double opening_m) {
       if (!fingers_of.count(opening_m)) {
         fingers_of[opening_m] =
-            world.AddMovingBody(part.id + " fingers", FingerShapesG(arm, opening_m));
+            world.AddMovingBody(part.id + " fingers", FingerShapesInTcpFrame(arm, opening_m));
       }
       return fingers_of.at(opening_m);
     };

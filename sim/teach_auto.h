@@ -82,7 +82,7 @@ struct TeachResult {
 /// keyframe rate, without hand noise), is taken; the first of those whose fingers as plan and
 /// validate model them (open to the grasp's width) are clear too, when there is one (else
 /// TaughtGrasp::modelled_fingers_meet says what they meet). The fingers are the robot's
-/// finger links (FingerShapesG), 2 mm off each face for the clearance
+/// finger links (FingerShapesInTcpFrame), 2 mm off each face for the clearance
 /// checks; each task's finger opening is its grasp's width. Throws asmv::Error when a part has no
 /// assembled pose; when no part of what remains can leave it (the message names every
 /// remaining part with the directions tried); when a part has no grasp that passes (the

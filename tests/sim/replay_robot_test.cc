@@ -152,7 +152,7 @@ TEST(RobotLinkPosesTest, TheFingersStandHalfTheOpeningEachSideOfTheTcp) {
 
   // The same fingers as shapes in G: the boxes' centres 7.5 mm outside the link frames,
   // 0.03 m along z (0.015 m short of the TCP, fingertips 0.015 m past it).
-  const std::vector<parts::CollisionShape> shapes = FingerShapesG(robot, 0.04);
+  const std::vector<parts::CollisionShape> shapes = FingerShapesInTcpFrame(robot, 0.04);
   ASSERT_EQ(shapes.size(), 2u);
   std::vector<double> y;
   for (const parts::CollisionShape& shape : shapes) {
@@ -175,7 +175,7 @@ TEST(RobotLinkPosesTest, ARobotWithoutFingerJointsIgnoresTheOpening) {
   const Eigen::VectorXd q = Eigen::VectorXd::Constant(1, 0.5);
   EXPECT_TRUE(
       RobotLinkPoses(robot, q, 0.05)[0].isApprox(RobotLinkPoses(robot, q, std::nullopt)[0]));
-  EXPECT_TRUE(FingerShapesG(robot, 0.05).empty());
+  EXPECT_TRUE(FingerShapesInTcpFrame(robot, 0.05).empty());
 }
 
 }  // namespace
