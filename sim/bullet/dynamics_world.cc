@@ -86,10 +86,14 @@ constexpr int kSolverModeFlags =
 // The solver stops early when an iteration changes no constraint's velocity by more than
 // 1e-5 mm/s (Bullet compares the largest squared change, (mm/s)^2, with this; its default 0
 // never stops early). That is 10^4 times below the sleeping speed: the iterations left would
-// change nothing that is measured. A resting body on the table converges in about ten
-// iterations; bodies in motion use all of them, as the pendulum scene's settles do in 98% of
-// their steps. Looser (1e-4 to 1e-1) leaves bodies trembling longer: at 1e-2 the pendulum's
-// settles took 6,209 steps instead of 4,916 and twice the CPU time.
+// change nothing that is measured. A box resting on the table converges in two iterations;
+// a part resting on another dynamic part does not in 100, as in 99% of the pendulum scene's
+// solves: Gauss-Seidel over the four normal rows of a patch (one more than the height and
+// two tilts they hold) on a stack of dynamic bodies removes only about 2% of the velocities'
+// error per iteration (docs/physics.md, "Why the solver does not converge"); 500 iterations
+// still end at 1e-7 and cost more than the steps they save. Looser (1e-4 to 1e-1) leaves
+// bodies trembling longer: at 1e-2 the pendulum's settles took 6,209 steps instead of 4,916
+// and twice the CPU time.
 constexpr double kSolverResidualMm2PerS2 = 1e-10;
 // Sleeping: a dynamic body whose centre of mass moves slower than 0.1 mm/s and that turns
 // slower than 0.001 rad/s (0.06 deg/s) for kSleepTime_s falls asleep with the rest of its
