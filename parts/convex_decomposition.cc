@@ -661,6 +661,12 @@ class Decomposer {
       internal::ClipResult clip =
           internal::ClipMesh(mesh, candidates[valid[best].index], plane_tolerance_);
       if (clip.below.triangles.empty() || clip.above.triangles.empty()) continue;
+      // Both sides must be closed (checked by their edges: an open side can still have
+      // the right volume, and its later cuts fail) and add up to the piece's volume.
+      if (!SidesClosed(clip.below, clip.above)) {
+        log::Debug(name_ + ": skipped a cut that would leave a side with open edges");
+        continue;
+      }
       const double v0 = internal::MeshVolume(clip.below), v1 = internal::MeshVolume(clip.above);
       if (std::abs(v0 + v1 - volume) > 1e-6 * volume) {
         log::Debug(name_ + ": skipped a cut whose cross-section could not be capped (volume " +
@@ -676,13 +682,18 @@ class Decomposer {
     return false;
   }
 
+  // Whether both sides of a cut are closed: every directed edge matched by its reverse.
+  static bool SidesClosed(const TriangleMesh& below, const TriangleMesh& above) {
+    return OpenEdges(below).empty() && OpenEdges(above).empty();
+  }
+
   // Merges the side's flat regions (earlier caps crossed by this cut) when that keeps it
-  // closed with the same volume; otherwise leaves it as it is.
+  // closed (as SidesClosed) with the same volume; otherwise leaves it as it is.
   void Simplify(TriangleMesh& side) const {
     TriangleMesh merged = side;
     if (internal::MergeCoplanarFaces(merged, plane_tolerance_) == 0) return;
     const double before = internal::MeshVolume(side);
-    if (!OpenEdges(merged).empty() ||
+    if (!SidesClosed(merged, merged) ||
         !(std::abs(internal::MeshVolume(merged) - before) <= kMergeVolumeTolerance * before)) {
       return;
     }

@@ -18,9 +18,14 @@
 // worse side), among planes through its deepest reflex edges (the bisector of the edge's
 // two faces, each face's plane, and the axis-aligned planes of the part frame that
 // contain the edge). The cut is an exact clip of the closed triangle mesh with the
-// cross-section capped (holes included), so both sides stay closed; then each side's flat
-// regions that the cut crossed (earlier caps) are triangulated afresh without the vertices
-// no edge needs, so triangles do not pile up over many cuts. A piece whose hull
+// cross-section capped (holes included), so both sides stay closed; a cut whose sides are
+// not both closed (checked by their edges: every directed edge matched by its reverse) or
+// do not add up to the piece's volume is not taken, the next best plane is. Then each
+// side's flat regions that the cut crossed (earlier caps) are triangulated afresh without
+// the vertices no edge needs, so triangles do not pile up over many cuts. By default the
+// mesh is decomposed in its canonical frame (DecompositionOptions::canonical_frame), so
+// that the "part frame" above is the canonical one and the pieces do not depend on where
+// the mesh is placed. A piece whose hull
 // is flat or thinner than `concavity_resolution_m` across one of its faces (a sliver
 // left between two nearby cuts) is dropped, never returned: its whole body lies within
 // that distance of the neighbouring pieces' surface, and physics cannot use a flat hull.
@@ -63,12 +68,12 @@ struct DecompositionOptions {
   /// and concavity_resolution_m by the same fraction of it as they have by default (1/10).
   /// E.g. 0.01 for 1%.
   double max_concavity_fraction = 0.0;
-  /// Decompose in the mesh's canonical frame (see the file comment), so that the pieces do
-  /// not depend on the mesh's placement; false (the default): in P as given, where the
-  /// axis-aligned cut planes follow the part frame (on the shipped scenes' round parts the
-  /// canonical frame gives fewer, coarser pieces: the punch 17 instead of 27, 0.43% volume
-  /// error, threshold missed).
-  bool canonical_frame = false;
+  /// Decompose in the mesh's canonical frame (CanonicalFrameOf, coordinates rounded there
+  /// to about 1e-9 of the part's size), then move the pieces back to P, so that the same
+  /// mesh placed anywhere gives the same pieces, moved with it (the default); false: in P
+  /// as given, where the axis-aligned cut planes follow the part frame and the pieces
+  /// depend on the placement.
+  bool canonical_frame = true;
   /// Work budget per mesh in elementary steps (see the file comment), about 5 million a
   /// second on one core; 0 (the default): 5e7 plus 1e5 per triangle of the mesh, which
   /// stops a runaway of a small mesh within about ten seconds and leaves large CAD meshes

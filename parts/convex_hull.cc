@@ -235,7 +235,30 @@ ConvexHull ComputeConvexHull(const std::vector<Eigen::Vector3d>& points, double 
     for (const Vector3d& p : points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
     tolerance = std::max(1e-8 * (hi - lo).norm(), 1e-15);
   }
-  return Quickhull(points, tolerance).Run();
+  // Near-degenerate sets (many nearly coplanar points) can, at some tolerances, fold a
+  // face over points of the set; such a hull is rebuilt at twice the tolerance.
+  constexpr int kAttempts = 4;
+  constexpr double kAbove = 4.0;  // tolerances above a face that make a hull invalid
+  ConvexHull hull;
+  for (int attempt = 0; attempt < kAttempts; ++attempt, tolerance *= 2.0) {
+    hull = Quickhull(points, tolerance).Run();
+    bool valid = true;
+    for (const Eigen::Vector3i& t : hull.triangles) {
+      const Vector3d& a = hull.vertices[t[0]];
+      const Vector3d n = (hull.vertices[t[1]] - a).cross(hull.vertices[t[2]] - a);
+      const double len = n.norm();
+      if (!(len > 0.0)) continue;
+      for (const Vector3d& p : hull.vertices) {
+        if (n.dot(p - a) > kAbove * tolerance * len) {
+          valid = false;
+          break;
+        }
+      }
+      if (!valid) break;
+    }
+    if (valid) break;
+  }
+  return hull;
 }
 
 double ConvexHullVolume(const ConvexHull& hull) {

@@ -26,7 +26,9 @@ constexpr std::uint32_t kFormatVersion = 3;
 // 4: the hull-to-piece distance bounded from the certified concavity where that suffices
 //    (its fidelity figure and the work spent change; a mesh stopped by its budget gets
 //    other pieces).
-constexpr std::uint64_t kAlgorithmVersion = 4;
+// 5: cut sides always closed (cross-section points joined, sliver faces kept with their
+//    neighbours, caps completed), cuts checked by their edges, canonical frame by default.
+constexpr std::uint64_t kAlgorithmVersion = 5;
 
 // A second, independent hash: splitmix64 finalizer chained over 8-byte words.
 struct MixHash {

@@ -99,8 +99,35 @@ std::vector<Vector3i> TriangulatePlanar(const std::vector<Vector3d>& pool,
     const int lb = local_index(b);
     local_edges.emplace_back(la, lb);
   }
+  std::vector<Vector3i> local_triangles = TriangulateLoops(p2, TraceLoops(p2, local_edges));
+  // The triangles must have exactly the boundary's edges as their boundary. Loops the
+  // triangulation leaves out (near-degenerate: a sliver loop taken for a hole inside no
+  // boundary, a hole with no visible bridge) leave edges unmatched: those edges form
+  // loops again, and each is closed by a fan from its first vertex, which has exactly its
+  // edges as its boundary whatever its shape.
+  std::unordered_map<std::uint64_t, int> residual;  // net count of a -> b, keyed a < b
+  auto add = [&](int a, int b, int count) {
+    if (a > b) std::swap(a, b), count = -count;
+    residual[DirectedEdgeKey(a, b)] += count;
+  };
+  for (const auto& [a, b] : local_edges) add(a, b, 1);
+  for (const Vector3i& t : local_triangles) {
+    for (int k = 0; k < 3; ++k) add(t[k], t[(k + 1) % 3], -1);
+  }
+  std::vector<std::pair<int, int>> missing;
+  for (const auto& [a, b] : local_edges) {  // in the boundary's order, for determinism
+    const int lo = std::min(a, b), hi = std::max(a, b);
+    int& r = residual[DirectedEdgeKey(lo, hi)];
+    for (; r > 0; --r) missing.emplace_back(lo, hi);
+    for (; r < 0; ++r) missing.emplace_back(hi, lo);
+  }
+  for (const std::vector<int>& loop : TraceLoops(p2, missing)) {
+    for (std::size_t k = 1; k + 1 < loop.size(); ++k) {
+      local_triangles.emplace_back(loop[0], loop[k], loop[k + 1]);
+    }
+  }
   std::vector<Vector3i> triangles;
-  for (const Vector3i& t : TriangulateLoops(p2, TraceLoops(p2, local_edges))) {
+  for (const Vector3i& t : local_triangles) {
     triangles.emplace_back(global[t[0]], global[t[1]], global[t[2]]);
   }
   return triangles;
@@ -140,6 +167,68 @@ TriangleMesh AssembleSide(const std::vector<Vector3d>& pool, const std::vector<c
   return CompactMesh(pool, std::move(triangles));
 }
 
+// Points of a cross-section joined by an edge this many on-plane tolerances long or
+// shorter are one point: the cut points of the edges around a vertex just beyond the
+// on-plane tolerance lie that close to each other, and kept apart they make needle
+// triangles whose planes tilt (and hull faces with them).
+constexpr double kWeldFactor = 100.0;
+
+// Collapses the short edges of the cross-section (between vertices on the plane and cut
+// points of one triangle), and drops the triangles this collapses, so that neither side
+// has two vertices at one place (which would leave the cap's loops touching themselves
+// through zero-length edges). An edge is short when it is at most `weld_m` long, or when
+// it joins a vertex v on the plane to the cut point of the opposite edge a-b of a sliver
+// triangle (v within `on_plane_m` of the segment a-b), whose cut point lies at v however
+// steeply the edge crosses the plane. Only points joined by an edge are joined, so two
+// parts of the surface that merely come close stay apart. Each set of joined points is
+// represented by its smallest index (vertices of the mesh before cut points).
+void WeldCrossSection(const TriangleMesh& mesh, const std::vector<int>& side,
+                      const std::unordered_map<std::uint64_t, int>& cuts, double on_plane_m,
+                      double weld_m, const std::vector<Vector3d>& pool,
+                      std::vector<Vector3i>& below, std::vector<Vector3i>& above) {
+  DisjointSets sets(pool.size());
+  bool joined = false;
+  for (const Vector3i& t : mesh.triangles) {
+    int points[3], count = 0, apex = -1, on_plane = 0;
+    for (int k = 0; k < 3; ++k) {
+      const int a = t[k], b = t[(k + 1) % 3];
+      if (side[a] == 0) points[count++] = a, apex = k, ++on_plane;
+      if (side[a] * side[b] < 0) {
+        points[count++] = cuts.at(DirectedEdgeKey(std::min(a, b), std::max(a, b)));
+      }
+    }
+    if (count != 2) continue;  // no cross-section segment, or a triangle in the plane
+    bool short_edge = (pool[points[0]] - pool[points[1]]).norm() <= weld_m;
+    if (!short_edge && on_plane == 1) {
+      // One vertex on the plane, the opposite edge cut: a sliver when its height is tiny.
+      const Vector3d& v = mesh.vertices[t[apex]];
+      const Vector3d& a = mesh.vertices[t[(apex + 1) % 3]];
+      const Vector3d ab = mesh.vertices[t[(apex + 2) % 3]] - a;
+      const double length2 = ab.squaredNorm();
+      if (length2 > 0.0) {
+        const Vector3d av = v - a;
+        const double height2 = av.squaredNorm() - std::pow(av.dot(ab), 2) / length2;
+        short_edge = height2 <= on_plane_m * on_plane_m;
+      }
+    }
+    if (short_edge) {
+      sets.Join(points[0], points[1]);
+      joined = true;
+    }
+  }
+  if (!joined) return;
+  for (std::vector<Vector3i>* triangles : {&below, &above}) {
+    std::vector<Vector3i> kept;
+    kept.reserve(triangles->size());
+    for (const Vector3i& t : *triangles) {
+      const Vector3i w(static_cast<int>(sets.Find(t[0])), static_cast<int>(sets.Find(t[1])),
+                       static_cast<int>(sets.Find(t[2])));
+      if (w[0] != w[1] && w[1] != w[2] && w[2] != w[0]) kept.push_back(w);
+    }
+    *triangles = std::move(kept);
+  }
+}
+
 }  // namespace
 
 ClipResult ClipMesh(const TriangleMesh& mesh, const Plane& plane, double on_plane_tolerance_m) {
@@ -168,13 +257,11 @@ ClipResult ClipMesh(const TriangleMesh& mesh, const Plane& plane, double on_plan
   for (const Vector3i& t : mesh.triangles) {
     const int s0 = side[t[0]], s1 = side[t[1]], s2 = side[t[2]];
     const int lo = std::min({s0, s1, s2}), hi = std::max({s0, s1, s2});
-    if (lo == 0 && hi == 0) {
-      // In the plane: it bounds the side its outward normal points away from.
-      const Vector3d normal = (mesh.vertices[t[1]] - mesh.vertices[t[0]])
-                                  .cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]);
-      (normal.dot(plane.normal) > 0.0 ? below : above).push_back(t);
-      continue;
-    }
+    // A triangle in the plane is left out: each side's cap covers the cross-section its
+    // other triangles bound, including the faces in the plane that bounded it (slivers in
+    // the plane, whose normal says nothing reliable, and faces that earlier caps left
+    // back to back never reach a side).
+    if (lo == 0 && hi == 0) continue;
     if (lo >= 0) {
       above.push_back(t);
       continue;
@@ -199,6 +286,8 @@ ClipResult ClipMesh(const TriangleMesh& mesh, const Plane& plane, double on_plan
     for (int k = 1; k + 1 < na; ++k)
       above.emplace_back(poly_above[0], poly_above[k], poly_above[k + 1]);
   }
+  WeldCrossSection(mesh, side, cuts, on_plane_tolerance_m, kWeldFactor * on_plane_tolerance_m, pool,
+                   below, above);
   ClipResult result;
   result.below = AssembleSide(pool, on_plane, std::move(below), plane.normal);
   result.above = AssembleSide(pool, on_plane, std::move(above), -plane.normal);

@@ -26,8 +26,13 @@ struct ClipResult {
 /// Splits the closed, outward-oriented `mesh` by `plane`. Vertices closer than
 /// `on_plane_tolerance_m` to the plane count as lying on it (so no sliver triangles are
 /// made next to them). Edges crossing the plane are split once (shared by both
-/// triangles), and each side's open boundary in the plane is closed with a cap
-/// triangulated from its loops, holes included. Each side is closed when the input is
+/// triangles); points of the cross-section joined by an edge of at most 100 times the
+/// tolerance, or by an edge of a sliver triangle (its height within the tolerance), are
+/// one vertex (the triangles that collapses are dropped), so no side has two vertices at
+/// one place. Triangles in the plane are left out: each side's open boundary in the plane is
+/// closed with a cap triangulated afresh from its loops, holes included (covering the
+/// faces in the plane that bounded that side); loops the triangulation cannot place
+/// (near-degenerate ones) are closed by a fan. Each side is closed when the input is
 /// (every directed edge matched by its reverse).
 ClipResult ClipMesh(const TriangleMesh& mesh, const Plane& plane, double on_plane_tolerance_m);
 

@@ -3,10 +3,14 @@
 // Counters: pieces, volume error (%), certified concavity and sampled hull excess (mm).
 // RealParts/...: every IndustReal gear and ASAP beam part at the default threshold, in the
 // part frame as given (canonical:0, the default) and in the canonical frame (canonical:1);
-// AllParts/jobs:N: all of them through DecomposeEach.
+// AllParts/jobs:N: all of them through DecomposeEach. ShippedParts/...: every mesh of the
+// die-set and pendulum scenes (millimetres) the same two ways, and turned 15 degrees about
+// z (placed:1), which the canonical frame must not change.
 
 #include <benchmark/benchmark.h>
 
+#include <Eigen/Geometry>
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -15,6 +19,7 @@
 #include "parts/convex_decomposition.h"
 #include "parts/mesh_import.h"
 #include "parts/shapes.h"
+#include "tools/base/constants.h"
 
 namespace {
 
@@ -139,6 +144,51 @@ int main(int argc, char** argv) {
           })
           ->Unit(benchmark::kMillisecond)
           ->Iterations(1);
+    }
+  }
+  static std::vector<TriangleMesh> shipped_meshes;
+  std::vector<std::string> shipped_names;
+  for (const char* scene : {"die-set", "pendulum"}) {
+    const std::string dir = std::string(ASMV_SOURCE_DIR) + "/scenes/" + scene + "/meshes";
+    std::vector<std::filesystem::path> files;
+    for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+      if (entry.path().extension() == ".stl") files.push_back(entry.path());
+    }
+    std::sort(files.begin(), files.end());
+    for (const std::filesystem::path& file : files) {
+      asmv::parts::MeshImportOptions import;
+      import.scale = 1e-3;  // the scenes' meshes are in millimetres
+      shipped_meshes.push_back(asmv::parts::ImportMesh(file.string(), import).mesh);
+      shipped_names.push_back(std::string(scene) + "_" + file.stem().string());
+    }
+  }
+  for (std::size_t i = 0; i < shipped_meshes.size(); ++i) {
+    for (const bool canonical : {false, true}) {
+      for (const bool placed : {false, true}) {
+        benchmark::RegisterBenchmark(
+            ("ShippedParts/" + shipped_names[i] + "/canonical:" + (canonical ? "1" : "0") +
+             "/placed:" + (placed ? "1" : "0"))
+                .c_str(),
+            [i, canonical, placed](benchmark::State& s) {
+              DecompositionOptions options;
+              options.canonical_frame = canonical;
+              Eigen::Isometry3d X_QP = Eigen::Isometry3d::Identity();
+              if (placed) {
+                X_QP.linear() =
+                    Eigen::AngleAxisd(15.0 * asmv::kRadPerDeg, Eigen::Vector3d::UnitZ())
+                        .toRotationMatrix();
+              }
+              const TriangleMesh mesh = asmv::parts::TransformMesh(X_QP, shipped_meshes[i]);
+              Decomposition d;
+              for (auto _ : s) d = asmv::parts::Decompose(mesh, options);
+              s.counters["pieces"] = d.fidelity.piece_count;
+              s.counters["volume_error_pct"] = 100.0 * d.fidelity.volume_error;
+              s.counters["concavity_mm"] = 1e3 * d.fidelity.max_concavity_m;
+              s.counters["threshold_met"] = d.fidelity.threshold_met ? 1 : 0;
+            })
+            ->Unit(benchmark::kMillisecond)
+            ->Iterations(1);
+      }
     }
   }
   for (const int jobs : {1, 2}) {

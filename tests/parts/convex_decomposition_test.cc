@@ -526,10 +526,66 @@ TEST(ConvexDecompositionTest, RealPartAnywhereGivesTheSamePieceCount) {
   canonical.canonical_frame = true;
   std::vector<int> counts;
   for (const Eigen::Isometry3d& X : Placements()) {
-    counts.push_back(Decompose(TransformMesh(X, base), canonical).fidelity.piece_count);
+    const Decomposition d = Decompose(TransformMesh(X, base), canonical);
+    EXPECT_TRUE(d.fidelity.threshold_met);
+    counts.push_back(d.fidelity.piece_count);
   }
   std::printf("gear base pieces at four placements: %d %d %d %d\n", counts[0], counts[1], counts[2], counts[3]);
   EXPECT_THAT(counts, ::testing::Each(counts[0]));
+}
+
+// The placements issue 11 names: as given, turned 15 degrees about z, half a turn about x,
+// and moved (turned about a skew axis and translated by a few metres).
+std::vector<Eigen::Isometry3d> IssuePlacements() {
+  std::vector<Eigen::Isometry3d> poses(4, Eigen::Isometry3d::Identity());
+  poses[1].linear() = Eigen::AngleAxisd(15.0 * M_PI / 180.0, Vector3d::UnitZ()).toRotationMatrix();
+  poses[2].linear() = Eigen::AngleAxisd(M_PI, Vector3d::UnitX()).toRotationMatrix();
+  poses[3] = Placements()[3];
+  return poses;
+}
+
+// The same piece count and hull volume at every placement, and the threshold met.
+void ExpectPlacementIndependent(const TriangleMesh& mesh, const std::string& name) {
+  constexpr double kVolumeRounding = 1e-9;  // relative: rounding of moved coordinates
+  DecompositionOptions options = NoCache();
+  options.mesh_name = name;
+  std::vector<Decomposition> results;
+  for (const Eigen::Isometry3d& X_QP : IssuePlacements()) {
+    results.push_back(Decompose(TransformMesh(X_QP, mesh), options));
+  }
+  std::printf("%s pieces at four placements:", name.c_str());
+  for (const Decomposition& d : results) std::printf(" %d", d.fidelity.piece_count);
+  std::printf("\n");
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    EXPECT_TRUE(results[i].fidelity.threshold_met) << name << " placement " << i;
+    EXPECT_LT(std::abs(results[i].fidelity.volume_error), kVolumeTarget) << name;
+    EXPECT_EQ(results[i].fidelity.piece_count, results[0].fidelity.piece_count)
+        << name << " placement " << i;
+    EXPECT_NEAR(results[i].fidelity.hull_volume_m3, results[0].fidelity.hull_volume_m3,
+                kVolumeRounding * results[0].fidelity.hull_volume_m3)
+        << name << " placement " << i;
+  }
+}
+
+// The die-set punch (a 48-gon shaft under a 48-gon head): with cuts whose sides were left
+// open it gave 27, 88 (15 degrees about z) or 17 pieces (canonical frame), the last two
+// missing the threshold.
+TEST(ConvexDecompositionTest, PunchAnywhereGivesTheSamePiecesAndMeetsTheThreshold) {
+  MeshImportOptions import;
+  import.scale = 1e-3;
+  ExpectPlacementIndependent(
+      ImportMesh(testing::SourceDir() + "/scenes/die-set/meshes/punch.stl", import).mesh,
+      "punch.stl");
+}
+
+// A round part of 1,176 triangles like the issue's CAD parts: a flanged bushing (bore
+// 10 mm, sleeve 16 mm, flange 30 mm x 3 mm, 12 mm long), 6 profile edges of 98 segments,
+// each a band of 2 x 98 triangles.
+TEST(ConvexDecompositionTest, RoundPartAnywhereGivesTheSamePiecesAndMeetsTheThreshold) {
+  const TriangleMesh bushing = MakeRevolvedProfile(
+      {{0.005, 0}, {0.015, 0}, {0.015, 0.003}, {0.008, 0.003}, {0.008, 0.012}, {0.005, 0.012}}, 98);
+  ASSERT_EQ(bushing.triangles.size(), 1176u);
+  ExpectPlacementIndependent(bushing, "bushing");
 }
 
 TEST(ConvexDecompositionTest, OneOrTwoJobsGiveTheSameBits) {
@@ -561,11 +617,13 @@ TEST(ConvexDecompositionTest, RelativeThresholdFollowsThePartsSize) {
   const Decomposition small = Decompose(Bracket(), relative);
   const Decomposition large = Decompose(TransformMesh(scale, Bracket()), relative);
   EXPECT_EQ(small.fidelity.piece_count, large.fidelity.piece_count);
-  // 1% of the largest side (40 mm, 400 mm); resolution a tenth of it (the default ratio).
-  constexpr double kRounding_m = 1e-15;
-  EXPECT_NEAR(small.fidelity.threshold_m, 0.4e-3, kRounding_m);
-  EXPECT_NEAR(large.fidelity.threshold_m, 4e-3, 10 * kRounding_m);
-  EXPECT_NEAR(small.fidelity.resolution_m, 0.04e-3, kRounding_m);
+  // 1% of the largest side (40 mm, 400 mm) measured in the canonical frame, whose axes and
+  // grid round the coordinates by about 1e-9 of the size; resolution a tenth of it (the
+  // default ratio).
+  constexpr double kCanonicalRounding = 1e-9;  // relative
+  EXPECT_NEAR(small.fidelity.threshold_m, 0.4e-3, kCanonicalRounding * 0.4e-3);
+  EXPECT_NEAR(large.fidelity.threshold_m, 4e-3, kCanonicalRounding * 4e-3);
+  EXPECT_NEAR(small.fidelity.resolution_m, 0.04e-3, kCanonicalRounding * 0.04e-3);
   DecompositionOptions bad = NoCache();
   bad.max_concavity_fraction = 1.5;
   EXPECT_THROW(Decompose(Bracket(), bad), Error);
@@ -607,7 +665,7 @@ TEST(ConvexDecompositionTest, CacheKeyHasEveryOptionThatChangesTheResult) {
   for (const std::function<void(DecompositionOptions&)>& change :
        std::vector<std::function<void(DecompositionOptions&)>>{
            [](DecompositionOptions& o) { o.max_concavity_fraction = 0.01; },
-           [](DecompositionOptions& o) { o.canonical_frame = true; },
+           [](DecompositionOptions& o) { o.canonical_frame = false; },
            [](DecompositionOptions& o) { o.max_work = 1000; },
            [](DecompositionOptions& o) { o.max_pieces = 3; },
            [](DecompositionOptions& o) { o.reflex_edge_candidates = 2; },

@@ -118,5 +118,32 @@ TEST(MeshClipTest, PlaneThroughAShoulderFaceGivesTwoClosedSteps) {
   }
 }
 
+// A 10 mm cube whose wall y = 0 passes through the midpoint M of its vertical edge A-B,
+// with the sliver triangle (A, M, B) (zero area) closing it against the wall x = 0, which
+// uses A-B itself. Cut at M's height, the cut point of A-B falls on M: kept apart, the two
+// are one place held by two vertices, and the caps' loops touch themselves there.
+TEST(MeshClipTest, SliverAcrossThePlaneLeavesNoTwoVerticesAtOnePlace) {
+  const double s = 0.01;
+  TriangleMesh cube;
+  // 0 A, 1-3 bottom corners, 4 B (above A), 5-7 top corners, 8 M (midpoint of A-B).
+  cube.vertices = {{0, 0, 0}, {s, 0, 0}, {s, s, 0}, {0, s, 0}, {0, 0, s},
+                   {s, 0, s}, {s, s, s}, {0, s, s}, {0, 0, s / 2}};
+  cube.triangles = {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7}, {1, 2, 6},
+                    {1, 6, 5}, {3, 7, 6}, {3, 6, 2}, {0, 4, 7}, {0, 7, 3},
+                    {0, 1, 8}, {8, 1, 5}, {8, 5, 4}, {0, 8, 4}};
+  ExpectClosedAndOutward(cube);
+  const ClipResult clip = ClipMesh(cube, Plane{Vector3d::UnitZ(), s / 2}, kPlaneTolerance);
+  const double half = 0.5 * s * s * s;
+  for (const TriangleMesh* side : {&clip.below, &clip.above}) {
+    ExpectClosedAndOutward(*side);
+    EXPECT_NEAR(MeshVolume(*side), half, kVolumeRelTolerance * half);
+    for (std::size_t i = 0; i < side->vertices.size(); ++i) {
+      for (std::size_t j = i + 1; j < side->vertices.size(); ++j) {
+        EXPECT_NE(side->vertices[i], side->vertices[j]) << "vertices " << i << " and " << j;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace asmv::parts::internal
