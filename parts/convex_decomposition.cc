@@ -924,9 +924,43 @@ Eigen::Isometry3d CanonicalFrameOf(const TriangleMesh& mesh) {
     y = in_plane(u, x.cross(u));
     z = x.cross(y);
   }
+  // CAD parts have large flat faces whose normals are the natural cut directions, while a
+  // hole or a chamfer tilts the principal axes slightly off them (an ASAP beam post: 0.03
+  // degrees, 7 um across its 12.7 mm side), which makes every axis-aligned cut leave a
+  // sliver along a face. So each axis is turned onto the area-weighted mean normal of the
+  // faces within kSnapRad of it, when they cover kSnapAreaFraction of the surface: a
+  // property of the shape alone, so the frame stays independent of the placement.
+  constexpr double kSnapRad = 1.0 * kRadPerDeg;    // well under a chamfer or a draft angle
+  constexpr double kSnapAreaFraction = 0.05;       // a face that matters to the shape
+  double total_area = 0.0;
+  for (const Vector3i& t : mesh.triangles) {
+    total_area += (mesh.vertices[t[1]] - mesh.vertices[t[0]])
+                      .cross(mesh.vertices[t[2]] - mesh.vertices[t[0]])
+                      .norm();
+  }
+  // `e` turned onto its faces' normal, kept perpendicular to `keep_normal_to` (unit or zero).
+  auto snapped = [&](const Vector3d& e, const Vector3d& keep_normal_to) {
+    Vector3d sum = Vector3d::Zero();
+    double area = 0.0;
+    for (const Vector3i& t : mesh.triangles) {
+      const Vector3d n = (mesh.vertices[t[1]] - mesh.vertices[t[0]])
+                             .cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]);
+      const double length = n.norm();
+      if (!(length > 0.0)) continue;
+      const double c = e.dot(n) / length;
+      if (std::abs(c) < std::cos(kSnapRad)) continue;
+      sum += c > 0 ? n : Vector3d(-n);
+      area += length;
+    }
+    if (!(area >= kSnapAreaFraction * total_area)) return e;
+    sum -= keep_normal_to.dot(sum) * keep_normal_to;
+    return sum.norm() > 0.0 ? Vector3d(sum.normalized()) : e;
+  };
+  x = snapped(x.normalized(), Vector3d::Zero());
+  y = snapped((y - x.dot(y) * x).normalized(), x);
   Matrix3d R;
-  R.col(0) = x.normalized();
-  R.col(1) = y.normalized();
+  R.col(0) = x;
+  R.col(1) = y;
   R.col(2) = R.col(0).cross(R.col(1));
   X_PC.linear() = R;
   X_PC.translation() = p_PC;
