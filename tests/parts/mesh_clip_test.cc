@@ -19,6 +19,7 @@ using Eigen::Vector3d;
 
 constexpr double kVolumeRelTolerance = 1e-9;  // rounding of a few hundred tetrahedra
 constexpr double kPlaneTolerance = 1e-12;     // coplanarity of exactly built faces (m)
+constexpr double kMovedVolumeRelTolerance = 1e-7;  // moved coordinates rounded to 1e-16 m
 
 // Area of a regular n-gon of circumradius r: (n/2) r^2 sin(2 pi / n).
 double NGonArea(double r, int n) { return 0.5 * n * r * r * std::sin(2.0 * M_PI / n); }
@@ -143,6 +144,67 @@ TEST(MeshClipTest, SliverAcrossThePlaneLeavesNoTwoVerticesAtOnePlace) {
       }
     }
   }
+}
+
+// Cuts lying along faces of CAD-like prisms: the faces in the cut plane must end up on
+// the side they bound (each side's cap covers them), both sides closed, and the volumes
+// those of the prisms' two halves (areas of the profile's parts times the 10 mm depth).
+// Each case is checked as built and moved (turned about a skew axis and translated), where
+// the plane's vertices lie within the tolerance of it instead of exactly on it.
+struct FaceCut {
+  const char* name;
+  Polygon2d outline;
+  Plane plane;  // in the profile's frame (the prism along z from 0 to 10 mm)
+  double below_area_mm2, above_area_mm2;
+};
+
+void ExpectFaceCutClosed(const FaceCut& c) {
+  constexpr double kMovedPlaneTolerance = 1e-9;  // rounding of moved coordinates (m)
+  const TriangleMesh prism = MakeExtrusion(c.outline, {}, 0.01);
+  Eigen::Isometry3d X_QP = Eigen::Isometry3d::Identity();
+  for (const bool moved : {false, true}) {
+    if (moved) {
+      X_QP.linear() = Eigen::AngleAxisd(0.7, Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+      X_QP.translation() = Vector3d(0.3, -1.2, 2.5);
+    }
+    const Plane plane{X_QP.linear() * c.plane.normal,
+                      c.plane.offset + (X_QP.linear() * c.plane.normal).dot(X_QP.translation())};
+    const ClipResult clip = ClipMesh(TransformMesh(X_QP, prism), plane,
+                                     moved ? kMovedPlaneTolerance : kPlaneTolerance);
+    SCOPED_TRACE(std::string(c.name) + (moved ? ", moved" : ", as built"));
+    ExpectClosedAndOutward(clip.below);
+    ExpectClosedAndOutward(clip.above);
+    const double below = c.below_area_mm2 * 1e-6 * 0.01, above = c.above_area_mm2 * 1e-6 * 0.01;
+    EXPECT_NEAR(MeshVolume(clip.below), below, kMovedVolumeRelTolerance * below);
+    EXPECT_NEAR(MeshVolume(clip.above), above, kMovedVolumeRelTolerance * above);
+  }
+}
+
+// An L-shaped step (20 x 10 mm foot, 10 x 10 mm riser on its left half): cut along the
+// step's tread (y = 10 mm, which the tread lies in), and along the riser's face (x = 10 mm).
+TEST(MeshClipTest, CutAlongTheFaceOfAStepClosesBothSides) {
+  const Polygon2d step = {{0, 0}, {0.02, 0}, {0.02, 0.01}, {0.01, 0.01}, {0.01, 0.02}, {0, 0.02}};
+  ExpectFaceCutClosed({"tread", step, Plane{Vector3d::UnitY(), 0.01}, 200, 100});
+  ExpectFaceCutClosed({"riser", step, Plane{Vector3d::UnitX(), 0.01}, 200, 100});
+}
+
+// A 30 x 20 mm block with a 10 mm wide, 10 mm deep slot from its top: cut along the slot's
+// floor (y = 10 mm), the floor in the plane between the two prongs; and along a slot wall.
+TEST(MeshClipTest, CutAlongTheFloorOfASlotClosesBothSides) {
+  const Polygon2d slot = {{0, 0},       {0.03, 0},    {0.03, 0.02}, {0.02, 0.02},
+                          {0.02, 0.01}, {0.01, 0.01}, {0.01, 0.02}, {0, 0.02}};
+  ExpectFaceCutClosed({"floor", slot, Plane{Vector3d::UnitY(), 0.01}, 300, 200});
+  ExpectFaceCutClosed({"wall", slot, Plane{Vector3d::UnitX(), 0.01}, 200, 300});
+}
+
+// Two slots whose floors lie in one plane, with a tread of the outline in it too (a comb):
+// the cross-section is three strips and the faces in the plane are four.
+TEST(MeshClipTest, CutAlongSeveralCoplanarFacesClosesBothSides) {
+  const Polygon2d comb = {{0, 0},       {0.05, 0},    {0.05, 0.01}, {0.04, 0.01},
+                          {0.04, 0.02}, {0.03, 0.02}, {0.03, 0.01}, {0.02, 0.01},
+                          {0.02, 0.02}, {0.01, 0.02}, {0.01, 0.01}, {0, 0.01}};
+  // Below y = 10 mm: 50 x 10 mm; above: two 10 x 10 mm teeth.
+  ExpectFaceCutClosed({"comb", comb, Plane{Vector3d::UnitY(), 0.01}, 500, 200});
 }
 
 }  // namespace
