@@ -363,7 +363,9 @@ class Decomposer {
         budget_{options.max_work, 0},
         name_(std::move(name)),
         plane_tolerance_(std::max(1e-9 * diagonal, 1e-12)),
-        reflex_tolerance_(std::max(1e-9 * diagonal, 1e-12)) {}
+        reflex_tolerance_(std::max(1e-9 * diagonal, 1e-12)),
+        flat_tolerance_(std::max(
+            std::min(kFlatnessFactor * diagonal, options.concavity_resolution_m), plane_tolerance_)) {}
 
   Decomposition Run(const TriangleMesh& mesh) {
     Decomposition result;
@@ -379,7 +381,8 @@ class Decomposer {
       queue.pop_back();
       const ConvexHull hull = ComputeConvexHull(piece.mesh.vertices);
       const HullPlanes planes = PlanesOf(hull);
-      if (hull.triangles.empty() || FaceWidth(hull, planes) <= options_.concavity_resolution_m) {
+      if (hull.triangles.empty() || FaceWidth(hull, planes) <= options_.concavity_resolution_m ||
+          MeanThickness(piece.mesh) <= options_.concavity_resolution_m) {
         // A sliver: no usable volume, and all of it within the resolution of the surface.
         --open_count;
         ++result.fidelity.slivers_dropped;
@@ -475,6 +478,18 @@ class Decomposer {
       width = std::min(width, hi - lo);
     }
     return width;
+  }
+
+  // Twice the volume over the surface area: the thickness of a slab, and for a flake (two
+  // faces back to back, folded or not) how little lies between its faces.
+  static double MeanThickness(const TriangleMesh& mesh) {
+    double area = 0.0;
+    for (const Vector3i& t : mesh.triangles) {
+      area += 0.5 * (mesh.vertices[t[1]] - mesh.vertices[t[0]])
+                        .cross(mesh.vertices[t[2]] - mesh.vertices[t[0]])
+                        .norm();
+    }
+    return area > 0.0 ? 2.0 * internal::MeshVolume(mesh) / area : 0.0;
   }
 
   // Upper bound of the concavity without refinement (for pieces accepted over the
@@ -621,7 +636,7 @@ class Decomposer {
     auto evaluate = [&](std::size_t first) {
       for (std::size_t i = first; i < candidates.size(); ++i) {
         if (!budget_.Spend(static_cast<std::int64_t>(mesh.triangles.size()))) return;
-        const std::array<SideStats, 2> cut = MeasureCut(mesh, candidates[i], plane_tolerance_);
+        const std::array<SideStats, 2> cut = MeasureCut(mesh, candidates[i], flat_tolerance_);
         if (cut[0].volume <= min_side || cut[1].volume <= min_side) continue;
         double excess[2];
         for (int s = 0; s < 2; ++s) {
@@ -659,7 +674,8 @@ class Decomposer {
       }
       tried[best] = 1;
       internal::ClipResult clip =
-          internal::ClipMesh(mesh, candidates[valid[best].index], plane_tolerance_);
+          internal::ClipMesh(mesh, candidates[valid[best].index], flat_tolerance_,
+                             kWeldFactor * plane_tolerance_);
       if (clip.below.triangles.empty() || clip.above.triangles.empty()) continue;
       // Both sides must be closed (checked by their edges: an open side can still have
       // the right volume, and its later cuts fail) and add up to the piece's volume.
@@ -668,7 +684,7 @@ class Decomposer {
         continue;
       }
       const double v0 = internal::MeshVolume(clip.below), v1 = internal::MeshVolume(clip.above);
-      if (std::abs(v0 + v1 - volume) > 1e-6 * volume) {
+      if (std::abs(v0 + v1 - clip.volume_m3) > 1e-6 * volume) {
         log::Debug(name_ + ": skipped a cut whose cross-section could not be capped (volume " +
                    std::to_string(1e9 * volume) + " mm^3 -> " + std::to_string(1e9 * v0) + " + " +
                    std::to_string(1e9 * v1) + ")");
@@ -691,7 +707,7 @@ class Decomposer {
   // closed (as SidesClosed) with the same volume; otherwise leaves it as it is.
   void Simplify(TriangleMesh& side) const {
     TriangleMesh merged = side;
-    if (internal::MergeCoplanarFaces(merged, plane_tolerance_) == 0) return;
+    if (internal::MergeCoplanarFaces(merged, flat_tolerance_) == 0) return;
     const double before = internal::MeshVolume(side);
     if (!SidesClosed(merged, merged) ||
         !(std::abs(internal::MeshVolume(merged) - before) <= kMergeVolumeTolerance * before)) {
@@ -701,6 +717,17 @@ class Decomposer {
   }
 
   static constexpr double kTie = 1e-3;  // relative score difference treated as a tie
+  // Points of a cross-section joined by an edge this many plane tolerances long or shorter
+  // are one point (ClipMesh's weld_m): the cut points of the edges around a vertex just
+  // off the plane lie that close to each other, and kept apart they make needle triangles
+  // whose planes tilt (and hull faces with them).
+  static constexpr double kWeldFactor = 100.0;
+  // Flatness of CAD faces, relative to the part's size, with a margin of 10: a face of an
+  // exported part has its vertices up to about 1e-6 of the size off one plane (the ASAP
+  // beam's base: 10-100 nm on its 154 mm diagonal), so cuts take vertices within this of
+  // the plane as on it (moved onto it) and flat regions are merged within it. Capped at
+  // the resolution, below which the decomposition ignores the shape anyway.
+  static constexpr double kFlatnessFactor = 1e-5;
   // ExcessBound: the centre must be this many times deeper than the concavity bound (the
   // bound grows as concavity / depth; below this it is rarely under the threshold).
   static constexpr double kDeepFactor = 2.0;
@@ -717,6 +744,7 @@ class Decomposer {
   const std::string name_;
   const double plane_tolerance_;
   const double reflex_tolerance_;
+  const double flat_tolerance_;
 };
 
 void ValidateOptions(const DecompositionOptions& options, const std::string& name) {

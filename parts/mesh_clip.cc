@@ -99,33 +99,11 @@ std::vector<Vector3i> TriangulatePlanar(const std::vector<Vector3d>& pool,
     const int lb = local_index(b);
     local_edges.emplace_back(la, lb);
   }
-  std::vector<Vector3i> local_triangles = TriangulateLoops(p2, TraceLoops(p2, local_edges));
-  // The triangles must have exactly the boundary's edges as their boundary. Loops the
-  // triangulation leaves out (near-degenerate: a sliver loop taken for a hole inside no
-  // boundary, a hole with no visible bridge) leave edges unmatched: those edges form
-  // loops again, and each is closed by a fan from its first vertex, which has exactly its
-  // edges as its boundary whatever its shape.
-  std::unordered_map<std::uint64_t, int> residual;  // net count of a -> b, keyed a < b
-  auto add = [&](int a, int b, int count) {
-    if (a > b) std::swap(a, b), count = -count;
-    residual[DirectedEdgeKey(a, b)] += count;
-  };
-  for (const auto& [a, b] : local_edges) add(a, b, 1);
-  for (const Vector3i& t : local_triangles) {
-    for (int k = 0; k < 3; ++k) add(t[k], t[(k + 1) % 3], -1);
-  }
-  std::vector<std::pair<int, int>> missing;
-  for (const auto& [a, b] : local_edges) {  // in the boundary's order, for determinism
-    const int lo = std::min(a, b), hi = std::max(a, b);
-    int& r = residual[DirectedEdgeKey(lo, hi)];
-    for (; r > 0; --r) missing.emplace_back(lo, hi);
-    for (; r < 0; ++r) missing.emplace_back(hi, lo);
-  }
-  for (const std::vector<int>& loop : TraceLoops(p2, missing)) {
-    for (std::size_t k = 1; k + 1 < loop.size(); ++k) {
-      local_triangles.emplace_back(loop[0], loop[k], loop[k + 1]);
-    }
-  }
+  // Loops the triangulator cannot place (a loop of no area: the cross-section of a fin
+  // or of two faces back to back) are left out, so the side stays open and the
+  // decomposition takes another plane: covering them (e.g. by a fan) folds the cap over
+  // itself, which keeps the side closed but not a solid.
+  const std::vector<Vector3i> local_triangles = TriangulateLoops(p2, TraceLoops(p2, local_edges));
   std::vector<Vector3i> triangles;
   for (const Vector3i& t : local_triangles) {
     triangles.emplace_back(global[t[0]], global[t[1]], global[t[2]]);
@@ -166,12 +144,6 @@ TriangleMesh AssembleSide(const std::vector<Vector3d>& pool, const std::vector<c
   }
   return CompactMesh(pool, std::move(triangles));
 }
-
-// Points of a cross-section joined by an edge this many on-plane tolerances long or
-// shorter are one point: the cut points of the edges around a vertex just beyond the
-// on-plane tolerance lie that close to each other, and kept apart they make needle
-// triangles whose planes tilt (and hull faces with them).
-constexpr double kWeldFactor = 100.0;
 
 // Collapses the short edges of the cross-section (between vertices on the plane and cut
 // points of one triangle), and drops the triangles this collapses, so that neither side
@@ -231,7 +203,8 @@ void WeldCrossSection(const TriangleMesh& mesh, const std::vector<int>& side,
 
 }  // namespace
 
-ClipResult ClipMesh(const TriangleMesh& mesh, const Plane& plane, double on_plane_tolerance_m) {
+ClipResult ClipMesh(const TriangleMesh& mesh, const Plane& plane, double on_plane_tolerance_m,
+                    double weld_m) {
   const int n = static_cast<int>(mesh.vertices.size());
   std::vector<double> s(n);
   std::vector<int> side(n);
@@ -239,9 +212,14 @@ ClipResult ClipMesh(const TriangleMesh& mesh, const Plane& plane, double on_plan
     s[i] = plane.normal.dot(mesh.vertices[i]) - plane.offset;
     side[i] = std::abs(s[i]) <= on_plane_tolerance_m ? 0 : (s[i] < 0.0 ? -1 : 1);
   }
+  // Vertices on the plane are moved onto it, so that both caps are flat and the sides'
+  // volumes add up to that of the mesh so moved (ClipResult::volume_m3).
   std::vector<Vector3d> pool = mesh.vertices;
   std::vector<char> on_plane(n);
-  for (int i = 0; i < n; ++i) on_plane[i] = side[i] == 0;
+  for (int i = 0; i < n; ++i) {
+    on_plane[i] = side[i] == 0;
+    if (on_plane[i]) pool[i] -= s[i] * plane.normal;
+  }
   std::unordered_map<std::uint64_t, int> cuts;
   auto cut_point = [&](int a, int b) {
     if (a > b) std::swap(a, b);  // the same point whichever triangle asks first
@@ -286,9 +264,13 @@ ClipResult ClipMesh(const TriangleMesh& mesh, const Plane& plane, double on_plan
     for (int k = 1; k + 1 < na; ++k)
       above.emplace_back(poly_above[0], poly_above[k], poly_above[k + 1]);
   }
-  WeldCrossSection(mesh, side, cuts, on_plane_tolerance_m, kWeldFactor * on_plane_tolerance_m, pool,
-                   below, above);
+  WeldCrossSection(mesh, side, cuts, on_plane_tolerance_m, weld_m, pool, below, above);
   ClipResult result;
+  double six_volume = 0.0;
+  for (const Vector3i& t : mesh.triangles) {
+    six_volume += pool[t[0]].dot(pool[t[1]].cross(pool[t[2]]));
+  }
+  result.volume_m3 = six_volume / 6.0;
   result.below = AssembleSide(pool, on_plane, std::move(below), plane.normal);
   result.above = AssembleSide(pool, on_plane, std::move(above), -plane.normal);
   return result;

@@ -21,20 +21,26 @@ struct Plane {
 struct ClipResult {
   TriangleMesh below;
   TriangleMesh above;
+  /// Volume of the mesh with its vertices on the plane moved onto it (m^3): what the two
+  /// sides' volumes add up to.
+  double volume_m3 = 0.0;
 };
 
 /// Splits the closed, outward-oriented `mesh` by `plane`. Vertices closer than
-/// `on_plane_tolerance_m` to the plane count as lying on it (so no sliver triangles are
-/// made next to them). Edges crossing the plane are split once (shared by both
-/// triangles); points of the cross-section joined by an edge of at most 100 times the
-/// tolerance, or by an edge of a sliver triangle (its height within the tolerance), are
-/// one vertex (the triangles that collapses are dropped), so no side has two vertices at
-/// one place. Triangles in the plane are left out: each side's open boundary in the plane is
-/// closed with a cap triangulated afresh from its loops, holes included (covering the
-/// faces in the plane that bounded that side); loops the triangulation cannot place
-/// (near-degenerate ones) are closed by a fan. Each side is closed when the input is
-/// (every directed edge matched by its reverse).
-ClipResult ClipMesh(const TriangleMesh& mesh, const Plane& plane, double on_plane_tolerance_m);
+/// `on_plane_tolerance_m` to the plane count as lying on it and are moved onto it (so no
+/// sliver triangles are made next to them, and both caps are flat; ClipResult::volume_m3
+/// is the volume of the mesh so moved). Edges crossing the plane are split once (shared
+/// by both triangles); points of the cross-section joined by an edge of at most `weld_m`,
+/// or by an edge of a sliver triangle (its height within the tolerance), are one vertex
+/// (the triangles that collapses are dropped), so no side has two vertices at one place.
+/// Triangles in the plane are left out: each side's open boundary in the plane is closed
+/// with a cap triangulated afresh from its loops, holes included (covering the faces in
+/// the plane that bounded that side). Each side is closed when the input is (every
+/// directed edge matched by its reverse), except where a loop of the cross-section has no
+/// area (a fin, or two faces back to back): the triangulator leaves such a loop out and
+/// the side is open there, for the caller to notice.
+ClipResult ClipMesh(const TriangleMesh& mesh, const Plane& plane, double on_plane_tolerance_m,
+                    double weld_m);
 
 /// Re-triangulates the flat regions of the closed mesh (connected triangles within
 /// `tolerance_m` of one plane, facing the same way) that contain a vertex no other face

@@ -34,7 +34,7 @@ void ExpectClosedAndOutward(const TriangleMesh& mesh) {
 TEST(MeshClipTest, TubeCutAcrossItsAxisGivesTwoClosedTubes) {
   const int n = 32;
   const TriangleMesh tube = MakeTube(0.005, 0.01, 0.04, n);  // z from -0.02 to 0.02
-  const ClipResult clip = ClipMesh(tube, Plane{Vector3d::UnitZ(), 0.005}, 1e-12);
+  const ClipResult clip = ClipMesh(tube, Plane{Vector3d::UnitZ(), 0.005}, 1e-12, 100 * 1e-12);
   ExpectClosedAndOutward(clip.below);
   ExpectClosedAndOutward(clip.above);
   const double ring = NGonArea(0.01, n) - NGonArea(0.005, n);
@@ -82,7 +82,7 @@ TEST(MeshClipTest, RepeatedCutsStayClosedAndSmallAfterMerging) {
   for (int cut = 0; cut < 6; ++cut) {
     const double angle = 0.3 * cut;
     const Vector3d normal = Vector3d(std::cos(angle), std::sin(angle), 0.2).normalized();
-    const ClipResult clip = ClipMesh(piece, Plane{normal, 0.0005 * cut}, 1e-12);
+    const ClipResult clip = ClipMesh(piece, Plane{normal, 0.0005 * cut}, 1e-12, 100 * 1e-12);
     piece = clip.below;
     kept = MeshVolume(piece);
     MergeCoplanarFaces(piece, 1e-12);
@@ -109,7 +109,7 @@ TEST(MeshClipTest, PlaneThroughAShoulderFaceGivesTwoClosedSteps) {
     Eigen::Isometry3d X_QP = Eigen::Isometry3d::Identity();
     X_QP.linear() = Vector3d(1.0, up, up).asDiagonal();
     const ClipResult clip =
-        ClipMesh(TransformMesh(X_QP, punch), Plane{Vector3d::UnitZ(), up * 0.06}, 1e-10);
+        ClipMesh(TransformMesh(X_QP, punch), Plane{Vector3d::UnitZ(), up * 0.06}, 1e-10, 100 * 1e-10);
     ExpectClosedAndOutward(clip.below);
     ExpectClosedAndOutward(clip.above);
     const TriangleMesh& shaft_side = up > 0.0 ? clip.below : clip.above;
@@ -133,7 +133,7 @@ TEST(MeshClipTest, SliverAcrossThePlaneLeavesNoTwoVerticesAtOnePlace) {
                     {1, 6, 5}, {3, 7, 6}, {3, 6, 2}, {0, 4, 7}, {0, 7, 3},
                     {0, 1, 8}, {8, 1, 5}, {8, 5, 4}, {0, 8, 4}};
   ExpectClosedAndOutward(cube);
-  const ClipResult clip = ClipMesh(cube, Plane{Vector3d::UnitZ(), s / 2}, kPlaneTolerance);
+  const ClipResult clip = ClipMesh(cube, Plane{Vector3d::UnitZ(), s / 2}, kPlaneTolerance, 100 * kPlaneTolerance);
   const double half = 0.5 * s * s * s;
   for (const TriangleMesh* side : {&clip.below, &clip.above}) {
     ExpectClosedAndOutward(*side);
@@ -169,8 +169,8 @@ void ExpectFaceCutClosed(const FaceCut& c) {
     }
     const Plane plane{X_QP.linear() * c.plane.normal,
                       c.plane.offset + (X_QP.linear() * c.plane.normal).dot(X_QP.translation())};
-    const ClipResult clip = ClipMesh(TransformMesh(X_QP, prism), plane,
-                                     moved ? kMovedPlaneTolerance : kPlaneTolerance);
+    const double tolerance = moved ? kMovedPlaneTolerance : kPlaneTolerance;
+    const ClipResult clip = ClipMesh(TransformMesh(X_QP, prism), plane, tolerance, 100 * tolerance);
     SCOPED_TRACE(std::string(c.name) + (moved ? ", moved" : ", as built"));
     ExpectClosedAndOutward(clip.below);
     ExpectClosedAndOutward(clip.above);
@@ -205,6 +205,27 @@ TEST(MeshClipTest, CutAlongSeveralCoplanarFacesClosesBothSides) {
                           {0.02, 0.02}, {0.01, 0.02}, {0.01, 0.01}, {0, 0.01}};
   // Below y = 10 mm: 50 x 10 mm; above: two 10 x 10 mm teeth.
   ExpectFaceCutClosed({"comb", comb, Plane{Vector3d::UnitY(), 0.01}, 500, 200});
+}
+
+// A CAD face is flat only to its export's rounding: the slot's floor here lies 50 nm above
+// the plane of the cut (y = 10 mm). Within the flat tolerance (1 um) its vertices are on
+// the plane and moved onto it, so the prongs come out as the two 10 x 10 mm teeth they are
+// and the block as its 30 x 10 mm foot (taken as off the plane, they would keep a 50 nm
+// slab under the floor, one piece with the prongs). The sides add up to the moved mesh.
+TEST(MeshClipTest, FaceJustOffThePlaneIsTakenAsInIt) {
+  constexpr double kFlatTolerance = 1e-6;  // m: CAD flatness, as the decomposition uses
+  constexpr double kOff = 50e-9;           // m: the floor above the plane
+  const Polygon2d slot = {{0, 0},        {0.03, 0},           {0.03, 0.02}, {0.02, 0.02},
+                          {0.02, 0.01 + kOff}, {0.01, 0.01 + kOff}, {0.01, 0.02}, {0, 0.02}};
+  const ClipResult clip = ClipMesh(MakeExtrusion(slot, {}, 0.01), Plane{Vector3d::UnitY(), 0.01},
+                                   kFlatTolerance, kPlaneTolerance);
+  ExpectClosedAndOutward(clip.below);
+  ExpectClosedAndOutward(clip.above);
+  const double below = 300e-6 * 0.01, above = 200e-6 * 0.01;
+  EXPECT_NEAR(MeshVolume(clip.below), below, kMovedVolumeRelTolerance * below);
+  EXPECT_NEAR(MeshVolume(clip.above), above, kMovedVolumeRelTolerance * above);
+  EXPECT_NEAR(MeshVolume(clip.below) + MeshVolume(clip.above), clip.volume_m3,
+              kVolumeRelTolerance * clip.volume_m3);
 }
 
 }  // namespace

@@ -106,45 +106,28 @@ TEST(TeachAutoTest, AsapBeamIsTaughtBaseFirstThenPostsThenBeams) {
   EXPECT_EQ(counts->total(), 6);
   // Every grasp was checked for reach along its whole path: the arm reaches every sample.
   EXPECT_EQ(counts->unreachable, 0);
-  EXPECT_EQ(counts->diverged, 0);
   // By hand, the product stands in every one of these orders: each post stands on the table
   // through the base's seat (a 12.7 mm square foot, its centre of mass over it), and each beam
   // (76.2 mm long) sits centred on its post's top, its centre of mass over the post's axis,
-  // not a cantilever. Physics refutes the orders for reasons in the collision shapes, measured
-  // at the assembled poses (docs/physics.md, "Overlaps at the start"):
-  // - the base '6' misses its decomposition's concavity threshold (0.52% volume error, also
-  //   at a 0.2 mm threshold), and two of its pieces reach 0.55 and 1.20 mm into the mesh of
-  //   post '2' in the seat at the post's foot; the pieces of '6' and '2' overlap 1.855 mm
-  //   there (those of '6' and '3', 0.0002 mm). The settle pushes that apart from its first
-  //   step: post '2' moves 1.4 mm, the base tilts 1.4 degrees, and each of the 5
-  //   sequences that places '2' before the beam '1' is unstable where '2' is placed.
-  //   A base held fixed would not stand it either: with the base 1000 times as heavy, '2' is
-  //   pushed 2.9 mm in the first step.
-  // - the beam '1' stops at its decomposition's work budget (7.1% volume error), and its
-  //   pieces reach 5.99 mm into the mesh of post '3' at the assembled pose: the one sequence
-  //   that places '1' before '2' (6 3 1 2 0) is blocked placing '1', by '3'.
-  // Snapping is exact (each part released 0.015 um and 1e-6 degree from its assembled pose),
-  // and exact contacts are not pushed (overlaps of 0.0002-0.0003 mm, under the 1 um slop).
+  // not a cantilever. Physics refutes them all at their first post, for a reason in the
+  // collision shapes (docs/physics.md, "Overlaps at the start"): the beams (17 and 18 pieces)
+  // and posts (13 and 14) now meet their decompositions' threshold, but the base '6' does not
+  // (669 pieces, 0.04% volume error, 0.88 mm certified concavity; cuts along its CAD faces,
+  // which lie up to 0.1 um off one plane, leave flakes and pieces that cannot be split), and
+  // settling the first post in its seat, with no piece overlapping deeper than 0.05 mm (the
+  // cause would name it), raises the mechanical energy 3-4% over its limit (0.0461 J placing
+  // '3', 0.0464 J placing '2', limit 0.0447 J): each of the 6 orders diverges at step 1.
   EXPECT_EQ(counts->valid, 0);
-  EXPECT_EQ(counts->unstable, 5);
-  EXPECT_EQ(counts->blocked, 1);
+  EXPECT_EQ(counts->diverged, 6);
   const std::regex row(R"(\n\d+\s+(\w+)\s+(\d+)\s+(\S+)\s+([^\n]*))");
   int rows = 0;
   for (std::sregex_iterator it(validate.out.begin(), validate.out.end(), row), end; it != end;
        ++it, ++rows) {
-    const std::string verdict = (*it)[1], part = (*it)[3], cause = (*it)[4];
-    if (verdict == "unstable") {
-      EXPECT_EQ(part, "2") << cause;
-      EXPECT_THAT(cause, HasSubstr(" mm deep in those of '")) << cause;
-      EXPECT_THAT(cause,
-                  ::testing::AnyOf(HasSubstr("'2' moved first"), HasSubstr("'6' moved first")));
-    } else {
-      EXPECT_EQ(verdict, "blocked");
-      EXPECT_EQ(part, "1");
-      EXPECT_THAT(cause, HasSubstr("1's taught path runs into 3"));
-      EXPECT_THAT(cause, HasSubstr("at their assembled poses the collision shapes of 1 reach"));
-      EXPECT_THAT(cause, HasSubstr("into the mesh of 3"));
-    }
+    const std::string verdict = (*it)[1], step = (*it)[2], part = (*it)[3], cause = (*it)[4];
+    EXPECT_EQ(verdict, "diverged") << cause;
+    EXPECT_EQ(step, "1") << cause;
+    EXPECT_THAT(part, ::testing::AnyOf("2", "3")) << cause;
+    EXPECT_THAT(cause, HasSubstr("the settling simulation diverged (mechanical energy grew to"));
   }
   EXPECT_EQ(rows, 6) << validate.out;
 }
