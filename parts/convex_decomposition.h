@@ -29,7 +29,13 @@
 // is flat or thinner than `concavity_resolution_m` across one of its faces (a sliver
 // left between two nearby cuts) is dropped, never returned: its whole body lies within
 // that distance of the neighbouring pieces' surface, and physics cannot use a flat hull.
-// The fidelity counts the dropped slivers and their volume. Everything is
+// So is a flake, a piece whose mean thickness (twice its volume over its surface area) is
+// under `concavity_resolution_m` (two faces nearly back to back, folded or not: it holds
+// less volume than a layer that thin over its surface). A cut takes the vertices within
+// the CAD flatness of its plane (1e-5 of the part's diagonal, at most
+// `concavity_resolution_m`: exported CAD faces lie up to about 1e-6 of the size off one
+// plane) as on the plane and moves them onto it, and a cut whose cross-section has a loop
+// of no area (a fin) is not taken. The fidelity counts the dropped slivers and their volume. Everything is
 // single-threaded and deterministic: same mesh and options, same pieces, bit for bit.
 //
 // Results can be cached on disk in a directory the caller names (none by default), keyed by

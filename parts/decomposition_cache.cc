@@ -26,8 +26,9 @@ constexpr std::uint32_t kFormatVersion = 3;
 // 4: the hull-to-piece distance bounded from the certified concavity where that suffices
 //    (its fidelity figure and the work spent change; a mesh stopped by its budget gets
 //    other pieces).
-// 5: cut sides always closed (cross-section points joined, sliver faces kept with their
-//    neighbours, caps completed), cuts checked by their edges, canonical frame by default.
+// 5: cut sides closed (cross-section points joined, faces in the plane covered by the
+//    caps), cuts checked by their edges, vertices within the CAD flatness taken as on the
+//    plane, flakes dropped, canonical frame (axes on large faces' normals) by default.
 constexpr std::uint64_t kAlgorithmVersion = 5;
 
 // A second, independent hash: splitmix64 finalizer chained over 8-byte words.
