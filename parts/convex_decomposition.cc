@@ -364,8 +364,8 @@ class Decomposer {
         name_(std::move(name)),
         plane_tolerance_(std::max(1e-9 * diagonal, 1e-12)),
         reflex_tolerance_(std::max(1e-9 * diagonal, 1e-12)),
-        flat_tolerance_(std::max(
-            std::min(kFlatnessFactor * diagonal, options.concavity_resolution_m), plane_tolerance_)) {}
+        flat_tolerance_(std::max(std::min(kFlatnessFactor * diagonal, options.concavity_resolution_m),
+                                 plane_tolerance_)) {}
 
   Decomposition Run(const TriangleMesh& mesh) {
     Decomposition result;

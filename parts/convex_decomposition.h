@@ -35,8 +35,8 @@
 // the CAD flatness of its plane (1e-5 of the part's diagonal, at most
 // `concavity_resolution_m`: exported CAD faces lie up to about 1e-6 of the size off one
 // plane) as on the plane and moves them onto it, and a cut whose cross-section has a loop
-// of no area (a fin) is not taken. The fidelity counts the dropped slivers and their volume. Everything is
-// single-threaded and deterministic: same mesh and options, same pieces, bit for bit.
+// of no area (a fin) is not taken. The fidelity counts the dropped slivers and their volume.
+// Everything is single-threaded and deterministic: same mesh and options, same pieces, bit for bit.
 //
 // Results can be cached on disk in a directory the caller names (none by default), keyed by
 // the mesh's bytes and the options that change the result; a second run loads them. A cache

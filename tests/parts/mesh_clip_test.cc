@@ -108,8 +108,8 @@ TEST(MeshClipTest, PlaneThroughAShoulderFaceGivesTwoClosedSteps) {
     // up = -1: turned half a turn about x (y and z negated), the shoulder at z = -60 mm.
     Eigen::Isometry3d X_QP = Eigen::Isometry3d::Identity();
     X_QP.linear() = Vector3d(1.0, up, up).asDiagonal();
-    const ClipResult clip =
-        ClipMesh(TransformMesh(X_QP, punch), Plane{Vector3d::UnitZ(), up * 0.06}, 1e-10, 100 * 1e-10);
+    const ClipResult clip = ClipMesh(TransformMesh(X_QP, punch),
+                                     Plane{Vector3d::UnitZ(), up * 0.06}, 1e-10, 100 * 1e-10);
     ExpectClosedAndOutward(clip.below);
     ExpectClosedAndOutward(clip.above);
     const TriangleMesh& shaft_side = up > 0.0 ? clip.below : clip.above;
@@ -133,7 +133,8 @@ TEST(MeshClipTest, SliverAcrossThePlaneLeavesNoTwoVerticesAtOnePlace) {
                     {1, 6, 5}, {3, 7, 6}, {3, 6, 2}, {0, 4, 7}, {0, 7, 3},
                     {0, 1, 8}, {8, 1, 5}, {8, 5, 4}, {0, 8, 4}};
   ExpectClosedAndOutward(cube);
-  const ClipResult clip = ClipMesh(cube, Plane{Vector3d::UnitZ(), s / 2}, kPlaneTolerance, 100 * kPlaneTolerance);
+  const ClipResult clip =
+      ClipMesh(cube, Plane{Vector3d::UnitZ(), s / 2}, kPlaneTolerance, 100 * kPlaneTolerance);
   const double half = 0.5 * s * s * s;
   for (const TriangleMesh* side : {&clip.below, &clip.above}) {
     ExpectClosedAndOutward(*side);
@@ -215,8 +216,9 @@ TEST(MeshClipTest, CutAlongSeveralCoplanarFacesClosesBothSides) {
 TEST(MeshClipTest, FaceJustOffThePlaneIsTakenAsInIt) {
   constexpr double kFlatTolerance = 1e-6;  // m: CAD flatness, as the decomposition uses
   constexpr double kOff = 50e-9;           // m: the floor above the plane
-  const Polygon2d slot = {{0, 0},        {0.03, 0},           {0.03, 0.02}, {0.02, 0.02},
-                          {0.02, 0.01 + kOff}, {0.01, 0.01 + kOff}, {0.01, 0.02}, {0, 0.02}};
+  const Polygon2d slot = {
+      {0, 0},       {0.03, 0}, {0.03, 0.02}, {0.02, 0.02}, {0.02, 0.01 + kOff}, {0.01, 0.01 + kOff},
+      {0.01, 0.02}, {0, 0.02}};
   const ClipResult clip = ClipMesh(MakeExtrusion(slot, {}, 0.01), Plane{Vector3d::UnitY(), 0.01},
                                    kFlatTolerance, kPlaneTolerance);
   ExpectClosedAndOutward(clip.below);
