@@ -704,16 +704,29 @@ class Decomposer {
   }
 
   // Merges the side's flat regions (earlier caps crossed by this cut) when that keeps it
-  // closed (as SidesClosed) with the same volume; otherwise leaves it as it is.
+  // closed (as SidesClosed) with its volume to within a layer of the CAD flatness over its
+  // surface (what moving its vertices by that much can change); otherwise leaves it as it
+  // is.
   void Simplify(TriangleMesh& side) const {
     TriangleMesh merged = side;
     if (internal::MergeCoplanarFaces(merged, flat_tolerance_) == 0) return;
     const double before = internal::MeshVolume(side);
+    const double allowed = std::max(kMergeVolumeTolerance * before, flat_tolerance_ * Area(side));
     if (!SidesClosed(merged, merged) ||
-        !(std::abs(internal::MeshVolume(merged) - before) <= kMergeVolumeTolerance * before)) {
+        !(std::abs(internal::MeshVolume(merged) - before) <= allowed)) {
       return;
     }
     side = std::move(merged);
+  }
+
+  static double Area(const TriangleMesh& mesh) {
+    double area = 0.0;
+    for (const Vector3i& t : mesh.triangles) {
+      area += 0.5 * (mesh.vertices[t[1]] - mesh.vertices[t[0]])
+                        .cross(mesh.vertices[t[2]] - mesh.vertices[t[0]])
+                        .norm();
+    }
+    return area;
   }
 
   static constexpr double kTie = 1e-3;  // relative score difference treated as a tie
