@@ -480,15 +480,21 @@ class Decomposer {
     return width;
   }
 
-  // Twice the volume over the surface area: the thickness of a slab, and for a flake (two
-  // faces back to back, folded or not) how little lies between its faces.
-  static double MeanThickness(const TriangleMesh& mesh) {
+  // Surface area of a mesh (m^2).
+  static double Area(const TriangleMesh& mesh) {
     double area = 0.0;
     for (const Vector3i& t : mesh.triangles) {
       area += 0.5 * (mesh.vertices[t[1]] - mesh.vertices[t[0]])
                         .cross(mesh.vertices[t[2]] - mesh.vertices[t[0]])
                         .norm();
     }
+    return area;
+  }
+
+  // Twice the volume over the surface area: the thickness of a slab, and for a flake (two
+  // faces back to back, folded or not) how little lies between its faces.
+  static double MeanThickness(const TriangleMesh& mesh) {
+    const double area = Area(mesh);
     return area > 0.0 ? 2.0 * internal::MeshVolume(mesh) / area : 0.0;
   }
 
@@ -717,16 +723,6 @@ class Decomposer {
       return;
     }
     side = std::move(merged);
-  }
-
-  static double Area(const TriangleMesh& mesh) {
-    double area = 0.0;
-    for (const Vector3i& t : mesh.triangles) {
-      area += 0.5 * (mesh.vertices[t[1]] - mesh.vertices[t[0]])
-                        .cross(mesh.vertices[t[2]] - mesh.vertices[t[0]])
-                        .norm();
-    }
-    return area;
   }
 
   static constexpr double kTie = 1e-3;  // relative score difference treated as a tie
