@@ -363,7 +363,9 @@ class Decomposer {
         budget_{options.max_work, 0},
         name_(std::move(name)),
         plane_tolerance_(std::max(1e-9 * diagonal, 1e-12)),
-        reflex_tolerance_(std::max(1e-9 * diagonal, 1e-12)) {}
+        reflex_tolerance_(std::max(1e-9 * diagonal, 1e-12)),
+        flat_tolerance_(std::max(std::min(kFlatnessFactor * diagonal, options.concavity_resolution_m),
+                                 plane_tolerance_)) {}
 
   Decomposition Run(const TriangleMesh& mesh) {
     Decomposition result;
@@ -379,7 +381,8 @@ class Decomposer {
       queue.pop_back();
       const ConvexHull hull = ComputeConvexHull(piece.mesh.vertices);
       const HullPlanes planes = PlanesOf(hull);
-      if (hull.triangles.empty() || FaceWidth(hull, planes) <= options_.concavity_resolution_m) {
+      if (hull.triangles.empty() || FaceWidth(hull, planes) <= options_.concavity_resolution_m ||
+          MeanThickness(piece.mesh) <= options_.concavity_resolution_m) {
         // A sliver: no usable volume, and all of it within the resolution of the surface.
         --open_count;
         ++result.fidelity.slivers_dropped;
@@ -475,6 +478,24 @@ class Decomposer {
       width = std::min(width, hi - lo);
     }
     return width;
+  }
+
+  // Surface area of a mesh (m^2).
+  static double Area(const TriangleMesh& mesh) {
+    double area = 0.0;
+    for (const Vector3i& t : mesh.triangles) {
+      area += 0.5 * (mesh.vertices[t[1]] - mesh.vertices[t[0]])
+                        .cross(mesh.vertices[t[2]] - mesh.vertices[t[0]])
+                        .norm();
+    }
+    return area;
+  }
+
+  // Twice the volume over the surface area: the thickness of a slab, and for a flake (two
+  // faces back to back, folded or not) how little lies between its faces.
+  static double MeanThickness(const TriangleMesh& mesh) {
+    const double area = Area(mesh);
+    return area > 0.0 ? 2.0 * internal::MeshVolume(mesh) / area : 0.0;
   }
 
   // Upper bound of the concavity without refinement (for pieces accepted over the
@@ -621,7 +642,7 @@ class Decomposer {
     auto evaluate = [&](std::size_t first) {
       for (std::size_t i = first; i < candidates.size(); ++i) {
         if (!budget_.Spend(static_cast<std::int64_t>(mesh.triangles.size()))) return;
-        const std::array<SideStats, 2> cut = MeasureCut(mesh, candidates[i], plane_tolerance_);
+        const std::array<SideStats, 2> cut = MeasureCut(mesh, candidates[i], flat_tolerance_);
         if (cut[0].volume <= min_side || cut[1].volume <= min_side) continue;
         double excess[2];
         for (int s = 0; s < 2; ++s) {
@@ -659,10 +680,17 @@ class Decomposer {
       }
       tried[best] = 1;
       internal::ClipResult clip =
-          internal::ClipMesh(mesh, candidates[valid[best].index], plane_tolerance_);
+          internal::ClipMesh(mesh, candidates[valid[best].index], flat_tolerance_,
+                             kWeldFactor * plane_tolerance_);
       if (clip.below.triangles.empty() || clip.above.triangles.empty()) continue;
+      // Both sides must be closed (checked by their edges: an open side can still have
+      // the right volume, and its later cuts fail) and add up to the piece's volume.
+      if (!SidesClosed(clip.below, clip.above)) {
+        log::Debug(name_ + ": skipped a cut that would leave a side with open edges");
+        continue;
+      }
       const double v0 = internal::MeshVolume(clip.below), v1 = internal::MeshVolume(clip.above);
-      if (std::abs(v0 + v1 - volume) > 1e-6 * volume) {
+      if (std::abs(v0 + v1 - clip.volume_m3) > 1e-6 * volume) {
         log::Debug(name_ + ": skipped a cut whose cross-section could not be capped (volume " +
                    std::to_string(1e9 * volume) + " mm^3 -> " + std::to_string(1e9 * v0) + " + " +
                    std::to_string(1e9 * v1) + ")");
@@ -676,20 +704,39 @@ class Decomposer {
     return false;
   }
 
+  // Whether both sides of a cut are closed: every directed edge matched by its reverse.
+  static bool SidesClosed(const TriangleMesh& below, const TriangleMesh& above) {
+    return OpenEdges(below).empty() && OpenEdges(above).empty();
+  }
+
   // Merges the side's flat regions (earlier caps crossed by this cut) when that keeps it
-  // closed with the same volume; otherwise leaves it as it is.
+  // closed (as SidesClosed) with its volume to within a layer of the CAD flatness over its
+  // surface (what moving its vertices by that much can change); otherwise leaves it as it
+  // is.
   void Simplify(TriangleMesh& side) const {
     TriangleMesh merged = side;
-    if (internal::MergeCoplanarFaces(merged, plane_tolerance_) == 0) return;
+    if (internal::MergeCoplanarFaces(merged, flat_tolerance_) == 0) return;
     const double before = internal::MeshVolume(side);
-    if (!OpenEdges(merged).empty() ||
-        !(std::abs(internal::MeshVolume(merged) - before) <= kMergeVolumeTolerance * before)) {
+    const double allowed = std::max(kMergeVolumeTolerance * before, flat_tolerance_ * Area(side));
+    if (!SidesClosed(merged, merged) ||
+        !(std::abs(internal::MeshVolume(merged) - before) <= allowed)) {
       return;
     }
     side = std::move(merged);
   }
 
   static constexpr double kTie = 1e-3;  // relative score difference treated as a tie
+  // Points of a cross-section joined by an edge this many plane tolerances long or shorter
+  // are one point (ClipMesh's weld_m): the cut points of the edges around a vertex just
+  // off the plane lie that close to each other, and kept apart they make needle triangles
+  // whose planes tilt (and hull faces with them).
+  static constexpr double kWeldFactor = 100.0;
+  // Flatness of CAD faces, relative to the part's size, with a margin of 10: a face of an
+  // exported part has its vertices up to about 1e-6 of the size off one plane (the ASAP
+  // beam's base: 10-100 nm on its 154 mm diagonal), so cuts take vertices within this of
+  // the plane as on it (moved onto it) and flat regions are merged within it. Capped at
+  // the resolution, below which the decomposition ignores the shape anyway.
+  static constexpr double kFlatnessFactor = 1e-5;
   // ExcessBound: the centre must be this many times deeper than the concavity bound (the
   // bound grows as concavity / depth; below this it is rarely under the threshold).
   static constexpr double kDeepFactor = 2.0;
@@ -706,6 +753,7 @@ class Decomposer {
   const std::string name_;
   const double plane_tolerance_;
   const double reflex_tolerance_;
+  const double flat_tolerance_;
 };
 
 void ValidateOptions(const DecompositionOptions& options, const std::string& name) {
@@ -913,9 +961,43 @@ Eigen::Isometry3d CanonicalFrameOf(const TriangleMesh& mesh) {
     y = in_plane(u, x.cross(u));
     z = x.cross(y);
   }
+  // CAD parts have large flat faces whose normals are the natural cut directions, while a
+  // hole or a chamfer tilts the principal axes slightly off them (an ASAP beam post: 0.03
+  // degrees, 7 um across its 12.7 mm side), which makes every axis-aligned cut leave a
+  // sliver along a face. So each axis is turned onto the area-weighted mean normal of the
+  // faces within kSnapRad of it, when they cover kSnapAreaFraction of the surface: a
+  // property of the shape alone, so the frame stays independent of the placement.
+  constexpr double kSnapRad = 1.0 * kRadPerDeg;    // well under a chamfer or a draft angle
+  constexpr double kSnapAreaFraction = 0.05;       // a face that matters to the shape
+  double total_area = 0.0;
+  for (const Vector3i& t : mesh.triangles) {
+    total_area += (mesh.vertices[t[1]] - mesh.vertices[t[0]])
+                      .cross(mesh.vertices[t[2]] - mesh.vertices[t[0]])
+                      .norm();
+  }
+  // `e` turned onto its faces' normal, kept perpendicular to `keep_normal_to` (unit or zero).
+  auto snapped = [&](const Vector3d& e, const Vector3d& keep_normal_to) {
+    Vector3d sum = Vector3d::Zero();
+    double area = 0.0;
+    for (const Vector3i& t : mesh.triangles) {
+      const Vector3d n = (mesh.vertices[t[1]] - mesh.vertices[t[0]])
+                             .cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]);
+      const double length = n.norm();
+      if (!(length > 0.0)) continue;
+      const double c = e.dot(n) / length;
+      if (std::abs(c) < std::cos(kSnapRad)) continue;
+      sum += c > 0 ? n : Vector3d(-n);
+      area += length;
+    }
+    if (!(area >= kSnapAreaFraction * total_area)) return e;
+    sum -= keep_normal_to.dot(sum) * keep_normal_to;
+    return sum.norm() > 0.0 ? Vector3d(sum.normalized()) : e;
+  };
+  x = snapped(x.normalized(), Vector3d::Zero());
+  y = snapped((y - x.dot(y) * x).normalized(), x);
   Matrix3d R;
-  R.col(0) = x.normalized();
-  R.col(1) = y.normalized();
+  R.col(0) = x;
+  R.col(1) = y;
   R.col(2) = R.col(0).cross(R.col(1));
   X_PC.linear() = R;
   X_PC.translation() = p_PC;
