@@ -27,10 +27,9 @@ asmv_add_test(mpi_validate_test SOURCES mpi_validate_test.cc LIBS nlohmann_json:
 if(ASMV_WITH_MPI)
   target_compile_definitions(mpi_validate_test PRIVATE ASMV_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()
-# The IndustReal gears test runs scene check --jobs 2 (about 5.4 minutes of decomposition
-# with a fresh cache), then teach, plan and validate (178 s with the pieces cached; 237 s in
-# the whole suite, where the gear tests before it have filled the cache): registered on its
-# own, with 2 processors and a timeout of 30 minutes, over three times what it takes alone.
+# The IndustReal gears test runs scene check --jobs 2 (decomposing the gears into a fresh
+# cache), then teach, plan and validate: about 100 s alone with a fresh cache, longer on
+# loaded cores. Registered on its own, with 2 processors and a timeout of 30 minutes.
 asmv_add_test(teach_command_test SOURCES teach_command_test.cc LIBS asmv::sim
               FILTER "-TeachAutoTest.IndustRealGearsAreTaughtBaseFirst")
 gtest_discover_tests(teach_command_test DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60

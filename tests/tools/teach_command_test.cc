@@ -139,9 +139,9 @@ TEST(TeachAutoTest, AsapBeamIsTaughtBaseFirstThenPostsThenBeams) {
 }
 
 // The IndustReal gear set, from its meshes with no hand edits. Teach auto sweeps each part
-// with its convex pieces, and decomposing the 15k-40k-triangle gears takes about 5.4 minutes
-// with --jobs 2 and a fresh cache (CI's): `scene check --jobs 2` decomposes them on two
-// threads into the cache the later commands read. CTest gives this test 2 processors and a
+// with its convex pieces, so `scene check --jobs 2` first decomposes the 15k-40k-triangle
+// gears on two threads into the cache the later commands read (CI's cache starts empty; the
+// whole test then takes about 100 s alone). CTest gives this test 2 processors and a
 // long timeout (tests/tools/CMakeLists.txt).
 TEST(TeachAutoTest, IndustRealGearsAreTaughtBaseFirst) {
   ASMV_REQUIRE_SHARED_DATA();
