@@ -805,7 +805,8 @@ TeachResult TeachAuto(const Scene& input, const TeachOptions& options) {
 
     // The grasp: the first candidate whose fingers are clear of the part itself at the
     // assembled pose and of the table and the parts inserted before along the whole path,
-    // and whose path the arm follows.
+    // and whose path the arm follows; those clear of every other part at the assembled pose
+    // first.
     std::set<ObstacleId> not_there;  // the parts inserted later
     for (int later = k; later < n; ++later)
       not_there.insert(obstacle[index_of.at(scene.parts[later].id)]);
@@ -841,7 +842,22 @@ TeachResult TeachAuto(const Scene& input, const TeachOptions& options) {
       }
       return fingers_of.at(opening_m);
     };
-    for (int c = 0; c < static_cast<int>(candidates.size()) && !chosen; ++c) {
+    // Another order may place any other part first: the candidates whose fingers, as plan and
+    // validate model them, are clear of every other part at its assembled pose are tried
+    // first (in their order), then the rest (in theirs).
+    const std::set<ObstacleId> self_and_table = {obstacle[p], table};
+    std::vector<bool> clear_of_all(candidates.size());
+    for (size_t c = 0; c < candidates.size(); ++c) {
+      clear_of_all[c] = world
+                            .Penetrations(fingers_at(candidates[c].width_m), candidates[c].X_WG,
+                                          self_and_table, sweep)
+                            .empty();
+    }
+    std::vector<int> ranked(candidates.size());
+    for (size_t c = 0; c < candidates.size(); ++c) ranked[c] = static_cast<int>(c);
+    std::stable_partition(ranked.begin(), ranked.end(), [&](int c) { return clear_of_all[c]; });
+    for (int r = 0; r < static_cast<int>(ranked.size()) && !chosen; ++r) {
+      const int c = ranked[r];
       const GraspCandidate& candidate = candidates[c];
       const BodyId fingers = fingers_at(candidate.width_m + 2 * kFingerLift_m);
       const Isometry3d X_PG = X_WP.inverse() * candidate.X_WG;
@@ -873,9 +889,10 @@ TeachResult TeachAuto(const Scene& input, const TeachOptions& options) {
                         candidate.width_m,
                         candidate.X_WG.linear().col(1),
                         candidate.X_WG.linear().col(2),
-                        c,
+                        r,
                         candidate.radius_m,
-                        {}};
+                        {},
+                        clear_of_all[c]};
       // Plan and validate sweep the fingers with their pads on the faces (on the part, which
       // they ignore), not kFingerLift_m off them: a grasp they pass too is preferred; the
       // first that only they refute (something within kFingerLift_m of a face) is kept in

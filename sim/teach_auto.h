@@ -6,7 +6,9 @@
 // the insertions. Each part is then grasped on a pair of parallel faces or across a cylinder
 // (parts/round_features.h) along a diameter, those candidates in that order, checked for
 // finger clearance and for reach by the robot's IK along its whole path; the first whose
-// fingers are also clear as plan and validate model them (the pads on the faces) is taken.
+// fingers are also clear as plan and validate model them (the pads on the faces) is taken,
+// those whose modelled fingers are clear of every other part at the assembled pose tried
+// first (any order may place another part before this one).
 // Each task's keyframes carry the grasp's finger opening. Keyframe format: docs/formats.md,
 // "Keyframe file".
 //
@@ -54,7 +56,9 @@ struct TaughtGrasp {
   double width_m = 0;                                      ///< between the two faces
   Eigen::Vector3d closing_W = Eigen::Vector3d::UnitY();    ///< TCP y at the assembled pose
   Eigen::Vector3d approach_W = -Eigen::Vector3d::UnitZ();  ///< TCP z at the assembled pose
-  int tried = 0;  ///< candidates refused before it, in the order of docs/cli.md
+  /// Candidates refused before it, in the order tried (docs/cli.md): those whose modelled
+  /// fingers are clear of every other part at its assembled pose first, then the rest.
+  int tried = 0;
   /// Across a round feature (an outward cylinder) of this radius, metres; 0: on a pair of
   /// parallel planar faces.
   double radius_m = 0;
@@ -62,6 +66,10 @@ struct TaughtGrasp {
   /// `width_m`, the pads on the part; KeyframeTask::finger_opening_m) meet along the path:
   /// taken when no candidate clear of that passed.
   std::string modelled_fingers_meet;
+  /// Whether the fingers as plan and validate model them, at the assembled pose, are clear of
+  /// every other part at its assembled pose (so that no order placing another part first
+  /// meets them there), not only of the parts inserted before it.
+  bool clear_of_every_part = false;
 };
 
 struct TeachResult {
@@ -76,7 +84,9 @@ struct TeachResult {
 };
 
 /// Teaches `scene` (every part with an assembled pose). Grasps are tried in the order of
-/// docs/cli.md ("asmv teach auto") and the first whose fingers are clear of the table, of the
+/// docs/cli.md ("asmv teach auto"), those whose fingers as plan and validate model them are
+/// clear of every other part at its assembled pose (TaughtGrasp::clear_of_every_part) first,
+/// and the first whose fingers are clear of the table, of the
 /// part and of the parts inserted before it along the whole path, and whose path the arm
 /// follows by nearest-solution IK (robots::FollowPath over the keyframe motion sampled at the
 /// keyframe rate, without hand noise), is taken; the first of those whose fingers as plan and

@@ -389,6 +389,41 @@ TEST(TeachAutoTest, TheFingersOpenAcrossARingClearThePostThroughIt) {
                                        "base"));
 }
 
+TEST(TeachAutoTest, AGraspClearOfAPartPlacedLaterIsPreferred) {
+  // A base plate (x -50..50, y -30..30, z 0..10 mm) with a low block A (x -20..0, y -15..15,
+  // z 10..30 mm) and a tall block B (x 5..25, y -15..15, z 10..70 mm) on it, 5 mm apart.
+  // B is highest, so it leaves first and is inserted last: base, A, B. A's first candidate
+  // from above closes on its x faces (30 x 20 = 600 mm^2 against the y faces' 20 x 20 =
+  // 400 mm^2): the TCP 8 mm below its top (40% of 20 mm), the fingertips clamped 2 mm above
+  // its bottom (z 12 mm), each finger 15 mm thick and 20 mm wide. The one on A's +x face
+  // spans x 0..15 mm, z 12..72 mm: 10 mm deep into B (from x = 5 mm), which only the order
+  // base, B, A has in place, so that grasp passes when only the parts before A count and
+  // validate then blocks that order placing A. Closing on A's y faces instead, the fingers
+  // span y 15..30 and -30..-15 mm at x -20..0 mm (the TCP over A's middle, x = -10 mm):
+  // 5 mm clear of B, 2 mm above the base. That one is taken, and both orders stand.
+  const std::string dir = testing::MakeTempDir();
+  parts::WriteBinaryStl(BoxAt({-50, -30, 0}, {100, 60, 10}), dir + "/base.stl");
+  parts::WriteBinaryStl(BoxAt({-20, -15, 10}, {20, 30, 20}), dir + "/low.stl");
+  parts::WriteBinaryStl(BoxAt({5, -15, 10}, {20, 30, 60}), dir + "/tall.stl");
+  const std::string scene = dir + "/scene.yaml";
+  const auto init = RunAsmv({"scene", "init", dir + "/base.stl", dir + "/low.stl",
+                             dir + "/tall.stl", "--assembled", "-o", scene});
+  ASSERT_EQ(init.exit_code, 0) << init.err;
+  const auto teach = RunAsmv({"teach", "auto", scene});
+  ASSERT_EQ(teach.exit_code, 0) << teach.err;
+  EXPECT_THAT(teach.out, HasSubstr(": base low tall\n"));
+  EXPECT_THAT(teach.out, ::testing::ContainsRegex("low: across 0.03 m, closing along \\[0, "
+                                                  "-?1, 0\\], approaching along \\[0, 0, "
+                                                  "-1\\] \\([0-9]+ candidates refused before "
+                                                  "it, the fingers clear of every other part\\)"));
+  const auto plan = RunAsmv({"plan", scene});
+  ASSERT_EQ(plan.exit_code, 0) << plan.out << plan.err;
+  EXPECT_THAT(plan.out, HasSubstr("feasible sequences: 2\n"));
+  const auto validate = RunAsmv({"validate", scene, "--all"});
+  ASSERT_EQ(validate.exit_code, 0) << validate.out << validate.err;
+  EXPECT_THAT(validate.out, HasSubstr("all feasible sequences: 2 valid, 0 unreachable, 0 blocked"));
+}
+
 TEST(TeachAutoTest, APartWithNoGraspIsNamedWithWhatWasTried) {
   // A disc of radius 100 mm, 10 mm thick, alone on the table: its one pair of planar faces
   // (top and bottom, 10 mm apart) is not square to an approach from above, and from the side

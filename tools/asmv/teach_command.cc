@@ -59,18 +59,21 @@ void RunTeachAuto(const TeachArguments& args) {
   }
   comments.push_back("Grasps, in insertion order:");
   for (const sim::TaughtGrasp& grasp : taught.grasps) {
-    comments.push_back("  " + grasp.part + ": across " + Significant(grasp.width_m, 4) + " m" +
-                       (grasp.radius_m > 0
-                            ? " (a cylinder of radius " + Significant(grasp.radius_m, 4) + " m)"
-                            : std::string()) +
-                       ", closing along " + sim::FormatYamlTriple(grasp.closing_W, 3) +
-                       ", approaching along " + sim::FormatYamlTriple(grasp.approach_W, 3) + " (" +
-                       std::to_string(grasp.tried) + " candidates refused before it)" +
-                       (grasp.modelled_fingers_meet.empty()
-                            ? std::string()
-                            : "; no candidate keeps the fingers as plan and validate model "
-                              "them (the pads on the part) clear: they meet " +
-                                  grasp.modelled_fingers_meet));
+    std::string line = "  " + grasp.part + ": across " + Significant(grasp.width_m, 4) + " m";
+    if (grasp.radius_m > 0)
+      line += " (a cylinder of radius " + Significant(grasp.radius_m, 4) + " m)";
+    line += ", closing along " + sim::FormatYamlTriple(grasp.closing_W, 3) +
+            ", approaching along " + sim::FormatYamlTriple(grasp.approach_W, 3) + " (" +
+            std::to_string(grasp.tried) + " candidates refused before it";
+    if (grasp.clear_of_every_part) line += ", the fingers clear of every other part";
+    line += ")";
+    if (!grasp.modelled_fingers_meet.empty()) {
+      line +=
+          "; no candidate keeps the fingers as plan and validate model them (the pads on "
+          "the part) clear: they meet " +
+          grasp.modelled_fingers_meet;
+    }
+    comments.push_back(line);
   }
   sim::SceneWriteOptions write;
   write.header_comments = {
