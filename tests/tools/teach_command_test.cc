@@ -198,45 +198,35 @@ TEST(TeachAutoTest, IndustRealGearsAreTaughtBaseFirst) {
   // Each gear rests on its shaft's shoulder, centred on the shaft: stable in every order.
   EXPECT_EQ(counts->unstable, 0);
   EXPECT_EQ(counts->diverged, 0);
-  // The blocked orders, by hand from the meshes (part frames: the gears' axes at x = 50.75
-  // (small), 20.25 (medium) and -30.25 mm (large), each gear's teeth at z 5..15 mm, its hub
-  // at z 15..25 mm of radius 8, 15 and 17.5 mm). Each gear is grasped across its hub from
-  // above, the fingertips at z 17.4 mm: above the neighbours' teeth, beside their hubs. The
-  // small gear's fingers close along x, towards the medium gear: the finger on that side
-  // spans x 27.75..42.75 mm, and the medium gear's hub reaches x = 20.25 + 15 = 35.25 mm,
-  // 7.5 mm into it. So every order placing the medium gear before the small one (3 of the 6)
-  // is blocked placing the small gear, by a finger in the medium gear; the taught order,
-  // small first, is not. The large gear's fingers also close along x: the one towards the
-  // medium gear ends at x = -30.25 + 17.5 + 15 = 2.25 mm, 3 mm short of the medium hub (at
-  // 20.25 - 15 = 5.25 mm); the medium gear's close diagonally, 3.6 mm clear of the small
-  // gear's hub. Those orders are valid.
-  EXPECT_EQ(counts->valid, 3);
-  EXPECT_EQ(counts->blocked, 3);
-  std::map<int, bool> medium_before_small;  // by plan's rank
-  const std::regex listed(R"(\n(\d+)  (industreal_gear_\w+( industreal_gear_\w+)*))");
-  for (std::sregex_iterator it(taught.plan_out.begin(), taught.plan_out.end(), listed), end;
-       it != end; ++it) {
-    const std::string order = (*it)[2];
-    medium_before_small[std::stoi((*it)[1])] =
-        order.find("industreal_gear_medium") < order.find("industreal_gear_small");
+  // By hand from the meshes (part frames: the gears' axes at x = 50.75 (small), 20.25
+  // (medium) and -30.25 mm (large), each gear's teeth at z 5..15 mm, its hub at z 15..25 mm of
+  // radius 8, 15 and 17.5 mm), each gear grasped across its hub from above, the fingertips at
+  // z 17.4 mm: above the neighbours' teeth, beside their hubs. Each finger is 15 mm thick and
+  // 20 mm wide. Closing along x, the small gear's finger towards the medium gear would span
+  // x 27.75..42.75 mm, 7.5 mm into the medium hub (to x = 20.25 + 15 = 35.25 mm): an order
+  // placing the medium gear first would block it. Teach auto takes grasps whose fingers are
+  // clear of every other part at the assembled pose first: the small gear closes along y, its
+  // fingers at x 40.75..60.75 mm, 5.5 mm clear of the medium hub. The large gear's fingers
+  // close along x, the one towards the medium gear ending at x = -30.25 + 17.5 + 15 = 2.25 mm,
+  // 3 mm short of the medium hub (at 20.25 - 15 = 5.25 mm); the medium gear's close
+  // diagonally, clear of the small gear's hub. So no order meets a finger: all 6 are valid.
+  EXPECT_THAT(taught.teach_out,
+              ::testing::ContainsRegex("industreal_gear_small: across [0-9.]+ m \\([^)]*\\), "
+                                       "closing along \\[0, -?1, 0\\]"));
+  for (const char* gear :
+       {"industreal_gear_small", "industreal_gear_medium", "industreal_gear_large"}) {
+    EXPECT_THAT(taught.teach_out,
+                ::testing::ContainsRegex(std::string(gear) +
+                                         ": [^\n]*, the fingers clear of every other part\\)"));
   }
-  ASSERT_EQ(medium_before_small.size(), 6u) << taught.plan_out;
+  EXPECT_EQ(counts->valid, 6);
+  EXPECT_EQ(counts->blocked, 0);
   // Rows: rank, verdict, step, part, cause ("-" and no cause for a valid one).
   const std::regex row(R"(\n(\d+) +(\w+) +(\S+) +(\S+) *([^\n]*))");
   int rows = 0;
   for (std::sregex_iterator it(validate.out.begin(), validate.out.end(), row), end; it != end;
        ++it, ++rows) {
-    const int rank = std::stoi((*it)[1]);
-    const std::string verdict = (*it)[2], part = (*it)[4], cause = (*it)[5];
-    if (medium_before_small.at(rank)) {
-      EXPECT_EQ(verdict, "blocked") << rank;
-      EXPECT_EQ(part, "industreal_gear_small") << cause;
-      EXPECT_THAT(cause, ::testing::ContainsRegex("the robot's finger_(left|right), placing "
-                                                  "industreal_gear_small, runs into "
-                                                  "industreal_gear_medium"));
-    } else {
-      EXPECT_EQ(verdict, "valid") << rank << " " << cause;
-    }
+    EXPECT_EQ((*it)[2], "valid") << (*it)[1] << " " << (*it)[5];
   }
   EXPECT_EQ(rows, 6) << validate.out;
 }
