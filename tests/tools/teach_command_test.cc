@@ -182,45 +182,35 @@ TEST(TeachAutoTest, IndustRealGearsAreTaughtBaseFirst) {
   // Each gear rests on its shaft's shoulder, centred on the shaft: stable in every order.
   EXPECT_EQ(counts->unstable, 0);
   EXPECT_EQ(counts->diverged, 0);
-  // The blocked orders, by hand from the meshes (part frames: the gears' axes at x = 50.75
-  // (small), 20.25 (medium) and -30.25 mm (large), each gear's teeth at z 5..15 mm, its hub
-  // at z 15..25 mm of radius 8, 15 and 17.5 mm). Each gear is grasped across its hub from
-  // above, the fingertips at z 17.4 mm: above the neighbours' teeth, beside their hubs. The
-  // small gear's fingers close along x, towards the medium gear: the finger on that side
-  // spans x 27.75..42.75 mm, and the medium gear's hub reaches x = 20.25 + 15 = 35.25 mm,
-  // 7.5 mm into it. So every order placing the medium gear before the small one (3 of the 6)
-  // is blocked placing the small gear, by a finger in the medium gear; the taught order,
-  // small first, is not. The large gear's fingers also close along x: the one towards the
-  // medium gear ends at x = -30.25 + 17.5 + 15 = 2.25 mm, 3 mm short of the medium hub (at
-  // 20.25 - 15 = 5.25 mm); the medium gear's close diagonally, 3.6 mm clear of the small
-  // gear's hub. Those orders are valid.
-  EXPECT_EQ(counts->valid, 3);
-  EXPECT_EQ(counts->blocked, 3);
-  std::map<int, bool> medium_before_small;  // by plan's rank
-  const std::regex listed(R"(\n(\d+)  (industreal_gear_\w+( industreal_gear_\w+)*))");
-  for (std::sregex_iterator it(taught.plan_out.begin(), taught.plan_out.end(), listed), end;
-       it != end; ++it) {
-    const std::string order = (*it)[2];
-    medium_before_small[std::stoi((*it)[1])] =
-        order.find("industreal_gear_medium") < order.find("industreal_gear_small");
+  // By hand from the meshes (part frames: the gears' axes at x = 50.75 (small), 20.25
+  // (medium) and -30.25 mm (large), each gear's teeth at z 5..15 mm, its hub at z 15..25 mm of
+  // radius 8, 15 and 17.5 mm), each gear grasped across its hub from above, the fingertips at
+  // z 17.4 mm: above the neighbours' teeth, beside their hubs. Each finger is 15 mm thick and
+  // 20 mm wide. Closing along x, the small gear's finger towards the medium gear would span
+  // x 27.75..42.75 mm, 7.5 mm into the medium hub (to x = 20.25 + 15 = 35.25 mm): an order
+  // placing the medium gear first would block it. Teach auto takes grasps whose fingers are
+  // clear of every other part at the assembled pose first: the small gear closes along y, its
+  // fingers at x 40.75..60.75 mm, 5.5 mm clear of the medium hub. The large gear's fingers
+  // close along x, the one towards the medium gear ending at x = -30.25 + 17.5 + 15 = 2.25 mm,
+  // 3 mm short of the medium hub (at 20.25 - 15 = 5.25 mm); the medium gear's close
+  // diagonally, clear of the small gear's hub. So no order meets a finger: all 6 are valid.
+  EXPECT_THAT(taught.teach_out,
+              ::testing::ContainsRegex("industreal_gear_small: across [0-9.]+ m \\([^)]*\\), "
+                                       "closing along \\[0, -?1, 0\\]"));
+  for (const char* gear :
+       {"industreal_gear_small", "industreal_gear_medium", "industreal_gear_large"}) {
+    EXPECT_THAT(taught.teach_out,
+                ::testing::ContainsRegex(std::string(gear) +
+                                         ": [^\n]*, the fingers clear of every other part\\)"));
   }
-  ASSERT_EQ(medium_before_small.size(), 6u) << taught.plan_out;
+  EXPECT_EQ(counts->valid, 6);
+  EXPECT_EQ(counts->blocked, 0);
   // Rows: rank, verdict, step, part, cause ("-" and no cause for a valid one).
   const std::regex row(R"(\n(\d+) +(\w+) +(\S+) +(\S+) *([^\n]*))");
   int rows = 0;
   for (std::sregex_iterator it(validate.out.begin(), validate.out.end(), row), end; it != end;
        ++it, ++rows) {
-    const int rank = std::stoi((*it)[1]);
-    const std::string verdict = (*it)[2], part = (*it)[4], cause = (*it)[5];
-    if (medium_before_small.at(rank)) {
-      EXPECT_EQ(verdict, "blocked") << rank;
-      EXPECT_EQ(part, "industreal_gear_small") << cause;
-      EXPECT_THAT(cause, ::testing::ContainsRegex("the robot's finger_(left|right), placing "
-                                                  "industreal_gear_small, runs into "
-                                                  "industreal_gear_medium"));
-    } else {
-      EXPECT_EQ(verdict, "valid") << rank << " " << cause;
-    }
+    EXPECT_EQ((*it)[2], "valid") << (*it)[1] << " " << (*it)[5];
   }
   EXPECT_EQ(rows, 6) << validate.out;
 }
@@ -371,6 +361,41 @@ TEST(TeachAutoTest, TheFingersOpenAcrossARingClearThePostThroughIt) {
   EXPECT_THAT(closed.out,
               ::testing::ContainsRegex("the robot's finger_(left|right), placing ring, runs into "
                                        "base"));
+}
+
+TEST(TeachAutoTest, AGraspClearOfAPartPlacedLaterIsPreferred) {
+  // A base plate (x -50..50, y -30..30, z 0..10 mm) with a low block A (x -20..0, y -15..15,
+  // z 10..30 mm) and a tall block B (x 5..25, y -15..15, z 10..70 mm) on it, 5 mm apart.
+  // B is highest, so it leaves first and is inserted last: base, A, B. A's first candidate
+  // from above closes on its x faces (30 x 20 = 600 mm^2 against the y faces' 20 x 20 =
+  // 400 mm^2): the TCP 8 mm below its top (40% of 20 mm), the fingertips clamped 2 mm above
+  // its bottom (z 12 mm), each finger 15 mm thick and 20 mm wide. The one on A's +x face
+  // spans x 0..15 mm, z 12..72 mm: 10 mm deep into B (from x = 5 mm), which only the order
+  // base, B, A has in place, so that grasp passes when only the parts before A count and
+  // validate then blocks that order placing A. Closing on A's y faces instead, the fingers
+  // span y 15..30 and -30..-15 mm at x -20..0 mm (the TCP over A's middle, x = -10 mm):
+  // 5 mm clear of B, 2 mm above the base. That one is taken, and both orders stand.
+  const std::string dir = testing::MakeTempDir();
+  parts::WriteBinaryStl(BoxAt({-50, -30, 0}, {100, 60, 10}), dir + "/base.stl");
+  parts::WriteBinaryStl(BoxAt({-20, -15, 10}, {20, 30, 20}), dir + "/low.stl");
+  parts::WriteBinaryStl(BoxAt({5, -15, 10}, {20, 30, 60}), dir + "/tall.stl");
+  const std::string scene = dir + "/scene.yaml";
+  const auto init = RunAsmv({"scene", "init", dir + "/base.stl", dir + "/low.stl",
+                             dir + "/tall.stl", "--assembled", "-o", scene});
+  ASSERT_EQ(init.exit_code, 0) << init.err;
+  const auto teach = RunAsmv({"teach", "auto", scene});
+  ASSERT_EQ(teach.exit_code, 0) << teach.err;
+  EXPECT_THAT(teach.out, HasSubstr(": base low tall\n"));
+  EXPECT_THAT(teach.out, ::testing::ContainsRegex("low: across 0.03 m, closing along \\[0, "
+                                                  "-?1, 0\\], approaching along \\[0, 0, "
+                                                  "-1\\] \\([0-9]+ candidates refused before "
+                                                  "it, the fingers clear of every other part\\)"));
+  const auto plan = RunAsmv({"plan", scene});
+  ASSERT_EQ(plan.exit_code, 0) << plan.out << plan.err;
+  EXPECT_THAT(plan.out, HasSubstr("feasible sequences: 2\n"));
+  const auto validate = RunAsmv({"validate", scene, "--all"});
+  ASSERT_EQ(validate.exit_code, 0) << validate.out << validate.err;
+  EXPECT_THAT(validate.out, HasSubstr("all feasible sequences: 2 valid, 0 unreachable, 0 blocked"));
 }
 
 TEST(TeachAutoTest, APartWithNoGraspIsNamedWithWhatWasTried) {
