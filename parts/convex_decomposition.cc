@@ -5,13 +5,13 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
-#include <exception>
-#include <thread>
 #include <cmath>
 #include <cstdint>
+#include <exception>
 #include <limits>
 #include <numeric>
 #include <sstream>
+#include <thread>
 #include <unordered_map>
 #include <utility>
 
@@ -364,8 +364,9 @@ class Decomposer {
         name_(std::move(name)),
         plane_tolerance_(std::max(1e-9 * diagonal, 1e-12)),
         reflex_tolerance_(std::max(1e-9 * diagonal, 1e-12)),
-        flat_tolerance_(std::max(std::min(kFlatnessFactor * diagonal, options.concavity_resolution_m),
-                                 plane_tolerance_)) {}
+        flat_tolerance_(
+            std::max(std::min(kFlatnessFactor * diagonal, options.concavity_resolution_m),
+                     plane_tolerance_)) {}
 
   Decomposition Run(const TriangleMesh& mesh) {
     Decomposition result;
@@ -413,8 +414,8 @@ class Decomposer {
       bool accept = !check.exceeded;
       std::array<TriangleMesh, 2> sides;
       if (!accept) {
-        if (open_count >= options_.max_pieces || piece.level >= kMaxLevel ||
-            budget_.exhausted() || !Split(piece.mesh, reflex, sides)) {
+        if (open_count >= options_.max_pieces || piece.level >= kMaxLevel || budget_.exhausted() ||
+            !Split(piece.mesh, reflex, sides)) {
           accept = true;
           met = false;
           log::Debug(name_ +
@@ -559,7 +560,8 @@ class Decomposer {
     if (!(solid_angle > 2.0 * kPi)) return kInfinity;
     double reach = 0.0;
     for (const Vector3d& v : hull.vertices) reach = std::max(reach, (v - centre).norm());
-    return std::max(0.0, concavity) * reach / depth + kHullToleranceFactor * Diagonal(mesh.vertices);
+    return std::max(0.0, concavity) * reach / depth +
+           kHullToleranceFactor * Diagonal(mesh.vertices);
   }
 
   // Resolution of the hull-to-piece distance (the second test, for features thinner than
@@ -679,9 +681,8 @@ class Decomposer {
         }
       }
       tried[best] = 1;
-      internal::ClipResult clip =
-          internal::ClipMesh(mesh, candidates[valid[best].index], flat_tolerance_,
-                             kWeldFactor * plane_tolerance_);
+      internal::ClipResult clip = internal::ClipMesh(
+          mesh, candidates[valid[best].index], flat_tolerance_, kWeldFactor * plane_tolerance_);
       if (clip.below.triangles.empty() || clip.above.triangles.empty()) continue;
       // Both sides must be closed (checked by their edges: an open side can still have
       // the right volume, and its later cuts fail) and add up to the piece's volume.
@@ -718,7 +719,7 @@ class Decomposer {
     if (internal::MergeCoplanarFaces(merged, flat_tolerance_) == 0) return;
     const double before = internal::MeshVolume(side);
     const double allowed = std::max(kMergeVolumeTolerance * before, flat_tolerance_ * Area(side));
-    if (!SidesClosed(merged, merged) ||
+    if (!OpenEdges(merged).empty() ||
         !(std::abs(internal::MeshVolume(merged) - before) <= allowed)) {
       return;
     }
@@ -815,7 +816,8 @@ Decomposition Decompose(const TriangleMesh& mesh, const DecompositionOptions& op
   if (options.max_concavity_fraction > 0.0) {
     Vector3d lo = prepared.mesh.vertices.front(), hi = lo;
     for (const Vector3d& v : prepared.mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
-    const double ratio = DecompositionOptions{}.concavity_resolution_m / DecompositionOptions{}.max_concavity_m;
+    const double ratio =
+        DecompositionOptions{}.concavity_resolution_m / DecompositionOptions{}.max_concavity_m;
     effective.max_concavity_m = options.max_concavity_fraction * (hi - lo).maxCoeff();
     effective.concavity_resolution_m = ratio * effective.max_concavity_m;
   }
@@ -907,7 +909,8 @@ Eigen::Isometry3d CanonicalFrameOf(const TriangleMesh& mesh) {
     volume += v;
     first += v * s / 4.0;
     // Second moment of the tetrahedron (0, a, b, c): V / 20 (a a' + b b' + c c' + s s').
-    second += v / 20.0 * (a * a.transpose() + b * b.transpose() + c * c.transpose() + s * s.transpose());
+    second +=
+        v / 20.0 * (a * a.transpose() + b * b.transpose() + c * c.transpose() + s * s.transpose());
   }
   Eigen::Isometry3d X_PC = Eigen::Isometry3d::Identity();
   if (!(volume > 0.0) || !std::isfinite(volume)) {
@@ -923,7 +926,8 @@ Eigen::Isometry3d CanonicalFrameOf(const TriangleMesh& mesh) {
   auto offset = [&](const Vector3d& v) { return v - p_PC; };
   // The axis e pointing towards the first vertex farthest along +-e.
   auto signed_axis = [&](Vector3d e) {
-    const int i = FirstFarthest(mesh, [&](const Vector3d& v) { return std::abs(e.dot(offset(v))); });
+    const int i =
+        FirstFarthest(mesh, [&](const Vector3d& v) { return std::abs(e.dot(offset(v))); });
     if (i >= 0 && e.dot(offset(mesh.vertices[i])) < 0) e = -e;
     return e;
   };
@@ -967,8 +971,8 @@ Eigen::Isometry3d CanonicalFrameOf(const TriangleMesh& mesh) {
   // sliver along a face. So each axis is turned onto the area-weighted mean normal of the
   // faces within kSnapRad of it, when they cover kSnapAreaFraction of the surface: a
   // property of the shape alone, so the frame stays independent of the placement.
-  constexpr double kSnapRad = 1.0 * kRadPerDeg;    // well under a chamfer or a draft angle
-  constexpr double kSnapAreaFraction = 0.05;       // a face that matters to the shape
+  constexpr double kSnapRad = 1.0 * kRadPerDeg;  // well under a chamfer or a draft angle
+  constexpr double kSnapAreaFraction = 0.05;     // a face that matters to the shape
   double total_area = 0.0;
   for (const Vector3i& t : mesh.triangles) {
     total_area += (mesh.vertices[t[1]] - mesh.vertices[t[0]])

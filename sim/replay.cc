@@ -380,7 +380,15 @@ ReplayRobot MakeReplayRobot(const SceneRobot& scene_robot) {
       continue;
     }
     finger_joint[j] = true;
-    if (joint.position_index >= 0) robot.finger_positions.push_back(joint.position_index);
+    if (joint.position_index < 0) continue;  // a mimic joint follows its leader
+    robot.finger_positions.push_back(joint.position_index);
+    // Each finger moves half the opening: a gripper_opening past what the joint allows would
+    // put the fingers where the robot cannot.
+    if (scene_robot.gripper_opening_m / 2 > joint.upper) {
+      throw Error(scene_robot.urdf_path + ": finger joint '" + joint.name + "' moves at most " +
+                  Shortest(joint.upper) + " m, less than half the scene's gripper_opening (" +
+                  Shortest(scene_robot.gripper_opening_m) + " m)");
+    }
   }
   for (size_t l = 0; l < robot.links.size(); ++l) {
     for (int link = robot.links[l].link; model.links()[link].parent_joint >= 0;) {

@@ -568,6 +568,11 @@ TeachResult TeachAuto(const Scene& input, const TeachOptions& options) {
   }
   const double opening = scene.robot->gripper_opening_m;
   const ReplayRobot arm = MakeReplayRobot(*scene.robot);
+  if (arm.finger_links.empty()) {
+    throw Error(scene.robot->urdf_path +
+                ": no prismatic finger joint off the arm's chain; teach auto opens the fingers "
+                "across each grasp and needs a gripper with one");
+  }
 
   // The collision world: every part's mesh at its assembled pose and the table, as obstacles;
   // every part's collision shapes as a moving body.

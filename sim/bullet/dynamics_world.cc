@@ -1028,7 +1028,7 @@ class CompoundPairAlgorithm : public btCollisionAlgorithm {
     return std::min(moved0, moved1);
   }
 
-  // The bounds of a piece in its body's frame: its leaf in the compound's tree, or the shape's.
+  // The bounds of a single shape in its own frame (the side of a pair that is not a compound).
   static btDbvtVolume Bounds(const PairSide& side) {
     btVector3 lo, hi;
     side.wrap->getCollisionShape()->getAabb(btTransform::getIdentity(), lo, hi);

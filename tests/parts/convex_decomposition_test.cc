@@ -534,7 +534,7 @@ TEST(ConvexDecompositionTest, RealPartAnywhereGivesTheSamePieceCount) {
   EXPECT_THAT(counts, ::testing::Each(counts[0]));
 }
 
-// The placements issue 11 names: as given, turned 15 degrees about z, half a turn about x,
+// Four placements: as given, turned 15 degrees about z, half a turn about x,
 // and moved (turned about a skew axis and translated by a few metres).
 std::vector<Eigen::Isometry3d> IssuePlacements() {
   std::vector<Eigen::Isometry3d> poses(4, Eigen::Isometry3d::Identity());
@@ -578,7 +578,7 @@ TEST(ConvexDecompositionTest, PunchAnywhereGivesTheSamePiecesAndMeetsTheThreshol
       "punch.stl");
 }
 
-// A round part of 1,176 triangles like the issue's CAD parts: a flanged bushing (bore
+// A round part of 1,176 triangles like exported CAD round parts: a flanged bushing (bore
 // 10 mm, sleeve 16 mm, flange 30 mm x 3 mm, 12 mm long), 6 profile edges of 98 segments,
 // each a band of 2 x 98 triangles.
 TEST(ConvexDecompositionTest, RoundPartAnywhereGivesTheSamePiecesAndMeetsTheThreshold) {

@@ -1,6 +1,7 @@
 // The robot as replays move it (MakeReplayRobot) and its links' sweep requests
 // (RobotLinkSweeps), on a one-joint turntable arm written here.
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -166,6 +167,21 @@ TEST(RobotLinkPosesTest, TheFingersStandHalfTheOpeningEachSideOfTheTcp) {
   std::sort(y.begin(), y.end());
   EXPECT_NEAR(y[0], -0.0275, kFk);
   EXPECT_NEAR(y[1], 0.0275, kFk);
+}
+
+// Each finger joint moves half the opening; the shipped gripper's go 0.08 m (its URDF), so
+// an opening past 0.16 m is one its fingers cannot make.
+TEST(MakeReplayRobotTest, RefusesAnOpeningWiderThanTheFingerJointsAllow) {
+  SceneRobot scene_robot;
+  scene_robot.urdf_path = ::asmv::testing::SourceDir() + "/robots/ur5e/ur5e_gripper.urdf";
+  scene_robot.gripper_opening_m = 0.16;
+  EXPECT_NO_THROW(MakeReplayRobot(scene_robot));
+  scene_robot.gripper_opening_m = 0.17;
+  EXPECT_THAT([&] { MakeReplayRobot(scene_robot); },
+              ::testing::ThrowsMessage<Error>(::testing::AllOf(
+                  ::testing::HasSubstr("ur5e_gripper.urdf: finger joint 'finger_left_joint' "
+                                       "moves at most 0.08 m"),
+                  ::testing::HasSubstr("gripper_opening (0.17 m)"))));
 }
 
 TEST(RobotLinkPosesTest, ARobotWithoutFingerJointsIgnoresTheOpening) {

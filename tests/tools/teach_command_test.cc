@@ -139,7 +139,7 @@ TEST(TeachAutoTest, AsapBeamIsTaughtBaseFirstThenPostsThenBeams) {
 }
 
 // The IndustReal gear set, from its meshes with no hand edits. Teach auto sweeps each part
-// with its convex pieces, so `scene check --jobs 2` first decomposes the 15k-40k-triangle
+// with its convex pieces, so `scene check --jobs 2` first decomposes the 20k-50k-triangle
 // gears on two threads into the cache the later commands read (CI's cache starts empty; the
 // whole test then takes about 100 s alone). CTest gives this test 2 processors and a
 // long timeout (tests/tools/CMakeLists.txt).
@@ -418,6 +418,28 @@ TEST(TeachAutoTest, APartWithNoGraspIsNamedWithWhatWasTried) {
   EXPECT_THAT(teach.err, HasSubstr("; 1 round features (outward cylinders), 0 grasp points "
                                    "across them within the opening"));
   EXPECT_THAT(teach.err, HasSubstr("the fingers hit workstation"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/keyframes.yaml"));
+}
+
+TEST(TeachAutoTest, ARobotWithoutFingerJointsIsRefused) {
+  // An arm of one revolute joint ending in a tcp link, with no prismatic finger joint: teach
+  // auto opens the fingers across each grasp, so it names the URDF and what it lacks.
+  const std::string dir = testing::MakeTempDir();
+  parts::WriteBinaryStl(BoxAt({-10, -10, 0}, {20, 20, 20}), dir + "/block.stl");
+  const std::string urdf = testing::WriteFile(dir + "/arm.urdf", R"(<robot name="arm">
+  <link name="base"/>
+  <link name="arm"><collision><geometry><box size="0.5 0.05 0.05"/></geometry></collision></link>
+  <link name="tcp"/>
+  <joint name="turn" type="revolute"><parent link="base"/><child link="arm"/>
+    <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="tip" type="fixed"><parent link="arm"/><child link="tcp"/><origin xyz="0.5 0 0"/></joint>
+</robot>)");
+  const auto init =
+      RunAsmv({"scene", "init", dir + "/block.stl", "--assembled", "-o", dir + "/scene.yaml"});
+  ASSERT_EQ(init.exit_code, 0) << init.err;
+  const auto teach = RunAsmv({"teach", "auto", dir + "/scene.yaml", "--robot", urdf});
+  EXPECT_EQ(teach.exit_code, 1);
+  EXPECT_THAT(teach.err, HasSubstr("arm.urdf: no prismatic finger joint off the arm's chain"));
   EXPECT_FALSE(std::filesystem::exists(dir + "/keyframes.yaml"));
 }
 
