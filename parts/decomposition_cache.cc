@@ -29,7 +29,9 @@ constexpr std::uint32_t kFormatVersion = 3;
 // 5: cut sides closed (cross-section points joined, faces in the plane covered by the
 //    caps), cuts checked by their edges, vertices within the CAD flatness taken as on the
 //    plane, flakes dropped, canonical frame (axes on large faces' normals) by default.
-constexpr std::uint64_t kAlgorithmVersion = 5;
+// 6: a cap the triangulator folds over itself (a triangle facing backwards) leaves its side
+//    open, so the cut is not taken.
+constexpr std::uint64_t kAlgorithmVersion = 6;
 
 // A second, independent hash: splitmix64 finalizer chained over 8-byte words.
 struct MixHash {

@@ -38,7 +38,8 @@ struct ClipResult {
 /// the plane that bounded that side). Each side is closed when the input is (every
 /// directed edge matched by its reverse), except where a loop of the cross-section has no
 /// area (a fin, or two faces back to back): the triangulator leaves such a loop out and
-/// the side is open there, for the caller to notice.
+/// the side is open there, for the caller to notice; and where the triangulation of a cap
+/// would face a triangle backwards (folding the cap over itself), that cap is left out.
 ClipResult ClipMesh(const TriangleMesh& mesh, const Plane& plane, double on_plane_tolerance_m,
                     double weld_m);
 

@@ -588,6 +588,22 @@ TEST(ConvexDecompositionTest, RoundPartAnywhereGivesTheSamePiecesAndMeetsTheThre
   ExpectPlacementIndependent(bushing, "bushing");
 }
 
+// The ASAP beam's base (24,606 triangles of CAD faces flat to 10-100 nm). In its canonical
+// frame the first cut's cap, triangulated by an ear clipper stuck on a near-degenerate loop,
+// folded over itself (20 edges whose two triangles lie back to back in the plane): a side
+// closed by its edges but not a solid, looking concave however it was cut, and the
+// decomposition ran to the piece limit (2048 pieces, 2.9% volume error) where its part
+// frame met the threshold. A folded cap now leaves its side open and the cut is not taken.
+TEST(ConvexDecompositionTest, AsapBaseAnywhereGivesTheSamePiecesAndMeetsTheThreshold) {
+  ASMV_REQUIRE_SHARED_DATA();
+  MeshImportOptions import;
+  import.scale = 0.01;  // centimetres
+  ExpectPlacementIndependent(
+      ImportMesh(testing::SharedDataDir() + "/asap/assets/beam_assembly/original/6.obj", import)
+          .mesh,
+      "asap base 6.obj");
+}
+
 TEST(ConvexDecompositionTest, OneOrTwoJobsGiveTheSameBits) {
   const TriangleMesh bracket = Bracket(), tube = MakeTube(0.01, 0.015, 0.03, 64);
   const TriangleMesh box = MakeBox(Vector3d(0.01, 0.02, 0.03));

@@ -114,28 +114,8 @@ TEST(TeachAutoTest, AsapBeamIsTaughtBaseFirstThenPostsThenBeams) {
   // By hand, the product stands in every one of these orders: each post stands on the table
   // through the base's seat (a 12.7 mm square foot, its centre of mass over it), and each beam
   // (76.2 mm long) sits centred on its post's top, its centre of mass over the post's axis,
-  // not a cantilever. Physics refutes them all at their first post, for a reason in the
-  // collision shapes (docs/physics.md, "Overlaps at the start"): the beams (14 and 13 pieces)
-  // and posts (14 and 15) meet their decompositions' threshold, but the base '6' does not
-  // (2048 pieces, the piece limit, 2.9% volume error; in its part frame 41 pieces meet it, so
-  // its canonical frame takes the decomposition down a path of flakes and pieces that cannot
-  // be split), and settling the first post in its seat, with no piece overlapping deeper than
-  // 0.05 mm (the cause would name it), raises the mechanical energy 3-4% over its limit
-  // (0.0466 J placing '3', 0.0459 J placing '2', limit 0.0447 J): each of the 6 orders
-  // diverges at step 1.
-  EXPECT_EQ(counts->valid, 0);
-  EXPECT_EQ(counts->diverged, 6);
-  const std::regex row(R"(\n\d+\s+(\w+)\s+(\d+)\s+(\S+)\s+([^\n]*))");
-  int rows = 0;
-  for (std::sregex_iterator it(validate.out.begin(), validate.out.end(), row), end; it != end;
-       ++it, ++rows) {
-    const std::string verdict = (*it)[1], step = (*it)[2], part = (*it)[3], cause = (*it)[4];
-    EXPECT_EQ(verdict, "diverged") << cause;
-    EXPECT_EQ(step, "1") << cause;
-    EXPECT_THAT(part, ::testing::AnyOf("2", "3")) << cause;
-    EXPECT_THAT(cause, HasSubstr("the settling simulation diverged (mechanical energy grew to"));
-  }
-  EXPECT_EQ(rows, 6) << validate.out;
+  // not a cantilever. So every order is valid.
+  EXPECT_EQ(counts->valid, 6);
 }
 
 // The IndustReal gear set, from its meshes with no hand edits. Teach auto sweeps each part
