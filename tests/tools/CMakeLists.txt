@@ -28,7 +28,7 @@ if(ASMV_WITH_MPI)
   target_compile_definitions(mpi_validate_test PRIVATE ASMV_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()
 # The IndustReal gears test runs scene check --jobs 2 (decomposing the gears into a fresh
-# cache), then teach, plan and validate: about 100 s alone with a fresh cache, longer on
+# cache), then teach, plan and validate: about 230 s alone with a fresh cache, longer on
 # loaded cores. Registered on its own, with 2 processors and a timeout of 30 minutes.
 asmv_add_test(teach_command_test SOURCES teach_command_test.cc LIBS asmv::sim
               FILTER "-TeachAutoTest.IndustRealGearsAreTaughtBaseFirst")

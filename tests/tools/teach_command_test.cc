@@ -121,7 +121,7 @@ TEST(TeachAutoTest, AsapBeamIsTaughtBaseFirstThenPostsThenBeams) {
 // The IndustReal gear set, from its meshes with no hand edits. Teach auto sweeps each part
 // with its convex pieces, so `scene check --jobs 2` first decomposes the 20k-50k-triangle
 // gears on two threads into the cache the later commands read (CI's cache starts empty; the
-// whole test then takes about 100 s alone). CTest gives this test 2 processors and a
+// whole test then takes about 230 s alone). CTest gives this test 2 processors and a
 // long timeout (tests/tools/CMakeLists.txt).
 TEST(TeachAutoTest, IndustRealGearsAreTaughtBaseFirst) {
   ASMV_REQUIRE_SHARED_DATA();
