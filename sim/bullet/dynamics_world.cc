@@ -892,7 +892,7 @@ class CompoundPairAlgorithm : public btCollisionAlgorithm {
   explicit CompoundPairAlgorithm(const btCollisionAlgorithmConstructionInfo& ci)
       : btCollisionAlgorithm(ci) {}
   ~CompoundPairAlgorithm() override {
-    for (Piece& p : pairs_) Free(p.algorithm);
+    for (PiecePair& p : pairs_) Free(p.algorithm);
   }
 
   void processCollision(const btCollisionObjectWrapper* body0,
@@ -912,14 +912,14 @@ class CompoundPairAlgorithm : public btCollisionAlgorithm {
       const Motion seen1 = MotionBetween(X_01_last_.inverse(), X_01.inverse(),
                                          sphere0_.For(*b0->getCollisionShape()));
       travel_mm_ += std::min(seen0.distance_mm, seen1.distance_mm);
-      travel1_mm_ += seen0.distance_mm;
+      travel_1_from_0_mm_ += seen0.distance_mm;
       turned_rad_ += seen0.turn;
     }
     X_01_last_ = X_01;
     if (!listed_ || Moved(side0, side1, X_01) >= kPieceListMarginMm) List(side0, side1, X_01);
     const btCollisionObjectWrapper* wrap0 = out->getBody0Wrap();
     const btCollisionObjectWrapper* wrap1 = out->getBody1Wrap();
-    for (Piece& p : pairs_) {
+    for (PiecePair& p : pairs_) {
       if (p.patch != nullptr && travel_mm_ < p.apart_until_mm) continue;  // known apart
       const btCollisionShape* s0 = side0.Piece(p.i);
       const btCollisionShape* s1 = side1.Piece(p.j);
@@ -949,7 +949,7 @@ class CompoundPairAlgorithm : public btCollisionAlgorithm {
         }
       }
       // A patch that stands is only refreshed (above).
-      if (p.patch != nullptr && p.patch->PatchIntact() && travel1_mm_ < p.reuse_until_mm &&
+      if (p.patch != nullptr && p.patch->PatchIntact() && travel_1_from_0_mm_ < p.reuse_until_mm &&
           turned_rad_ < p.reuse_until_rad) {
         continue;
       }
@@ -961,7 +961,7 @@ class CompoundPairAlgorithm : public btCollisionAlgorithm {
         constexpr double kRoundingMm = 1e-9, kRoundingRad = 1e-12;
         const double apart = p.patch->apart_mm();
         p.apart_until_mm = apart > 0 ? travel_mm_ + apart - kRoundingMm : 0.0;
-        p.reuse_until_mm = travel1_mm_ + p.patch->reuse_mm() - kRoundingMm;
+        p.reuse_until_mm = travel_1_from_0_mm_ + p.patch->reuse_mm() - kRoundingMm;
         p.reuse_until_rad = turned_rad_ + p.patch->reuse_rad() - kRoundingRad;
       }
     }
@@ -974,7 +974,7 @@ class CompoundPairAlgorithm : public btCollisionAlgorithm {
     return 1;  // the world's CCD sweeps spheres (btDiscreteDynamicsWorld), never this
   }
   void getAllContactManifolds(btManifoldArray& manifolds) override {
-    for (Piece& p : pairs_) {
+    for (PiecePair& p : pairs_) {
       if (p.algorithm != nullptr) p.algorithm->getAllContactManifolds(manifolds);
     }
   }
@@ -989,13 +989,13 @@ class CompoundPairAlgorithm : public btCollisionAlgorithm {
   };
 
  private:
-  struct Piece {
+  struct PiecePair {
     int i = 0;  // piece of body 0
     int j = 0;  // piece of body 1
     btCollisionAlgorithm* algorithm = nullptr;
     PatchAlgorithm* patch = nullptr;  // the same, when it is one
-    // While the body pair's travel (travel_mm_, travel1_mm_, turned_rad_) stays below these,
-    // the pair is known apart, or its patch stands (PatchAlgorithm's slacks).
+    // While the body pair's travel (travel_mm_, travel_1_from_0_mm_, turned_rad_) stays below
+    // these, the pair is known apart, or its patch stands (PatchAlgorithm's slacks).
     double apart_until_mm = 0;
     double reuse_until_mm = 0;
     double reuse_until_rad = 0;
@@ -1085,7 +1085,7 @@ class CompoundPairAlgorithm : public btCollisionAlgorithm {
     }
     // Keep the state of pairs listed again (found through both lists in the order of their
     // piece indices), free the algorithms of pairs left out.
-    const auto order = [](std::vector<int>& positions, const std::vector<Piece>& pieces) {
+    const auto order = [](std::vector<int>& positions, const std::vector<PiecePair>& pieces) {
       positions.resize(pieces.size());
       for (size_t k = 0; k < pieces.size(); ++k) positions[k] = static_cast<int>(k);
       std::sort(positions.begin(), positions.end(), [&pieces](int p, int q) {
@@ -1096,7 +1096,7 @@ class CompoundPairAlgorithm : public btCollisionAlgorithm {
     order(new_order_, listing_);
     size_t k = 0;
     for (int n : new_order_) {
-      Piece& p = listing_[n];
+      PiecePair& p = listing_[n];
       const auto before = [&](int o) {
         return std::pair(pairs_[o].i, pairs_[o].j) < std::pair(p.i, p.j);
       };
@@ -1122,10 +1122,10 @@ class CompoundPairAlgorithm : public btCollisionAlgorithm {
   // (mm), and of the turn (rad). A pair's own motion over any span of calls is below the
   // difference of a sum's values.
   double travel_mm_ = 0;
-  double travel1_mm_ = 0;
+  double travel_1_from_0_mm_ = 0;
   double turned_rad_ = 0;
-  std::vector<Piece> pairs_;    // the listed pairs, in the order the trees' walk found them
-  std::vector<Piece> listing_;  // reused by List, as are the next two
+  std::vector<PiecePair> pairs_;    // the listed pairs, in the order the trees' walk found them
+  std::vector<PiecePair> listing_;  // reused by List, as are the next two
   std::vector<int> old_order_, new_order_;
   std::vector<std::pair<const btDbvtNode*, const btDbvtNode*>> stack_;  // reused by List
   btManifoldArray manifolds_;

@@ -18,8 +18,8 @@
 #include "parts/convex_hull.h"
 #include "parts/mesh_import.h"
 #include "parts/shapes.h"
-#include "tools/base/error.h"
 #include "tests/test_support.h"
+#include "tools/base/error.h"
 
 namespace asmv::parts {
 namespace {
@@ -172,13 +172,14 @@ TEST(ConvexDecompositionTest, ThinSheetWithAHoleKeepsItOpen) {
   // hull-to-piece distance (2 mm over the hole) makes it split; a bound of that distance
   // from the concavity alone must not let the hull close the hole.
   const double r = 0.002, threshold = 0.05e-3;
-  const TriangleMesh sheet = MakeExtrusion(
-      {{-0.005, -0.005}, {0.005, -0.005}, {0.005, 0.005}, {-0.005, 0.005}},
-      {MakeCirclePolygon(r, 32, Vector2d::Zero())}, 0.06e-3);
+  const TriangleMesh sheet =
+      MakeExtrusion({{-0.005, -0.005}, {0.005, -0.005}, {0.005, 0.005}, {-0.005, 0.005}},
+                    {MakeCirclePolygon(r, 32, Vector2d::Zero())}, 0.06e-3);
   const Decomposition d = Decompose(sheet, NoCache(threshold));
   EXPECT_GT(d.pieces.size(), 1u);
   EXPECT_LE(d.fidelity.max_excess_m, threshold);
-  EXPECT_GE(MinRadius(d, Vector2d::Zero(), -1.0, r), r * std::cos(M_PI / 32) - threshold - kSampleStep);
+  EXPECT_GE(MinRadius(d, Vector2d::Zero(), -1.0, r),
+            r * std::cos(M_PI / 32) - threshold - kSampleStep);
 }
 
 TEST(ConvexDecompositionTest, ThickTubeUnderACoarseThresholdKeepsItsBoreOpen) {
@@ -457,18 +458,18 @@ TEST(ConvexDecompositionTest, ShippedSceneMeshesHaveNoFlatPiecesAndMeetTheVolume
 // A U-shaped bracket (an extrusion along z of a U outline, 40 x 30 mm with a 20 x 20 mm
 // slot, 10 mm thick): not convex, with three different principal spreads.
 TriangleMesh Bracket() {
-  const Polygon2d u = {{0, 0}, {0.04, 0}, {0.04, 0.03}, {0.03, 0.03}, {0.03, 0.01},
-                       {0.01, 0.01}, {0.01, 0.03}, {0, 0.03}};
+  const Polygon2d u = {{0, 0},       {0.04, 0},    {0.04, 0.03}, {0.03, 0.03},
+                       {0.03, 0.01}, {0.01, 0.01}, {0.01, 0.03}, {0, 0.03}};
   return MakeExtrusion(u, {}, 0.01);
 }
 
 std::vector<Eigen::Isometry3d> Placements() {
   std::vector<Eigen::Isometry3d> poses;
-  for (const auto& [angle, axis, position] :
-       std::vector<std::tuple<double, Vector3d, Vector3d>>{{0.0, Vector3d::UnitZ(), Vector3d::Zero()},
-                                                           {0.7, Vector3d(1, 2, 3), Vector3d(0.3, -0.2, 0.5)},
-                                                           {M_PI / 2, Vector3d::UnitX(), Vector3d(-1, 0, 0.01)},
-                                                           {2.5, Vector3d(-1, 0.5, 0.2), Vector3d(2, 3, -1)}}) {
+  for (const auto& [angle, axis, position] : std::vector<std::tuple<double, Vector3d, Vector3d>>{
+           {0.0, Vector3d::UnitZ(), Vector3d::Zero()},
+           {0.7, Vector3d(1, 2, 3), Vector3d(0.3, -0.2, 0.5)},
+           {M_PI / 2, Vector3d::UnitX(), Vector3d(-1, 0, 0.01)},
+           {2.5, Vector3d(-1, 0.5, 0.2), Vector3d(2, 3, -1)}}) {
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
     X.linear() = Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
     X.translation() = position;
@@ -485,8 +486,10 @@ TEST(ConvexDecompositionTest, CanonicalFrameMovesWithTheMesh) {
   const Eigen::Isometry3d X_PC = CanonicalFrameOf(bracket);
   for (const Eigen::Isometry3d& X_QP : Placements()) {
     const Eigen::Isometry3d X_QC = CanonicalFrameOf(TransformMesh(X_QP, bracket));
-    EXPECT_TRUE((X_QC.matrix() - (X_QP * X_PC).matrix()).cwiseAbs().maxCoeff() < kPlacementTolerance_m)
-        << X_QC.matrix() << "\nvs\n" << (X_QP * X_PC).matrix();
+    EXPECT_TRUE((X_QC.matrix() - (X_QP * X_PC).matrix()).cwiseAbs().maxCoeff() <
+                kPlacementTolerance_m)
+        << X_QC.matrix() << "\nvs\n"
+        << (X_QP * X_PC).matrix();
   }
   // A box (the three spreads differ): axes along its sides, the least spread first.
   const Eigen::Isometry3d X_PB = CanonicalFrameOf(MakeBox(Vector3d(0.3, 0.1, 0.2)));
@@ -530,7 +533,8 @@ TEST(ConvexDecompositionTest, RealPartAnywhereGivesTheSamePieceCount) {
     EXPECT_TRUE(d.fidelity.threshold_met);
     counts.push_back(d.fidelity.piece_count);
   }
-  std::printf("gear base pieces at four placements: %d %d %d %d\n", counts[0], counts[1], counts[2], counts[3]);
+  std::printf("gear base pieces at four placements: %d %d %d %d\n", counts[0], counts[1], counts[2],
+              counts[3]);
   EXPECT_THAT(counts, ::testing::Each(counts[0]));
 }
 
