@@ -385,8 +385,8 @@ class Decomposer {
       if (hull.triangles.empty() || FaceWidth(hull, planes) <= options_.concavity_resolution_m ||
           MeanThickness(piece.mesh) <= options_.concavity_resolution_m) {
         // A sliver: no usable volume, and all of it within the resolution of the surface.
-        // (A compact piece passes the thickness test only when tiny: a cube of side a has a
-        // mean thickness of a / 3, so one under three times the resolution goes too.)
+        // (The thickness test drops a compact piece only when it is tiny: a cube of side a
+        // has a mean thickness of a / 3, so one of at most three times the resolution.)
         --open_count;
         ++result.fidelity.slivers_dropped;
         result.fidelity.sliver_volume_m3 += std::max(0.0, internal::MeshVolume(piece.mesh));

@@ -238,7 +238,7 @@ ConvexHull ComputeConvexHull(const std::vector<Eigen::Vector3d>& points, double 
   // Near-degenerate sets (many nearly coplanar points) can, at some tolerances, fold a
   // face over points of the set; such a hull is rebuilt at twice the tolerance. After the
   // last attempt the hull is returned as it is: its vertices are points of the set, and a
-  // face may still lie over one of them by more than kAbove times that tolerance.
+  // face may still lie over another of its vertices by more than kAbove times that tolerance.
   constexpr int kAttempts = 4;
   constexpr double kAbove = 4.0;  // tolerances above a face that make a hull invalid
   ConvexHull hull;

@@ -47,8 +47,9 @@ ClipResult ClipMesh(const TriangleMesh& mesh, const Plane& plane, double on_plan
 /// `tolerance_m` of one plane, facing the same way) that contain a vertex no other face
 /// needs: one inside a region, or one on a straight boundary between two regions. Such
 /// vertices are dropped, so repeated cuts do not pile up long thin cap triangles.
-/// Returns the number of regions re-triangulated. The caller checks the result (volume,
-/// closedness) and keeps the input when it fails.
+/// Returns the number of regions re-triangulated. A region whose triangulation would face a
+/// triangle backwards is left without triangles (the mesh open there). The caller checks
+/// the result (volume, closedness) and keeps the input when it fails.
 int MergeCoplanarFaces(TriangleMesh& mesh, double tolerance_m);
 
 /// Signed volume of a closed mesh (m^3), positive when outward oriented.

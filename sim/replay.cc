@@ -382,6 +382,7 @@ ReplayRobot MakeReplayRobot(const SceneRobot& scene_robot) {
     finger_joint[j] = true;
     if (joint.position_index < 0) continue;  // a mimic joint follows its leader
     robot.finger_positions.push_back(joint.position_index);
+    robot.finger_travel_m = std::min(robot.finger_travel_m, joint.upper);
     // Each finger moves half the opening: a gripper_opening past what the joint allows would
     // put the fingers where the robot cannot.
     if (scene_robot.gripper_opening_m / 2 > joint.upper) {

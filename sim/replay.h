@@ -10,6 +10,7 @@
 // Frames: W world, P part, G TCP, R robot base, L a robot link, F a mate frame.
 
 #include <Eigen/Geometry>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <set>
@@ -117,6 +118,9 @@ struct ReplayRobot {
   std::vector<int> finger_positions;
   /// Indices into `links` of the links that a finger joint (or a joint mimicking one) moves.
   std::vector<int> finger_links;
+  /// The least upper limit of the finger joints (m): the widest opening the fingers make is
+  /// twice it. Infinite without finger joints.
+  double finger_travel_m = std::numeric_limits<double>::infinity();
 };
 
 struct ReplayResult {

@@ -548,11 +548,12 @@ TeachResult TeachAuto(const Scene& input, const TeachOptions& options) {
     }
   }
   // A workstation and a robot, when the scene has none.
-  if (!scene.robot) {
+  const bool robot_given = scene.robot.has_value();
+  if (!robot_given) {
     SceneRobot& robot = scene.robot.emplace();
     robot.urdf_path = options.robot_urdf;
     robot.X_WR = Isometry3d(Eigen::AngleAxisd(kPi / 2, Vector3d::UnitZ()));
-    robot.gripper_opening_m = options.gripper_opening_m;
+    robot.gripper_opening_m = 0.0;  // set below, from what its finger joints allow
     scene.workstation = Workstation{};
     scene.workstation.table_size_m = kTableSize_m;
     scene.workstation.X_WT = Translation(kTableCentre_m);
@@ -566,13 +567,17 @@ TeachResult TeachAuto(const Scene& input, const TeachOptions& options) {
     for (ScenePart& part : scene.parts)
       part.X_WP_assembled = Translation(shift) * *part.X_WP_assembled;
   }
-  const double opening = scene.robot->gripper_opening_m;
   const ReplayRobot arm = MakeReplayRobot(*scene.robot);
-  if (arm.finger_links.empty()) {
+  if (arm.finger_positions.empty() || arm.finger_links.empty()) {
     throw Error(scene.robot->urdf_path +
-                ": no prismatic finger joint off the arm's chain; teach auto opens the fingers "
-                "across each grasp and needs a gripper with one");
+                ": no prismatic finger joint with a finger link of collision geometry off the "
+                "arm's chain; teach auto opens the fingers across each grasp and needs a "
+                "gripper with one");
   }
+  if (!robot_given) {
+    scene.robot->gripper_opening_m = std::min(options.gripper_opening_m, 2 * arm.finger_travel_m);
+  }
+  const double opening = scene.robot->gripper_opening_m;
 
   // The collision world: every part's mesh at its assembled pose and the table, as obstacles;
   // every part's collision shapes as a moving body.

@@ -27,7 +27,8 @@ namespace asmv::sim {
 struct TeachOptions {
   /// The robot for a scene that has none (the shipped UR5e with its gripper, by the caller).
   std::string robot_urdf;
-  /// Gripper opening of that robot, metres.
+  /// Gripper opening of that robot, metres, at most what its finger joints allow (twice the
+  /// least upper limit: the shipped gripper's 0.08 m each).
   double gripper_opening_m = 0.16;
   /// For parts whose collision geometry is decomposed from the mesh.
   parts::DecompositionOptions decomposition;

@@ -2,7 +2,7 @@
 // ../shared/data is present) the Factory round 8 mm hole and the IndustReal gear base.
 // Counters: pieces, volume error (%), certified concavity and sampled hull excess (mm).
 // RealParts/...: every IndustReal gear and ASAP beam part at the default threshold, in the
-// part frame as given (canonical:0, the default) and in the canonical frame (canonical:1);
+// part frame as given (canonical:0) and in the canonical frame (canonical:1, the default);
 // AllParts/jobs:N: all of them through DecomposeEach. ShippedParts/...: every mesh of the
 // die-set and pendulum scenes (millimetres) the same two ways, and turned 15 degrees about
 // z (placed:1), which the canonical frame must not change.

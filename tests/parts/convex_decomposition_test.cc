@@ -540,7 +540,7 @@ TEST(ConvexDecompositionTest, RealPartAnywhereGivesTheSamePieceCount) {
 
 // Four placements: as given, turned 15 degrees about z, half a turn about x,
 // and moved (turned about a skew axis and translated by a few metres).
-std::vector<Eigen::Isometry3d> IssuePlacements() {
+std::vector<Eigen::Isometry3d> FourPlacements() {
   std::vector<Eigen::Isometry3d> poses(4, Eigen::Isometry3d::Identity());
   poses[1].linear() = Eigen::AngleAxisd(15.0 * M_PI / 180.0, Vector3d::UnitZ()).toRotationMatrix();
   poses[2].linear() = Eigen::AngleAxisd(M_PI, Vector3d::UnitX()).toRotationMatrix();
@@ -554,7 +554,7 @@ void ExpectPlacementIndependent(const TriangleMesh& mesh, const std::string& nam
   DecompositionOptions options = NoCache();
   options.mesh_name = name;
   std::vector<Decomposition> results;
-  for (const Eigen::Isometry3d& X_QP : IssuePlacements()) {
+  for (const Eigen::Isometry3d& X_QP : FourPlacements()) {
     results.push_back(Decompose(TransformMesh(X_QP, mesh), options));
   }
   std::printf("%s pieces at four placements:", name.c_str());
@@ -597,7 +597,7 @@ TEST(ConvexDecompositionTest, RoundPartAnywhereGivesTheSamePiecesAndMeetsTheThre
 // folded over itself (20 edges whose two triangles lie back to back in the plane): a side
 // closed by its edges but not a solid, looking concave however it was cut, and the
 // decomposition ran to the piece limit (2048 pieces, 2.9% volume error) where its part
-// frame met the threshold. A folded cap now leaves its side open and the cut is not taken.
+// frame met the threshold. A folded cap leaves its side open, and the cut is not taken.
 TEST(ConvexDecompositionTest, AsapBaseAnywhereGivesTheSamePiecesAndMeetsTheThreshold) {
   ASMV_REQUIRE_SHARED_DATA();
   MeshImportOptions import;

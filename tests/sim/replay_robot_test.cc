@@ -169,8 +169,8 @@ TEST(RobotLinkPosesTest, TheFingersStandHalfTheOpeningEachSideOfTheTcp) {
   EXPECT_NEAR(y[1], 0.0275, kFk);
 }
 
-// Each finger joint moves half the opening; the shipped gripper's go 0.08 m (its URDF), so
-// an opening past 0.16 m is one its fingers cannot make.
+// Each finger joint moves half the opening; the shipped gripper's finger joints go 0.08 m
+// (its URDF), so an opening past 0.16 m is one its fingers cannot make.
 TEST(MakeReplayRobotTest, RefusesAnOpeningWiderThanTheFingerJointsAllow) {
   SceneRobot scene_robot;
   scene_robot.urdf_path = ::asmv::testing::SourceDir() + "/robots/ur5e/ur5e_gripper.urdf";

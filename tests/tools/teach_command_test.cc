@@ -412,15 +412,43 @@ TEST(TeachAutoTest, ARobotWithoutFingerJointsIsRefused) {
   <link name="tcp"/>
   <joint name="turn" type="revolute"><parent link="base"/><child link="arm"/>
     <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
-  <joint name="tip" type="fixed"><parent link="arm"/><child link="tcp"/><origin xyz="0.5 0 0"/></joint>
+  <joint name="tip" type="fixed"><parent link="arm"/><child link="tcp"/>
+    <origin xyz="0.5 0 0"/></joint>
 </robot>)");
   const auto init =
       RunAsmv({"scene", "init", dir + "/block.stl", "--assembled", "-o", dir + "/scene.yaml"});
   ASSERT_EQ(init.exit_code, 0) << init.err;
   const auto teach = RunAsmv({"teach", "auto", dir + "/scene.yaml", "--robot", urdf});
   EXPECT_EQ(teach.exit_code, 1);
-  EXPECT_THAT(teach.err, HasSubstr("arm.urdf: no prismatic finger joint off the arm's chain"));
+  EXPECT_THAT(teach.err, HasSubstr("arm.urdf: no prismatic finger joint with a finger link"));
   EXPECT_FALSE(std::filesystem::exists(dir + "/keyframes.yaml"));
+}
+
+TEST(TeachAutoTest, ARobotGivenOpensAsFarAsItsFingerJointsAllow) {
+  // The shipped gripper with each finger joint limited to 0.05 m instead of 0.08 m: a scene
+  // without a robot gets it with an opening of 2 x 0.05 = 0.1 m (not the default 0.16 m,
+  // which its fingers cannot make), and a 20 mm cube is taught with it.
+  const std::string dir = testing::MakeTempDir();
+  parts::WriteBinaryStl(BoxAt({-10, -10, 0}, {20, 20, 20}), dir + "/cube.stl");
+  std::string gripper = testing::ReadFile(testing::SourceDir() + "/robots/ur5e/ur5e_gripper.urdf");
+  const std::string limit = R"(<limit lower="0" upper="0.08")";
+  int limited = 0;
+  for (std::size_t at = gripper.find(limit); at != std::string::npos; at = gripper.find(limit)) {
+    gripper.replace(at, limit.size(), R"(<limit lower="0" upper="0.05")");
+    ++limited;
+  }
+  ASSERT_EQ(limited, 2);  // finger_left_joint and finger_right_joint
+  const std::string urdf = testing::WriteFile(dir + "/narrow_gripper.urdf", gripper);
+  const auto init =
+      RunAsmv({"scene", "init", dir + "/cube.stl", "--assembled", "-o", dir + "/scene.yaml"});
+  ASSERT_EQ(init.exit_code, 0) << init.err;
+  const auto teach = RunAsmv({"teach", "auto", dir + "/scene.yaml", "--robot", urdf});
+  ASSERT_EQ(teach.exit_code, 0) << teach.err;
+  sim::SceneLoadOptions load;
+  load.load_meshes = false;
+  const sim::Scene scene = sim::LoadScene(dir + "/scene.yaml", load);
+  ASSERT_TRUE(scene.robot);
+  EXPECT_NEAR(scene.robot->gripper_opening_m, 0.1, 1e-12);
 }
 
 TEST(TeachAutoTest, InterlockedPartsAreNamedWithTheDirectionsTried) {
