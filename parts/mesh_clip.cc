@@ -107,13 +107,19 @@ std::vector<Vector3i> TriangulatePlanar(const std::vector<Vector3d>& pool,
   // The ear clipper, stuck on a near-degenerate loop, clips a corner that is no ear and
   // leaves a triangle facing backwards: the cap then folds over itself, closed but not a
   // solid, and the piece it bounds looks concave however it is cut. Such a cap is left out
-  // as a whole (the caller sees the side open). A triangle faces backwards when the sine of
-  // its corner is negative beyond the rounding of the 2D cross product (about 1e-16).
-  constexpr double kBackwardsSine = 1e-9;
+  // as a whole (the caller sees the side open). The triangles' signed areas add up to the
+  // region's; their absolute areas add up to more by twice what faces backwards. (Testing
+  // each triangle's own sign instead refuses so many more caps that the repaired IndustReal
+  // gears no longer meet their threshold.)
+  double signed_area = 0.0, covered_area = 0.0;
   for (const Vector3i& t : local_triangles) {
     const Vector2d e1 = p2[t[1]] - p2[t[0]], e2 = p2[t[2]] - p2[t[0]];
-    if (e1.x() * e2.y() - e1.y() * e2.x() < -kBackwardsSine * e1.norm() * e2.norm()) return {};
+    const double area = 0.5 * (e1.x() * e2.y() - e1.y() * e2.x());
+    signed_area += area;
+    covered_area += std::abs(area);
   }
+  constexpr double kBackwardsShare = 1e-9;  // rounding of the 2D areas, well above it a fold
+  if (covered_area - signed_area > kBackwardsShare * covered_area) return {};
   std::vector<Vector3i> triangles;
   for (const Vector3i& t : local_triangles) {
     triangles.emplace_back(global[t[0]], global[t[1]], global[t[2]]);
