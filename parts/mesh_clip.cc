@@ -104,22 +104,13 @@ std::vector<Vector3i> TriangulatePlanar(const std::vector<Vector3d>& pool,
   // decomposition takes another plane: covering them (e.g. by a fan) folds the cap over
   // itself, which keeps the side closed but not a solid.
   const std::vector<Vector3i> local_triangles = TriangulateLoops(p2, TraceLoops(p2, local_edges));
-  // The ear clipper, stuck on a near-degenerate loop, clips a corner that is no ear and
-  // leaves a triangle facing backwards: the cap then folds over itself, closed but not a
-  // solid, and the piece it bounds looks concave however it is cut. Such a cap is left out
-  // as a whole (the caller sees the side open). The triangles' signed areas add up to the
-  // region's; their absolute areas add up to more by twice what faces backwards. (Testing
-  // each triangle's own sign instead refuses so many more caps that the repaired IndustReal
-  // gears no longer meet their threshold.)
-  double signed_area = 0.0, covered_area = 0.0;
-  for (const Vector3i& t : local_triangles) {
-    const Vector2d e1 = p2[t[1]] - p2[t[0]], e2 = p2[t[2]] - p2[t[0]];
-    const double area = 0.5 * (e1.x() * e2.y() - e1.y() * e2.x());
-    signed_area += area;
-    covered_area += std::abs(area);
-  }
+  // A cap folded over itself (AreasOf) is closed but not a solid, and the piece it bounds
+  // looks concave however it is cut: it is left out as a whole (the caller sees the side
+  // open). (Testing each triangle's own sign instead refuses so many more caps that the
+  // repaired IndustReal gears no longer meet their threshold.)
+  const TriangleAreas areas = AreasOf(p2, local_triangles);
   constexpr double kBackwardsShare = 1e-9;  // rounding of the 2D areas, well above it a fold
-  if (covered_area - signed_area > kBackwardsShare * covered_area) return {};
+  if (areas.covered - areas.signed_sum > kBackwardsShare * areas.covered) return {};
   std::vector<Vector3i> triangles;
   for (const Vector3i& t : local_triangles) {
     triangles.emplace_back(global[t[0]], global[t[1]], global[t[2]]);

@@ -173,6 +173,17 @@ double LoopArea(const std::vector<Vector2d>& points, const std::vector<int>& loo
   return SignedArea(points, loop);
 }
 
+TriangleAreas AreasOf(const std::vector<Vector2d>& points, const std::vector<Vector3i>& triangles) {
+  TriangleAreas areas;
+  for (const Vector3i& t : triangles) {
+    const Vector2d e1 = points[t[1]] - points[t[0]], e2 = points[t[2]] - points[t[0]];
+    const double area = 0.5 * (e1.x() * e2.y() - e1.y() * e2.x());
+    areas.covered += std::abs(area);
+    areas.signed_sum += area;
+  }
+  return areas;
+}
+
 std::vector<Vector3i> TriangulateLoops(const std::vector<Vector2d>& points,
                                        const std::vector<std::vector<int>>& loops) {
   std::vector<double> area(loops.size());

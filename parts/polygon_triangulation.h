@@ -7,7 +7,7 @@
 // closest in angle to the ray), holes taken from right to left, and the resulting weakly
 // simple polygon is ear-clipped. Near-degenerate input never makes it fail: with no
 // clean ear left the most convex corner is clipped, so callers that need a guarantee
-// check the result (e.g. its area).
+// check the result (AreasOf).
 
 #include <Eigen/Core>
 #include <vector>
@@ -24,5 +24,18 @@ std::vector<Eigen::Vector3i> TriangulateLoops(const std::vector<Eigen::Vector2d>
 
 /// Signed area of the loop (indices into `points`), positive when counter-clockwise.
 double LoopArea(const std::vector<Eigen::Vector2d>& points, const std::vector<int>& loop);
+
+/// The areas of `triangles` (indices into `points`): `covered` adds their absolute areas,
+/// `signed_sum` their signed ones. The triangles TriangulateLoops returns always have the
+/// loops' signed area as `signed_sum` (their boundary is the loops' edges), also when the
+/// ear clipper, stuck on a near-degenerate or self-crossing loop, clipped a corner that
+/// was no ear and left a triangle facing backwards: the result then folds over itself,
+/// and only `covered`, larger by twice what faces backwards, shows it.
+struct TriangleAreas {
+  double covered = 0.0;
+  double signed_sum = 0.0;
+};
+TriangleAreas AreasOf(const std::vector<Eigen::Vector2d>& points,
+                      const std::vector<Eigen::Vector3i>& triangles);
 
 }  // namespace asmv::parts::internal

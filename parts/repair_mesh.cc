@@ -285,11 +285,8 @@ bool FillLoop(TriangleMesh& mesh, std::vector<int> loop, std::size_t& added) {
     std::iota(indices.begin(), indices.end(), 0);
     const double area = internal::LoopArea(points, indices);
     const std::vector<Vector3i> triangles = internal::TriangulateLoops(points, {indices});
-    double covered = 0;
-    for (const Vector3i& t : triangles) {
-      covered += 0.5 * ((points[t[1]] - points[t[0]]).x() * (points[t[2]] - points[t[0]]).y() -
-                        (points[t[1]] - points[t[0]]).y() * (points[t[2]] - points[t[0]]).x());
-    }
+    // The triangles cover the loop once, none of them facing backwards (AreasOf).
+    const double covered = internal::AreasOf(points, triangles).covered;
     constexpr double kAreaTolerance = 1e-9;  // relative: rounding of the projected points
     if (area > 0 && static_cast<int>(triangles.size()) == k - 2 &&
         std::abs(covered - area) <= kAreaTolerance * area) {

@@ -20,7 +20,7 @@ namespace asmv::parts {
 namespace {
 
 // Relative difference of cap and polygon area taken for rounding (a failed
-// triangulation misses or doubles whole triangles, far more than this).
+// triangulation misses, doubles or turns back whole triangles, far more than this).
 constexpr double kCapAreaTolerance = 1e-9;
 
 double Cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
@@ -201,12 +201,11 @@ TriangleMesh MakeExtrusion(const Polygon2d& outline, const std::vector<Polygon2d
       throw Error("extrusion: hole " + std::to_string(h - 1) + " is not inside the outline");
   }
   const std::vector<Eigen::Vector3i> cap = internal::TriangulateLoops(points, loops);
-  // The loops are simple and disjoint, so the cap must cover exactly their area.
-  double loop_area = 0.0, cap_area = 0.0;
+  // The loops are simple and disjoint, so the cap must cover exactly their area, once
+  // (AreasOf: a triangle facing backwards covers more).
+  double loop_area = 0.0;
   for (const std::vector<int>& loop : loops) loop_area += internal::LoopArea(points, loop);
-  for (const Eigen::Vector3i& t : cap) {
-    cap_area += 0.5 * Cross(points[t[1]] - points[t[0]], points[t[2]] - points[t[0]]);
-  }
+  const double cap_area = internal::AreasOf(points, cap).covered;
   if (!(std::abs(cap_area - loop_area) <= kCapAreaTolerance * std::abs(loop_area))) {
     throw Error("extrusion: the cap could not be triangulated (area " + std::to_string(cap_area) +
                 " m^2 instead of " + std::to_string(loop_area) + " m^2)");

@@ -1511,11 +1511,19 @@ class MergingSolver : public btSequentialImpulseConstraintSolver {
 };
 
 // The collision configuration's pool of algorithms must hold PatchAlgorithm, which is larger
-// than Bullet's own (the dispatcher's pool does not check the size it hands out).
+// than Bullet's own (the dispatcher's pool does not check the size it hands out). Its pools
+// of manifolds and algorithms hold kCollisionPoolSize each; Bullet takes more from the heap
+// when they run out, so the size only trades a world's start against allocations. Bullet's
+// 4096 (6.4 MB of manifolds, written through when the world is made) cost about 0.7 ms for
+// each of the pendulum's 61 settles, 3% of their time; its largest world holds 636
+// manifolds at most.
+constexpr int kCollisionPoolSize = 1024;
 btDefaultCollisionConstructionInfo CollisionConfigurationInfo() {
   btDefaultCollisionConstructionInfo info;
   info.m_customCollisionAlgorithmMaxElementSize =
       std::max(sizeof(PatchAlgorithm), sizeof(CompoundPairAlgorithm));
+  info.m_defaultMaxPersistentManifoldPoolSize = kCollisionPoolSize;
+  info.m_defaultMaxCollisionAlgorithmPoolSize = kCollisionPoolSize;
   return info;
 }
 

@@ -84,5 +84,33 @@ TEST(PolygonTriangulationTest, TwoOuterLoopsEachWithItsOwnHole) {
   ExpectExactCover(p, loops, triangles);
 }
 
+// A unit square as two triangles, then with a third facing backwards over one of them: the
+// covered area counts it (1.5), the signed sum takes it off (0.5).
+TEST(PolygonTriangulationTest, AreasOfCountBackwardsTrianglesEachWay) {
+  const std::vector<Vector2d> p = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  std::vector<Eigen::Vector3i> triangles = {{0, 1, 2}, {0, 2, 3}};
+  TriangleAreas areas = AreasOf(p, triangles);
+  EXPECT_EQ(areas.covered, 1.0);
+  EXPECT_EQ(areas.signed_sum, 1.0);
+  triangles.emplace_back(0, 2, 1);
+  areas = AreasOf(p, triangles);
+  EXPECT_EQ(areas.covered, 1.5);
+  EXPECT_EQ(areas.signed_sum, 0.5);
+}
+
+// A bow tie, corners (3, -2), (3, 2), (-1, -1), (-1, 1): its edges cross, its lobes of 8 and
+// -4 give it a signed area of 4. The ear clipper's two triangles keep that sum, whichever
+// diagonal it takes, and cover 12: the small lobe backwards.
+TEST(PolygonTriangulationTest, LoopThatCrossesItselfFoldsAndOnlyTheCoveredAreaShowsIt) {
+  const std::vector<Vector2d> p = {{3, -2}, {3, 2}, {-1, -1}, {-1, 1}};
+  const std::vector<std::vector<int>> loops = {{0, 1, 2, 3}};
+  ASSERT_EQ(LoopArea(p, loops[0]), 4.0);
+  const std::vector<Eigen::Vector3i> triangles = TriangulateLoops(p, loops);
+  ASSERT_EQ(triangles.size(), 2u);
+  const TriangleAreas areas = AreasOf(p, triangles);
+  EXPECT_NEAR(areas.signed_sum, 4.0, kAreaRelTolerance * 12.0);
+  EXPECT_NEAR(areas.covered, 12.0, kAreaRelTolerance * 12.0);
+}
+
 }  // namespace
 }  // namespace asmv::parts::internal

@@ -111,6 +111,23 @@ TEST(RepairMeshTest, HoleLargerThanTheLimitIsRefusedWithItsSizeAndPlace) {
   ExpectClosedSolid(filled.mesh, CheckMesh(MakeCylinder(kRadius, kLength, kSegments)).volume_m3);
 }
 
+// A hole whose edge, seen along its mean normal, crosses itself: the open base of a cone over
+// a bow tie, corners (-1, 1), (-1, -1), (3, 2), (3, -2) cm, its two crossing edges at different
+// heights. Either diagonal splits it into two triangles of about 8 and -4 cm^2: their sum is
+// the loop's signed area, and the small lobe is covered backwards, a fill folded over itself.
+// The hole is fanned around its centre instead (a triangle per edge, one vertex more).
+TEST(RepairMeshTest, HoleWhoseEdgeCrossesItselfIsFannedNotFolded) {
+  TriangleMesh cone;
+  cone.vertices = {{-0.01, 0.01, 0.0}, {-0.01, -0.01, 0.0}, {0.03, 0.02, 0.004},
+                   {0.03, -0.02, -0.004}, {0.01, 0.0, 0.1}};
+  const int apex = 4;
+  for (int i = 0; i < 4; ++i) cone.triangles.emplace_back(i, (i + 1) % 4, apex);
+  const MeshRepair repair = RepairMesh(cone);
+  EXPECT_EQ(repair.report.holes_filled, 1u);
+  EXPECT_EQ(repair.report.fill_triangles_added, 4u);
+  EXPECT_EQ(repair.mesh.vertices.size(), cone.vertices.size() + 1);
+}
+
 TEST(RepairMeshTest, DuplicatedTrianglesAreDropped) {
   TriangleMesh box = MakeBox(kBoxSize);
   // Three copies: two as they are, one with its corners rotated (same triangle).
