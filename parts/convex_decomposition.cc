@@ -11,7 +11,6 @@
 #include <limits>
 #include <numeric>
 #include <sstream>
-#include <thread>
 #include <unordered_map>
 #include <utility>
 
@@ -25,6 +24,7 @@
 #include "tools/base/error.h"
 #include "tools/base/log.h"
 #include "tools/base/number_format.h"
+#include "tools/base/workers.h"
 
 namespace asmv::parts {
 namespace {
@@ -863,13 +863,7 @@ std::vector<Decomposition> DecomposeEach(const std::vector<const TriangleMesh*>&
       }
     }
   };
-  const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());
-  const std::size_t threads =
-      std::min<std::size_t>(n, jobs > 0 ? static_cast<std::size_t>(jobs) : hardware);
-  std::vector<std::thread> workers;
-  for (std::size_t t = 1; t < threads; ++t) workers.emplace_back(work);
-  work();
-  for (std::thread& worker : workers) worker.join();
+  RunWorkers(WorkerCount(jobs, static_cast<int>(n)), [&](int) { work(); });
   for (const std::exception_ptr& error : errors) {
     if (error) std::rethrow_exception(error);
   }

@@ -1,12 +1,12 @@
 #include "sim/pair_sweeps.h"
 
 #include <algorithm>
-#include <exception>
+#include <atomic>
 #include <set>
-#include <thread>
 #include <vector>
 
 #include "sim/bullet/collision_world.h"
+#include "tools/base/workers.h"
 
 namespace asmv::sim {
 namespace {
@@ -100,37 +100,24 @@ PairSweeps Collect(const std::vector<TaskSweeps>& results) {
 PairSweeps SweepPairs(const Scene& scene, const ReplayResult& replay,
                       const PairSweepOptions& options) {
   const int n = static_cast<int>(replay.tasks.size());
-  int threads = options.threads > 0 ? options.threads
-                                    : static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::clamp(threads, 1, std::max(1, n));
   std::vector<Eigen::Isometry3d> X_WP_final;
   for (const TaskReplay& task : replay.tasks) X_WP_final.push_back(task.X_WP_final);
   std::vector<TaskSweeps> results(n);
-  std::vector<std::thread> workers;
-  std::vector<std::exception_ptr> errors(threads);
-  for (int t = 0; t < threads; ++t) {
-    workers.emplace_back([&, t] {
-      try {
-        // A world per worker (Bullet is not thread-safe), tasks t, t + threads, ...
-        std::vector<BodyId> link_body;
-        CollisionWorld world;
-        FillWorld(scene, replay, X_WP_final, options.robot, world, link_body);
-        for (int k = t; k < n; k += threads) {
-          std::set<ObstacleId> ignore = {k};  // the part itself
-          if (options.later_parts_only) {
-            for (int o = 0; o < k; ++o) ignore.insert(o);
-          }
-          SweepTask(world, scene, replay, k, ignore, link_body, results[k]);
-        }
-      } catch (...) {
-        errors[t] = std::current_exception();
+  std::atomic<int> next{0};
+  RunWorkers(WorkerCount(options.threads, n), [&](int) {
+    // A world per worker (Bullet is not thread-safe); each takes the next task from a
+    // counter (the sweeps against later parts only shrink from task to task).
+    std::vector<BodyId> link_body;
+    CollisionWorld world;
+    FillWorld(scene, replay, X_WP_final, options.robot, world, link_body);
+    for (int k = next++; k < n; k = next++) {
+      std::set<ObstacleId> ignore = {k};  // the part itself
+      if (options.later_parts_only) {
+        for (int o = 0; o < k; ++o) ignore.insert(o);
       }
-    });
-  }
-  for (std::thread& w : workers) w.join();
-  for (const std::exception_ptr& e : errors) {
-    if (e) std::rethrow_exception(e);
-  }
+      SweepTask(world, scene, replay, k, ignore, link_body, results[k]);
+    }
+  });
   return Collect(results);
 }
 

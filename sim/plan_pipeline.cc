@@ -69,6 +69,7 @@ PlanResult RunPlanPipeline(const PlanRequest& request) {
 
   ReplayOptions replay_options;
   replay_options.decomposition = request.options.decomposition;
+  replay_options.threads = request.options.threads;
   replay_options.part_shapes =
       SceneCollisionShapes(scene, replay_options.decomposition, request.options.decomposition_jobs);
   clock.Done("collision shapes");

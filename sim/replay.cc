@@ -1,6 +1,7 @@
 #include "sim/replay.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <random>
 #include <set>
@@ -15,6 +16,7 @@
 #include "tools/base/error.h"
 #include "tools/base/log.h"
 #include "tools/base/number_format.h"
+#include "tools/base/workers.h"
 
 namespace asmv::sim {
 namespace {
@@ -242,9 +244,11 @@ void AddCollisions(const SweepResult& swept, const std::string& moving, TaskRepl
 // The arm through task `task`: the start configuration (StartConfiguration from `q_robot`),
 // then the TCP path followed by IK; the joint path, unreachable samples and jumps go into
 // `replay`, the sweeps' hits into its collisions. `q_robot` becomes the last configuration.
-void MoveArm(const TraceTask& task, const ReplayRobot& robot, const ReplayWorld& world,
-             ObstacleId held, const SweepOptions& sweep, Eigen::VectorXd& q_robot,
-             TaskReplay& replay) {
+// The arm's joint path for task k (`replay`'s TCP samples), from the configuration
+// `q_robot` the task before left it in, which it then holds this task's last one.
+void FollowWithArm(const TraceTask& task, const ReplayRobot& robot, const ReplayWorld& world,
+                   ObstacleId held, const SweepOptions& sweep, Eigen::VectorXd& q_robot,
+                   TaskReplay& replay) {
   std::vector<robots::TimedPose> tcp;
   for (int s = task.grasp_sample; s <= task.release_sample; ++s) {
     tcp.push_back({task.samples[s].t_s, robot.X_WR.inverse() * task.samples[s].X_WG});
@@ -261,12 +265,31 @@ void MoveArm(const TraceTask& task, const ReplayRobot& robot, const ReplayWorld&
   for (const robots::PathSample& s : path.samples) replay.q.push_back(s.q);
   replay.q.push_back(replay.q.back());  // the snap moves the part, not the arm
   q_robot = replay.q.back();
-  // The fingers hold the part: it is no obstacle to the links.
-  const std::vector<SweepRequest> link_paths =
-      RobotLinkSweeps(robot, replay, world.link_body, {held});
-  for (size_t l = 0; l < robot.links.size(); ++l) {
-    AddCollisions(world.world.Sweep(link_paths[l], sweep), robot.links[l].name, replay);
+}
+
+// The collisions of a replayed task (scene part p): its part's path, then (with a robot)
+// each link's, in `world` as it stood for the task.
+void SweepTaskPaths(const ReplayWorld& world, const std::optional<ReplayRobot>& robot, int p,
+                    const std::string& part_id, const SweepOptions& sweep, TaskReplay& replay) {
+  SweepRequest part_path;
+  part_path.body = world.part_body[p];
+  part_path.X_WB = replay.X_WP;
+  part_path.time_s = replay.time_s;
+  part_path.ignore = {world.part_obstacle[p]};
+  AddCollisions(world.world.Sweep(part_path, sweep), part_id, replay);
+  if (robot) {
+    // The fingers hold the part: it is no obstacle to the links.
+    const std::vector<SweepRequest> link_paths =
+        RobotLinkSweeps(*robot, replay, world.link_body, {world.part_obstacle[p]});
+    for (size_t l = 0; l < robot->links.size(); ++l) {
+      AddCollisions(world.world.Sweep(link_paths[l], sweep), robot->links[l].name, replay);
+    }
   }
+  std::sort(replay.collisions.begin(), replay.collisions.end(),
+            [](const ReplayCollision& a, const ReplayCollision& b) {
+              return std::tie(a.sample, a.moving, a.obstacle) <
+                     std::tie(b.sample, b.moving, b.obstacle);
+            });
 }
 
 }  // namespace
@@ -528,21 +551,9 @@ ReplayResult Replay(const Scene& scene, const Trace& trace, const ReplayOptions&
     // The swept path ends with the snap into the final pose.
     replay.X_WP.push_back(replay.X_WP_final);
     replay.time_s.push_back(replay.time_s.back());
-
-    SweepRequest part_path;
-    part_path.body = world.part_body[p];
-    part_path.X_WB = replay.X_WP;
-    part_path.time_s = replay.time_s;
-    part_path.ignore = {world.part_obstacle[p]};
-    AddCollisions(world.world.Sweep(part_path, sweep), part.id, replay);
     if (result.robot) {
-      MoveArm(task, *result.robot, world, world.part_obstacle[p], sweep, q_robot, replay);
+      FollowWithArm(task, *result.robot, world, world.part_obstacle[p], sweep, q_robot, replay);
     }
-    std::sort(replay.collisions.begin(), replay.collisions.end(),
-              [](const ReplayCollision& a, const ReplayCollision& b) {
-                return std::tie(a.sample, a.moving, a.obstacle) <
-                       std::tie(b.sample, b.moving, b.obstacle);
-              });
 
     // The part is in place: it becomes an obstacle there and offers its reference frames.
     world.world.SetObstaclePose(world.part_obstacle[p], replay.X_WP_final);
@@ -553,6 +564,26 @@ ReplayResult Replay(const Scene& scene, const Trace& trace, const ReplayOptions&
     }
     result.tasks.push_back(std::move(replay));
   }
+
+  // The paths swept, each task's in the world as it stood for it (the parts of the tasks
+  // before it at their final poses, the others at their start poses), which only those
+  // poses decide: the workers take the next task from a counter, each in a world of its
+  // own, the first in the one the tasks were followed in.
+  const int n = static_cast<int>(result.tasks.size());
+  std::atomic<int> next{0};
+  RunWorkers(WorkerCount(options.threads, n), [&](int t) {
+    std::optional<ReplayWorld> own;
+    ReplayWorld& at = t == 0 ? world : own.emplace(scene, result.part_shapes, result.robot);
+    for (int k = next++; k < n; k = next++) {
+      for (int j = 0; j < n; ++j) {
+        const int q = scene_index[j];
+        at.world.SetObstaclePose(at.part_obstacle[q],
+                                 j < k ? result.tasks[j].X_WP_final : scene.parts[q].X_WP_start);
+      }
+      const int p = scene_index[k];
+      SweepTaskPaths(at, result.robot, p, scene.parts[p].id, sweep, result.tasks[k]);
+    }
+  });
   return result;
 }
 

@@ -37,6 +37,8 @@ struct ReplayOptions {
   /// Collision shapes per scene part (Scene::parts order), when already made; empty: made
   /// with PartCollisionShapes.
   std::vector<std::vector<parts::CollisionShape>> part_shapes;
+  /// Threads sweeping the tasks' paths (0: one per core); the result does not depend on it.
+  int threads = 0;
 };
 
 /// A contact deeper than the touch tolerance met while replaying a task.

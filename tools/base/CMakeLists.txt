@@ -7,6 +7,7 @@ asmv_add_library(base
     log.cc
     number_format.cc
     utf8.cc
+    workers.cc
     yaml_input.cc
   PUBLIC_LIBS yaml-cpp
 )
