@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <utility>
 
 namespace asmv::parts {
@@ -21,6 +22,49 @@ struct Face {
   bool alive = true;
   int visit = -1;  // iteration at which it was found visible
 };
+
+// The corners of the first simplex of a hull of `points` at tolerance `eps`, none when the
+// points span no volume: the two farthest apart of the extreme points along the axes (the
+// first extreme point along a direction, lowest index among ties), the point farthest from
+// their line and the point farthest from the plane of the three, each farther than `eps`.
+std::optional<std::array<int, 4>> SimplexCorners(const std::vector<Vector3d>& p, double eps) {
+  const int n = static_cast<int>(p.size());
+  if (n < 4) return std::nullopt;
+  std::array<int, 6> extreme{0, 0, 0, 0, 0, 0};
+  for (int i = 1; i < n; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      if (p[i][k] < p[extreme[2 * k]][k]) extreme[2 * k] = i;
+      if (p[i][k] > p[extreme[2 * k + 1]][k]) extreme[2 * k + 1] = i;
+    }
+  }
+  int a = extreme[0], b = extreme[1];
+  double best = -1.0;
+  for (int i = 0; i < 6; ++i) {
+    for (int j = i + 1; j < 6; ++j) {
+      const double d = (p[extreme[i]] - p[extreme[j]]).squaredNorm();
+      if (d > best) best = d, a = extreme[i], b = extreme[j];
+    }
+  }
+  if (std::sqrt(best) <= eps) return std::nullopt;
+  const Vector3d ab = (p[b] - p[a]).normalized();
+  int c = -1;
+  best = eps;
+  for (int i = 0; i < n; ++i) {
+    const Vector3d ap = p[i] - p[a];
+    const double d = (ap - ab * ab.dot(ap)).norm();
+    if (d > best) best = d, c = i;
+  }
+  if (c < 0) return std::nullopt;
+  const Vector3d normal = (p[b] - p[a]).cross(p[c] - p[a]).normalized();
+  int d = -1;
+  best = eps;
+  for (int i = 0; i < n; ++i) {
+    const double dist = std::abs(normal.dot(p[i] - p[a]));
+    if (dist > best) best = dist, d = i;
+  }
+  if (d < 0) return std::nullopt;
+  return std::array<int, 4>{a, b, c, d};
+}
 
 class Quickhull {
  public:
@@ -56,43 +100,12 @@ class Quickhull {
     return static_cast<int>(faces_.size()) - 1;
   }
 
-  // The first extreme point along `direction` (lowest index among ties).
   bool BuildSimplex() {
+    const std::optional<std::array<int, 4>> corners = SimplexCorners(p_, eps_);
+    if (!corners) return false;
     const int n = static_cast<int>(p_.size());
-    if (n < 4) return false;
-    std::array<int, 6> extreme{0, 0, 0, 0, 0, 0};
-    for (int i = 1; i < n; ++i) {
-      for (int k = 0; k < 3; ++k) {
-        if (p_[i][k] < p_[extreme[2 * k]][k]) extreme[2 * k] = i;
-        if (p_[i][k] > p_[extreme[2 * k + 1]][k]) extreme[2 * k + 1] = i;
-      }
-    }
-    int a = extreme[0], b = extreme[1];
-    double best = -1.0;
-    for (int i = 0; i < 6; ++i) {
-      for (int j = i + 1; j < 6; ++j) {
-        const double d = (p_[extreme[i]] - p_[extreme[j]]).squaredNorm();
-        if (d > best) best = d, a = extreme[i], b = extreme[j];
-      }
-    }
-    if (std::sqrt(best) <= eps_) return false;
-    const Vector3d ab = (p_[b] - p_[a]).normalized();
-    int c = -1;
-    best = eps_;
-    for (int i = 0; i < n; ++i) {
-      const Vector3d ap = p_[i] - p_[a];
-      const double d = (ap - ab * ab.dot(ap)).norm();
-      if (d > best) best = d, c = i;
-    }
-    if (c < 0) return false;
+    auto [a, b, c, d] = *corners;
     const Vector3d normal = (p_[b] - p_[a]).cross(p_[c] - p_[a]).normalized();
-    int d = -1;
-    best = eps_;
-    for (int i = 0; i < n; ++i) {
-      const double dist = std::abs(normal.dot(p_[i] - p_[a]));
-      if (dist > best) best = dist, d = i;
-    }
-    if (d < 0) return false;
     // Orient so that d lies below face (a, b, c).
     if (normal.dot(p_[d] - p_[a]) > 0.0) std::swap(b, c);
     const int f0 = NewFace(a, b, c);
@@ -225,22 +238,25 @@ class Quickhull {
   std::vector<Face> faces_;
 };
 
+// Near-degenerate sets (many nearly coplanar points) can, at some tolerances, fold a face
+// over points of the set; such a hull is rebuilt at twice the tolerance, up to kAttempts
+// times. After the last attempt the hull is returned as it is: its vertices are points of the
+// set, and a face may still lie over another of its vertices by more than kAbove times that
+// tolerance.
+constexpr int kAttempts = 4;
+constexpr double kAbove = 4.0;  // tolerances above a face that make a hull invalid
+
+double DefaultTolerance(const std::vector<Vector3d>& points) {
+  Vector3d lo = points.front(), hi = points.front();
+  for (const Vector3d& p : points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  return std::max(1e-8 * (hi - lo).norm(), 1e-15);
+}
+
 }  // namespace
 
 ConvexHull ComputeConvexHull(const std::vector<Eigen::Vector3d>& points, double tolerance_m) {
   if (points.empty()) return {};
-  double tolerance = tolerance_m;
-  if (!(tolerance > 0.0)) {
-    Vector3d lo = points.front(), hi = points.front();
-    for (const Vector3d& p : points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-    tolerance = std::max(1e-8 * (hi - lo).norm(), 1e-15);
-  }
-  // Near-degenerate sets (many nearly coplanar points) can, at some tolerances, fold a
-  // face over points of the set; such a hull is rebuilt at twice the tolerance. After the
-  // last attempt the hull is returned as it is: its vertices are points of the set, and a
-  // face may still lie over another of its vertices by more than kAbove times that tolerance.
-  constexpr int kAttempts = 4;
-  constexpr double kAbove = 4.0;  // tolerances above a face that make a hull invalid
+  double tolerance = tolerance_m > 0.0 ? tolerance_m : DefaultTolerance(points);
   ConvexHull hull;
   for (int attempt = 0; attempt < kAttempts; ++attempt, tolerance *= 2.0) {
     hull = Quickhull(points, tolerance).Run();
@@ -261,6 +277,14 @@ ConvexHull ComputeConvexHull(const std::vector<Eigen::Vector3d>& points, double 
     if (valid) break;
   }
   return hull;
+}
+
+bool SpansVolume(const std::vector<Eigen::Vector3d>& points) {
+  if (points.empty()) return false;
+  // A simplex at the last attempt's tolerance is one at every smaller one (its corners do
+  // not depend on the tolerance, only the test), so every attempt builds a hull.
+  const double last = DefaultTolerance(points) * std::ldexp(1.0, kAttempts - 1);
+  return SimplexCorners(points, last) || !ComputeConvexHull(points).vertices.empty();
 }
 
 double ConvexHullVolume(const ConvexHull& hull) {

@@ -53,7 +53,7 @@ std::vector<parts::CollisionShape> LinkShapes(const robots::RobotModel& model,
             }
             parts::ConvexPiece piece;
             for (const Eigen::Vector3d& v : mesh.vertices) piece.points_P.push_back(shape.X_LS * v);
-            if (parts::ComputeConvexHull(piece.points_P).vertices.empty()) {
+            if (!parts::SpansVolume(piece.points_P)) {
               throw Error(where + ": its convex hull is flat (the vertices span no volume)");
             }
             shapes.push_back(std::move(piece));
@@ -304,7 +304,7 @@ std::vector<parts::CollisionShape> UsablePieces(const ScenePart& part,
   std::vector<parts::CollisionShape> shapes;
   int flat = 0;
   for (parts::ConvexPiece& piece : decomposition.pieces) {
-    if (parts::ComputeConvexHull(piece.points_P).vertices.empty()) {
+    if (!parts::SpansVolume(piece.points_P)) {
       ++flat;
       continue;
     }

@@ -319,7 +319,7 @@ class SceneReader {
       parts::ConvexPiece convex;
       for (const YAML::Node& point : piece) convex.points_P.push_back(Triple(point, "a point") * length_scale_);
       // Physics refuses a piece without volume (GJK depths on it mean nothing).
-      if (parts::ComputeConvexHull(convex.points_P).vertices.empty()) {
+      if (!parts::SpansVolume(convex.points_P)) {
         file_.Fail(piece, "convex piece is flat (its points span no volume)");
       }
       shapes.push_back(std::move(convex));

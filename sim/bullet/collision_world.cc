@@ -91,7 +91,7 @@ Piece MakeHullPiece(const std::vector<Eigen::Vector3d>& points_B, const std::str
   }
   center /= static_cast<double>(points_B.size());
   // A flat or degenerate piece has no volume: GJK on it gives meaningless depths.
-  if (parts::ComputeConvexHull(points_B).vertices.empty()) {
+  if (!parts::SpansVolume(points_B)) {
     throw Error(what + ": convex piece is flat (its points span no volume)");
   }
   auto hull = std::make_unique<PaddedHull>();

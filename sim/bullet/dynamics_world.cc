@@ -243,7 +243,7 @@ std::unique_ptr<btCollisionShape> MakeHull(const std::vector<Eigen::Vector3d>& p
     }
   }
   // A flat piece has no volume: GJK on it gives meaningless depths, and clipping fails.
-  if (parts::ComputeConvexHull(points_S).vertices.empty()) {
+  if (!parts::SpansVolume(points_S)) {
     throw Error(what + ": convex piece is flat (its points span no volume)");
   }
   if (kPolyhedralContacts) {

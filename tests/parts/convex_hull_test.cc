@@ -106,5 +106,33 @@ TEST(ConvexHullTest, FlatOrTooFewPointsGiveAnEmptyHull) {
   EXPECT_EQ(ConvexHullVolume(hull), 0.0);
 }
 
+// SpansVolume against the hull it stands for, on sets from plainly solid to flat: random
+// points in a box whose height shrinks from 1 to 1e-12 of its width (the hull's tolerance is
+// 1e-8 of the diagonal, so the last ones are flat to it), rotated so that no axis helps, and
+// the degenerate cases above.
+TEST(ConvexHullTest, SpansVolumeAgreesWithTheHull) {
+  std::mt19937 random(11);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(0.7, Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  int solid = 0, flat = 0;
+  for (int e = 0; e <= 12; ++e) {
+    for (int trial = 0; trial < 20; ++trial) {
+      std::vector<Vector3d> points;
+      for (int i = 0; i < 4 + trial; ++i) {
+        points.push_back(R * Vector3d(unit(random), unit(random), std::pow(10.0, -e) * unit(random)));
+      }
+      const bool spans = !ComputeConvexHull(points).vertices.empty();
+      EXPECT_EQ(SpansVolume(points), spans) << "height 1e-" << e << ", trial " << trial;
+      (spans ? solid : flat) += 1;
+    }
+  }
+  EXPECT_GT(solid, 0);  // both kinds were met
+  EXPECT_GT(flat, 0);
+  EXPECT_FALSE(SpansVolume({}));
+  EXPECT_FALSE(SpansVolume({Vector3d(0, 0, 0), Vector3d(1, 0, 0), Vector3d(0, 1, 0)}));
+  EXPECT_TRUE(SpansVolume({Vector3d(0, 0, 0), Vector3d(1, 0, 0), Vector3d(0, 1, 0), Vector3d(0, 0, 1)}));
+}
+
 }  // namespace
 }  // namespace asmv::parts

@@ -475,7 +475,7 @@ void CheckScene(const CheckOptions& options) {
       pieces = std::to_string(result.pieces.size());
       // As the replay does (sim::PartCollisionShapes): a piece without volume is left out.
       const auto flat = std::count_if(result.pieces.begin(), result.pieces.end(), [](const auto& p) {
-        return parts::ComputeConvexHull(p.points_P).vertices.empty();
+        return !parts::SpansVolume(p.points_P);
       });
       if (flat > 0) {
         warnings.push_back(std::to_string(flat) + " flat convex piece(s) of the decomposition left out");
