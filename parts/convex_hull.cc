@@ -239,8 +239,8 @@ class Quickhull {
 };
 
 // Near-degenerate sets (many nearly coplanar points) can, at some tolerances, fold a face
-// over points of the set; such a hull is rebuilt at twice the tolerance, up to kAttempts
-// times. After the last attempt the hull is returned as it is: its vertices are points of the
+// over points of the set; such a hull is rebuilt at twice the tolerance, kAttempts - 1
+// times at most. After the last attempt the hull is returned as it is: its vertices are points of the
 // set, and a face may still lie over another of its vertices by more than kAbove times that
 // tolerance.
 constexpr int kAttempts = 4;
@@ -281,10 +281,23 @@ ConvexHull ComputeConvexHull(const std::vector<Eigen::Vector3d>& points, double 
 
 bool SpansVolume(const std::vector<Eigen::Vector3d>& points) {
   if (points.empty()) return false;
-  // A simplex at the last attempt's tolerance is one at every smaller one (its corners do
-  // not depend on the tolerance, only the test), so every attempt builds a hull.
+  // A simplex found at the last attempt's tolerance is found at every smaller one (its
+  // corners do not depend on the tolerance, only the tests), so every attempt starts a hull.
+  // A started hull comes out empty only when a point lies within the tolerance of every
+  // face's plane (all faces see it and leave no horizon). The faces' areas times a point's
+  // distances to their planes add up to -3 V, so that needs V / S at most the tolerance over
+  // 3, which a hull containing a simplex of inradius (3 V / S of the simplex) above the
+  // tolerance does not have.
   const double last = DefaultTolerance(points) * std::ldexp(1.0, kAttempts - 1);
-  return SimplexCorners(points, last) || !ComputeConvexHull(points).vertices.empty();
+  if (const std::optional<std::array<int, 4>> corners = SimplexCorners(points, last)) {
+    const auto& [a, b, c, d] = *corners;
+    const Vector3d &pa = points[a], &pb = points[b], &pc = points[c], &pd = points[d];
+    const double six_volume = std::abs((pb - pa).dot((pc - pa).cross(pd - pa)));
+    const double twice_area = (pb - pa).cross(pc - pa).norm() + (pb - pa).cross(pd - pa).norm() +
+                              (pc - pa).cross(pd - pa).norm() + (pc - pb).cross(pd - pb).norm();
+    if (six_volume > last * twice_area) return true;  // inradius 3 V / S = 6 V / 2 S
+  }
+  return !ComputeConvexHull(points).vertices.empty();
 }
 
 double ConvexHullVolume(const ConvexHull& hull) {

@@ -27,8 +27,8 @@ ConvexHull ComputeConvexHull(const std::vector<Eigen::Vector3d>& points,
                              double tolerance_m = 0.0);
 
 /// True when ComputeConvexHull(points) (default tolerance) is not empty: the points span a
-/// volume. One pass over the points unless they nearly lie on one plane, where it takes the
-/// hull's own test.
+/// volume. A few passes over the points (the hull's first simplex) unless they nearly lie on
+/// one plane, where it builds the hull.
 bool SpansVolume(const std::vector<Eigen::Vector3d>& points);
 
 /// Volume enclosed by `hull` (m^3); 0 for an empty hull.

@@ -26,11 +26,12 @@ std::vector<Eigen::Vector3i> TriangulateLoops(const std::vector<Eigen::Vector2d>
 double LoopArea(const std::vector<Eigen::Vector2d>& points, const std::vector<int>& loop);
 
 /// The areas of `triangles` (indices into `points`): `covered` adds their absolute areas,
-/// `signed_sum` their signed ones. The triangles TriangulateLoops returns always have the
-/// loops' signed area as `signed_sum` (their boundary is the loops' edges), also when the
-/// ear clipper, stuck on a near-degenerate or self-crossing loop, clipped a corner that
-/// was no ear and left a triangle facing backwards: the result then folds over itself,
-/// and only `covered`, larger by twice what faces backwards, shows it.
+/// `signed_sum` their signed ones. The triangles TriangulateLoops returns have the loops'
+/// signed area as `signed_sum`, to rounding (their boundary is the loops' edges; a hole
+/// inside no outer loop is left out), also when the ear clipper, stuck on a near-degenerate
+/// or self-crossing loop, clipped a corner that was no ear and left a triangle facing
+/// backwards: the result then folds over itself, and only `covered`, larger by twice what
+/// faces backwards, shows it.
 struct TriangleAreas {
   double covered = 0.0;
   double signed_sum = 0.0;

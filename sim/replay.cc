@@ -241,11 +241,10 @@ void AddCollisions(const SweepResult& swept, const std::string& moving, TaskRepl
   }
 }
 
-// The arm through task `task`: the start configuration (StartConfiguration from `q_robot`),
-// then the TCP path followed by IK; the joint path, unreachable samples and jumps go into
-// `replay`, the sweeps' hits into its collisions. `q_robot` becomes the last configuration.
-// The arm's joint path for task k (`replay`'s TCP samples), from the configuration
-// `q_robot` the task before left it in, which it then holds this task's last one.
+// The arm through task `task`: the start configuration (StartConfiguration from `q_robot`,
+// the configuration the task before ended in), then the TCP path followed by IK; the joint
+// path, unreachable samples and jumps go into `replay`. `q_robot` becomes the last
+// configuration.
 void FollowWithArm(const TraceTask& task, const ReplayRobot& robot, const ReplayWorld& world,
                    ObstacleId held, const SweepOptions& sweep, Eigen::VectorXd& q_robot,
                    TaskReplay& replay) {
@@ -573,8 +572,9 @@ ReplayResult Replay(const Scene& scene, const Trace& trace, const ReplayOptions&
   std::atomic<int> next{0};
   RunWorkers(WorkerCount(options.threads, n), [&](int t) {
     std::optional<ReplayWorld> own;
-    ReplayWorld& at = t == 0 ? world : own.emplace(scene, result.part_shapes, result.robot);
     for (int k = next++; k < n; k = next++) {
+      if (t > 0 && !own) own.emplace(scene, result.part_shapes, result.robot);
+      ReplayWorld& at = t == 0 ? world : *own;
       for (int j = 0; j < n; ++j) {
         const int q = scene_index[j];
         at.world.SetObstaclePose(at.part_obstacle[q],

@@ -245,10 +245,22 @@ double RotationAngle(const Eigen::Matrix3d& Ra, const Eigen::Matrix3d& Rb) {
   return Eigen::AngleAxisd(Ra.transpose() * Rb).angle();
 }
 
+// Bullet's pools of manifolds and collision algorithms hold 4096 each by default (6.4 MB of
+// manifolds, written through when a world is made: 5-8% of `asmv plan`'s CPU on the
+// pendulum, which makes a world per sweep worker); the contact tests here hold a few at a
+// time, and Bullet takes more from the heap when a pool runs out.
+btDefaultCollisionConstructionInfo PoolSizes() {
+  constexpr int kPoolSize = 256;
+  btDefaultCollisionConstructionInfo info;
+  info.m_defaultMaxPersistentManifoldPoolSize = kPoolSize;
+  info.m_defaultMaxCollisionAlgorithmPoolSize = kPoolSize;
+  return info;
+}
+
 }  // namespace
 
 struct CollisionWorld::Impl {
-  btDefaultCollisionConfiguration configuration;
+  btDefaultCollisionConfiguration configuration{PoolSizes()};
   btCollisionDispatcher dispatcher{&configuration};
   btDbvtBroadphase broadphase;
   btCollisionWorld world{&dispatcher, &broadphase, &configuration};

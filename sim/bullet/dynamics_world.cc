@@ -91,9 +91,10 @@ constexpr int kSolverModeFlags =
 // solves: Gauss-Seidel over the four normal rows of a patch (one more than the height and
 // two tilts they hold) on a stack of dynamic bodies removes only about 2% of the velocities'
 // error per iteration (docs/physics.md, "Why the solver does not converge"); 500 iterations
-// still end at 1e-7 and cost more than the steps they save. Looser (1e-4 to 1e-1) leaves
-// bodies trembling longer: at 1e-2 the pendulum's settles took 6,209 steps instead of 4,916
-// and twice the CPU time.
+// still end at 1e-7 and cost more than the steps they save, and solving a patch's normal
+// rows as one contact problem left the pendulum's solves at 100 as well. Looser (1e-4 to
+// 1e-1) leaves bodies trembling longer: at 1e-2 the pendulum's settles took 6,209 steps
+// instead of 4,916 and twice the CPU time.
 constexpr double kSolverResidualMm2PerS2 = 1e-10;
 // Sleeping: a dynamic body whose centre of mass moves slower than 0.1 mm/s and that turns
 // slower than 0.001 rad/s (0.06 deg/s) for kSleepTime_s falls asleep with the rest of its
@@ -1515,8 +1516,8 @@ class MergingSolver : public btSequentialImpulseConstraintSolver {
 // of manifolds and algorithms hold kCollisionPoolSize each; Bullet takes more from the heap
 // when they run out, so the size only trades a world's start against allocations. Bullet's
 // 4096 (6.4 MB of manifolds, written through when the world is made) cost about 0.7 ms for
-// each of the pendulum's 61 settles, 3% of their time; its largest world holds 636
-// manifolds at most.
+// each of the pendulum's 61 settles: 2.2% of a `validate --all` run's CPU, about 4% of its
+// settles'. Its largest world holds 636 manifolds at most.
 constexpr int kCollisionPoolSize = 1024;
 btDefaultCollisionConstructionInfo CollisionConfigurationInfo() {
   btDefaultCollisionConstructionInfo info;

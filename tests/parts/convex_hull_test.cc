@@ -108,22 +108,27 @@ TEST(ConvexHullTest, FlatOrTooFewPointsGiveAnEmptyHull) {
 
 // SpansVolume against the hull it stands for, on sets from plainly solid to flat: random
 // points in a box whose height shrinks from 1 to 1e-12 of its width (the hull's tolerance is
-// 1e-8 of the diagonal, so the last ones are flat to it), rotated so that no axis helps, and
-// the degenerate cases above.
+// 1e-8 of the diagonal, so the last ones are flat to it), also 5 to 20 tolerances high, where
+// the hull is rebuilt at larger tolerances, with a few points and with hundreds, rotated so
+// that no axis helps; then the degenerate cases above.
 TEST(ConvexHullTest, SpansVolumeAgreesWithTheHull) {
   std::mt19937 random(11);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   const Eigen::Matrix3d R =
       Eigen::AngleAxisd(0.7, Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  std::vector<double> heights;
+  for (int e = 0; e <= 12; ++e) heights.push_back(std::pow(10.0, -e));
+  const double tolerance = 1e-8 * std::sqrt(8.0);  // of the 2 x 2 x (about 0) box
+  for (const double k : {5.0, 10.0, 20.0}) heights.push_back(k * tolerance);
   int solid = 0, flat = 0;
-  for (int e = 0; e <= 12; ++e) {
-    for (int trial = 0; trial < 20; ++trial) {
+  for (const double height : heights) {
+    for (const int count : {4, 5, 8, 13, 23, 200, 400}) {
       std::vector<Vector3d> points;
-      for (int i = 0; i < 4 + trial; ++i) {
-        points.push_back(R * Vector3d(unit(random), unit(random), std::pow(10.0, -e) * unit(random)));
+      for (int i = 0; i < count; ++i) {
+        points.push_back(R * Vector3d(unit(random), unit(random), 0.5 * height * unit(random)));
       }
       const bool spans = !ComputeConvexHull(points).vertices.empty();
-      EXPECT_EQ(SpansVolume(points), spans) << "height 1e-" << e << ", trial " << trial;
+      EXPECT_EQ(SpansVolume(points), spans) << "height " << height << ", " << count << " points";
       (spans ? solid : flat) += 1;
     }
   }
@@ -131,7 +136,8 @@ TEST(ConvexHullTest, SpansVolumeAgreesWithTheHull) {
   EXPECT_GT(flat, 0);
   EXPECT_FALSE(SpansVolume({}));
   EXPECT_FALSE(SpansVolume({Vector3d(0, 0, 0), Vector3d(1, 0, 0), Vector3d(0, 1, 0)}));
-  EXPECT_TRUE(SpansVolume({Vector3d(0, 0, 0), Vector3d(1, 0, 0), Vector3d(0, 1, 0), Vector3d(0, 0, 1)}));
+  EXPECT_TRUE(
+      SpansVolume({Vector3d(0, 0, 0), Vector3d(1, 0, 0), Vector3d(0, 1, 0), Vector3d(0, 0, 1)}));
 }
 
 }  // namespace

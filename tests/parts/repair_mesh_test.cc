@@ -118,8 +118,11 @@ TEST(RepairMeshTest, HoleLargerThanTheLimitIsRefusedWithItsSizeAndPlace) {
 // The hole is fanned around its centre instead (a triangle per edge, one vertex more).
 TEST(RepairMeshTest, HoleWhoseEdgeCrossesItselfIsFannedNotFolded) {
   TriangleMesh cone;
-  cone.vertices = {{-0.01, 0.01, 0.0}, {-0.01, -0.01, 0.0}, {0.03, 0.02, 0.004},
-                   {0.03, -0.02, -0.004}, {0.01, 0.0, 0.1}};
+  cone.vertices = {{-0.01, 0.01, 0.0},
+                   {-0.01, -0.01, 0.0},
+                   {0.03, 0.02, 0.004},
+                   {0.03, -0.02, -0.004},
+                   {0.01, 0.0, 0.1}};
   const int apex = 4;
   for (int i = 0; i < 4; ++i) cone.triangles.emplace_back(i, (i + 1) % 4, apex);
   const MeshRepair repair = RepairMesh(cone);

@@ -57,12 +57,17 @@ TEST(ReplayTest, MatesAreFoundAndPartsSnapped) {
   for (const TaskReplay& task : replay.tasks) EXPECT_TRUE(task.collisions.empty()) << task.part;
 }
 
-TEST(ReplayTest, TwoRunsGiveTheSameBits) {
+// Two runs, one sweeping the paths on one thread and one on three (more than there are tasks).
+TEST(ReplayTest, TwoRunsGiveTheSameBitsOnAnyThreadCount) {
   const Scene scene = MakeScene();
   Trace trace = MakeTrace();
   trace.tasks[1] = Task("pin", {{0.3, 0, 0}, {0.3, 0, 0.02}, {-0.1, 0, 0.02}, {0, 0, 0.2}, {0, 0, 0.002}});
-  const ReplayResult a = Replay(scene, trace), b = Replay(scene, trace);
+  ReplayOptions one, three;
+  one.threads = 1;
+  three.threads = 3;
+  const ReplayResult a = Replay(scene, trace, one), b = Replay(scene, trace, three);
   ASSERT_EQ(a.tasks.size(), b.tasks.size());
+  ASSERT_FALSE(a.tasks[1].collisions.empty());  // the pin's path through the block
   for (size_t k = 0; k < a.tasks.size(); ++k) {
     EXPECT_EQ(a.tasks[k].X_WP_final.matrix(), b.tasks[k].X_WP_final.matrix());
     ASSERT_EQ(a.tasks[k].collisions.size(), b.tasks[k].collisions.size());

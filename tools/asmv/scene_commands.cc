@@ -474,9 +474,9 @@ void CheckScene(const CheckOptions& options) {
       const parts::Decomposition& result = decomposed[i];
       pieces = std::to_string(result.pieces.size());
       // As the replay does (sim::PartCollisionShapes): a piece without volume is left out.
-      const auto flat = std::count_if(result.pieces.begin(), result.pieces.end(), [](const auto& p) {
-        return !parts::SpansVolume(p.points_P);
-      });
+      const auto flat =
+          std::count_if(result.pieces.begin(), result.pieces.end(),
+                        [](const auto& p) { return !parts::SpansVolume(p.points_P); });
       if (flat > 0) {
         warnings.push_back(std::to_string(flat) + " flat convex piece(s) of the decomposition left out");
       }

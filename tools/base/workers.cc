@@ -18,8 +18,15 @@ void RunWorkers(int threads, const std::function<void(int)>& work) {
     }
   };
   std::vector<std::thread> others;
-  for (int t = 1; t < threads; ++t) others.emplace_back(run, t);
+  others.reserve(threads - 1);
+  int started = 1;
+  try {
+    for (; started < threads; ++started) others.emplace_back(run, started);
+  } catch (...) {
+    // No more threads to be had (std::system_error): the calling thread does their share.
+  }
   run(0);
+  for (int t = started; t < threads; ++t) run(t);
   for (std::thread& thread : others) thread.join();
   for (const std::exception_ptr& error : errors) {
     if (error) std::rethrow_exception(error);

@@ -8,8 +8,9 @@
 namespace asmv {
 
 /// Runs `work(t)` for t = 0 .. threads - 1 (at least one), t = 0 on the calling thread and
-/// each other on a thread of its own, and returns when all have finished. An exception
-/// thrown by a worker is rethrown then (the lowest t's, when several throw).
+/// each other on a thread of its own (on the calling thread too, after t = 0, when no more
+/// threads can be started), and returns when all have finished. An exception thrown by a
+/// worker is rethrown then (the lowest t's, when several throw).
 void RunWorkers(int threads, const std::function<void(int)>& work);
 
 /// The thread count to use for `requested` (0: one per core) over `items` of work: at
