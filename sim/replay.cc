@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <functional>
 #include <random>
 #include <set>
 #include <tuple>
@@ -89,47 +90,73 @@ double RobotPenetration(const CollisionWorld& world, const ReplayRobot& robot,
   return total;
 }
 
+// An IK solution for a task's first TCP pose and how deep the arm there reaches into the
+// world (metres, summed over the links).
+struct StartCandidate {
+  Eigen::VectorXd q;
+  double penetration = 0;
+};
+
+// The IK solutions for the TCP pose X_RG from seeds spread over the joint ranges (the same
+// seeds for every task), each with its penetration into `world`.
+std::vector<StartCandidate> SpreadCandidates(const CollisionWorld& world,
+                                             const ReplayRobot& robot,
+                                             const std::vector<BodyId>& link_body,
+                                             const Eigen::Isometry3d& X_RG,
+                                             std::optional<double> finger_opening_m,
+                                             const std::set<ObstacleId>& ignore,
+                                             const SweepOptions& options) {
+  constexpr int kSeeds = 24;
+  const robots::KinematicChain& chain = *robot.chain;
+  std::mt19937_64 generator(1);  // fixed: the same choice on every run
+  robots::IkOptions ik;
+  ik.num_random_seeds = 0;
+  std::vector<StartCandidate> candidates;
+  for (int k = 0; k < kSeeds; ++k) {
+    Eigen::VectorXd seed(chain.num_joints());
+    for (int d = 0; d < seed.size(); ++d) {
+      const double lo = std::isfinite(chain.lower()[d]) ? chain.lower()[d] : -kPi;
+      const double hi = std::isfinite(chain.upper()[d]) ? chain.upper()[d] : kPi;
+      seed[d] = lo + (hi - lo) * static_cast<double>(generator() >> 11) * 0x1.0p-53;
+    }
+    const robots::IkResult solved = robots::SolveIk(chain, X_RG, seed, ik);
+    if (!solved.solved()) continue;
+    candidates.push_back({solved.q, RobotPenetration(world, robot, link_body, solved.q,
+                                                     finger_opening_m, ignore, options)});
+  }
+  return candidates;
+}
+
 // The arm's configuration at a task's first sample: of the IK solutions found from the
-// previous configuration and from seeds spread over the joint ranges, the collision-free
-// one nearest to the previous configuration (else the least penetrating). Following the
-// path from there keeps the branch (an arm folded through the table is a valid IK
-// solution, but not the one a robot would take).
+// previous configuration and from seeds spread over the joint ranges (`spread`, from
+// SpreadCandidates in the same world), the collision-free one nearest to the previous
+// configuration (else the least penetrating). Following the path from there keeps the branch
+// (an arm folded through the table is a valid IK solution, but not the one a robot would take).
 Eigen::VectorXd StartConfiguration(const CollisionWorld& world, const ReplayRobot& robot,
                                    const std::vector<BodyId>& link_body,
                                    const Eigen::Isometry3d& X_RG, const Eigen::VectorXd& previous,
                                    std::optional<double> finger_opening_m,
-                                   const std::set<ObstacleId>& ignore,
-                                   const SweepOptions& options) {
-  constexpr int kSeeds = 24;
-  const robots::KinematicChain& chain = *robot.chain;
-  std::mt19937_64 generator(1);  // fixed: the same choice on every run
-  std::vector<Eigen::VectorXd> seeds = {previous};
-  for (int k = 0; k < kSeeds; ++k) {
-    Eigen::VectorXd q(chain.num_joints());
-    for (int d = 0; d < q.size(); ++d) {
-      const double lo = std::isfinite(chain.lower()[d]) ? chain.lower()[d] : -kPi;
-      const double hi = std::isfinite(chain.upper()[d]) ? chain.upper()[d] : kPi;
-      q[d] = lo + (hi - lo) * static_cast<double>(generator() >> 11) * 0x1.0p-53;
-    }
-    seeds.push_back(q);
-  }
+                                   const std::set<ObstacleId>& ignore, const SweepOptions& options,
+                                   const std::vector<StartCandidate>& spread) {
   robots::IkOptions ik;
   ik.num_random_seeds = 0;
   std::optional<Eigen::VectorXd> best;
   double best_penetration = 0, best_distance = 0;
-  for (const Eigen::VectorXd& seed : seeds) {
-    const robots::IkResult solved = robots::SolveIk(chain, X_RG, seed, ik);
-    if (!solved.solved()) continue;
-    const double penetration =
-        RobotPenetration(world, robot, link_body, solved.q, finger_opening_m, ignore, options);
-    const double distance = (solved.q - previous).norm();
+  const auto consider = [&](const Eigen::VectorXd& q, double penetration) {
+    const double distance = (q - previous).norm();
     if (!best || penetration < best_penetration ||
         (penetration == best_penetration && distance < best_distance)) {
-      best = solved.q;
+      best = q;
       best_penetration = penetration;
       best_distance = distance;
     }
+  };
+  const robots::IkResult from_previous = robots::SolveIk(*robot.chain, X_RG, previous, ik);
+  if (from_previous.solved()) {
+    consider(from_previous.q, RobotPenetration(world, robot, link_body, from_previous.q,
+                                               finger_opening_m, ignore, options));
   }
+  for (const StartCandidate& c : spread) consider(c.q, c.penetration);
   return best ? *best : previous;
 }
 
@@ -241,19 +268,37 @@ void AddCollisions(const SweepResult& swept, const std::string& moving, TaskRepl
   }
 }
 
+// The TCP poses of a task from grasp to release, in the robot's base frame.
+std::vector<robots::TimedPose> TcpPath(const TraceTask& task, const ReplayRobot& robot) {
+  std::vector<robots::TimedPose> tcp;
+  for (int s = task.grasp_sample; s <= task.release_sample; ++s) {
+    tcp.push_back({task.samples[s].t_s, robot.X_WR.inverse() * task.samples[s].X_WG});
+  }
+  return tcp;
+}
+
+// Sets the world as it stands for task k of `tasks` (scene parts `scene_index`): the parts
+// of the tasks before it at their final poses, the others at their start poses.
+void SetWorldForTask(ReplayWorld& world, const Scene& scene, const std::vector<int>& scene_index,
+                     const std::vector<TaskReplay>& tasks, int k) {
+  for (int j = 0; j < static_cast<int>(tasks.size()); ++j) {
+    const int q = scene_index[j];
+    world.world.SetObstaclePose(world.part_obstacle[q],
+                                j < k ? tasks[j].X_WP_final : scene.parts[q].X_WP_start);
+  }
+}
+
 // The arm through task `task`: the start configuration (StartConfiguration from `q_robot`,
 // the configuration the task before ended in), then the TCP path followed by IK; the joint
 // path, unreachable samples and jumps go into `replay`. `q_robot` becomes the last
 // configuration.
 void FollowWithArm(const TraceTask& task, const ReplayRobot& robot, const ReplayWorld& world,
-                   ObstacleId held, const SweepOptions& sweep, Eigen::VectorXd& q_robot,
+                   ObstacleId held, const SweepOptions& sweep,
+                   const std::vector<StartCandidate>& spread, Eigen::VectorXd& q_robot,
                    TaskReplay& replay) {
-  std::vector<robots::TimedPose> tcp;
-  for (int s = task.grasp_sample; s <= task.release_sample; ++s) {
-    tcp.push_back({task.samples[s].t_s, robot.X_WR.inverse() * task.samples[s].X_WG});
-  }
+  const std::vector<robots::TimedPose> tcp = TcpPath(task, robot);
   q_robot = StartConfiguration(world.world, robot, world.link_body, tcp.front().X_RG, q_robot,
-                               task.finger_opening_m, {held}, sweep);
+                               task.finger_opening_m, {held}, sweep, spread);
   const robots::PathResult path = robots::FollowPath(*robot.chain, tcp, q_robot);
   for (const robots::PathEvent& e : path.unreachable) {
     replay.unreachable.push_back({e.index + replay.first_sample, e.t_s});
@@ -518,8 +563,6 @@ ReplayResult Replay(const Scene& scene, const Trace& trace, const ReplayOptions&
   }
   if (options.use_robot && scene.robot) result.robot = MakeReplayRobot(*scene.robot);
   ReplayWorld world(scene, result.part_shapes, result.robot);
-  Eigen::VectorXd q_robot;
-  if (result.robot) q_robot = Eigen::VectorXd::Zero(result.robot->chain->num_joints());
   SweepOptions sweep;
   sweep.touch_tolerance_m = scene.physics.touch_tolerance_m;
   AlignmentTolerances tolerances;
@@ -535,10 +578,9 @@ ReplayResult Replay(const Scene& scene, const Trace& trace, const ReplayOptions&
     }
   }
   for (int k = 0; k < static_cast<int>(trace.tasks.size()); ++k) {
-    const TraceTask& task = trace.tasks[k];
     const int p = scene_index[k];
     const ScenePart& part = scene.parts[p];
-    TaskReplay replay = CarryPart(task, part, k, p);
+    TaskReplay replay = CarryPart(trace.tasks[k], part, k, p);
 
     AlignmentResult aligned =
         FindMate(free_references, part.frames, replay.X_WP.back(), tolerances);
@@ -550,12 +592,7 @@ ReplayResult Replay(const Scene& scene, const Trace& trace, const ReplayOptions&
     // The swept path ends with the snap into the final pose.
     replay.X_WP.push_back(replay.X_WP_final);
     replay.time_s.push_back(replay.time_s.back());
-    if (result.robot) {
-      FollowWithArm(task, *result.robot, world, world.part_obstacle[p], sweep, q_robot, replay);
-    }
-
-    // The part is in place: it becomes an obstacle there and offers its reference frames.
-    world.world.SetObstaclePose(world.part_obstacle[p], replay.X_WP_final);
+    // The part is in place: it offers its reference frames.
     for (const parts::MateFrame& f : part.frames) {
       if (f.role == parts::FrameRole::kReference) {
         free_references.push_back({k + 1, part.id, f.name, replay.X_WP_final * f.X_PF});
@@ -564,25 +601,45 @@ ReplayResult Replay(const Scene& scene, const Trace& trace, const ReplayOptions&
     result.tasks.push_back(std::move(replay));
   }
 
-  // The paths swept, each task's in the world as it stood for it (the parts of the tasks
-  // before it at their final poses, the others at their start poses), which only those
-  // poses decide: the workers take the next task from a counter, each in a world of its
-  // own, the first in the one the tasks were followed in.
+  // What needs the world as it stood for each task (SetWorldForTask) runs on workers, each
+  // in a world of its own (the first in `world`) taking the next task from a counter: the
+  // arm's start candidates (from seeds that do not depend on the task before), then the
+  // paths swept. Only the poses decide the outcome, so it does not depend on the workers.
   const int n = static_cast<int>(result.tasks.size());
-  std::atomic<int> next{0};
-  RunWorkers(WorkerCount(options.threads, n), [&](int t) {
-    std::optional<ReplayWorld> own;
-    for (int k = next++; k < n; k = next++) {
-      if (t > 0 && !own) own.emplace(scene, result.part_shapes, result.robot);
-      ReplayWorld& at = t == 0 ? world : *own;
-      for (int j = 0; j < n; ++j) {
-        const int q = scene_index[j];
-        at.world.SetObstaclePose(at.part_obstacle[q],
-                                 j < k ? result.tasks[j].X_WP_final : scene.parts[q].X_WP_start);
+  const int threads = WorkerCount(options.threads, n);
+  std::vector<std::optional<ReplayWorld>> own(threads);
+  const auto on_workers = [&](const std::function<void(ReplayWorld&, int)>& each) {
+    std::atomic<int> next{0};
+    RunWorkers(threads, [&](int t) {
+      for (int k = next++; k < n; k = next++) {
+        if (t > 0 && !own[t]) own[t].emplace(scene, result.part_shapes, result.robot);
+        ReplayWorld& at = t == 0 ? world : *own[t];
+        SetWorldForTask(at, scene, scene_index, result.tasks, k);
+        each(at, k);
       }
+    });
+  };
+  if (result.robot) {
+    std::vector<std::vector<StartCandidate>> spread(n);
+    on_workers([&](ReplayWorld& at, int k) {
+      const TraceTask& task = trace.tasks[k];
+      spread[k] = SpreadCandidates(at.world, *result.robot, at.link_body,
+                                   TcpPath(task, *result.robot).front().X_RG,
+                                   task.finger_opening_m, {at.part_obstacle[scene_index[k]]},
+                                   sweep);
+    });
+    // Task after task: each starts from the configuration the one before ended in.
+    Eigen::VectorXd q_robot = Eigen::VectorXd::Zero(result.robot->chain->num_joints());
+    for (int k = 0; k < n; ++k) {
       const int p = scene_index[k];
-      SweepTaskPaths(at, result.robot, p, scene.parts[p].id, sweep, result.tasks[k]);
+      SetWorldForTask(world, scene, scene_index, result.tasks, k);
+      FollowWithArm(trace.tasks[k], *result.robot, world, world.part_obstacle[p], sweep,
+                    spread[k], q_robot, result.tasks[k]);
     }
+  }
+  on_workers([&](ReplayWorld& at, int k) {
+    const int p = scene_index[k];
+    SweepTaskPaths(at, result.robot, p, scene.parts[p].id, sweep, result.tasks[k]);
   });
   return result;
 }

@@ -37,7 +37,8 @@ struct ReplayOptions {
   /// Collision shapes per scene part (Scene::parts order), when already made; empty: made
   /// with PartCollisionShapes.
   std::vector<std::vector<parts::CollisionShape>> part_shapes;
-  /// Threads sweeping the tasks' paths (0: one per core); the result does not depend on it.
+  /// Threads for what each task checks in the world as it stood for it (the arm's start
+  /// candidates, the swept paths; 0: one per core); the result does not depend on it.
   int threads = 0;
 };
 

@@ -68,7 +68,9 @@ void AddPlanCommand(CLI::App& app) {
                  "Also derive constraints from the arm and gripper sweeping a later part's final pose");
   plan->add_option("--export-precedence", args->export_precedence, "Write the direct constraints as a precedence file");
   plan->add_flag("--timings", args->timings, "Report the wall time of each phase");
-  plan->add_option("--threads", args->threads, "Sweep worker threads (0: one per core); results do not depend on it")
+  plan->add_option("--threads", args->threads,
+                   "Threads checking collisions in the replay and the sweeps (0: one per core); "
+                   "results do not depend on it")
       ->capture_default_str()
       ->check(NonNegative());
   plan->add_option("--jobs", args->jobs,
