@@ -44,8 +44,9 @@ pkg_check_modules(GMPXX REQUIRED IMPORTED_TARGET gmpxx)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 find_package(assimp REQUIRED CONFIG)
 find_package(urdfdom REQUIRED)
-# Rendering: link libOSMesa alone (never OpenGL::GL as well: frames come out black).
-pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+# Rendering: libOSMesa alone (never OpenGL::GL as well: frames come out black), opened at
+# run time by sim/render/osmesa; its headers are found here.
+pkg_check_modules(OSMESA REQUIRED osmesa)
 find_package(PNG REQUIRED)
 # The MPI driver of `asmv validate` (tools/mpi_run): built when Open MPI's development files
 # are found, unless -DASMV_WITH_MPI=OFF; nothing else links MPI.

@@ -7,5 +7,8 @@ asmv_add_library(render
     render.cc
     scene_snapshot.cc
   PUBLIC_LIBS asmv::sim asmv::robots asmv::parts asmv::base Eigen3::Eigen
-  PRIVATE_LIBS PkgConfig::OSMESA PNG::PNG
+  PRIVATE_LIBS PNG::PNG ${CMAKE_DL_LIBS}
 )
+# libOSMesa is opened when the first picture is drawn (osmesa/osmesa_rasterizer.cc), not
+# linked: only its headers are used here.
+target_include_directories(asmv_render PRIVATE ${OSMESA_INCLUDE_DIRS})
