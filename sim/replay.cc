@@ -99,8 +99,7 @@ struct StartCandidate {
 
 // The IK solutions for the TCP pose X_RG from seeds spread over the joint ranges (the same
 // seeds for every task), each with its penetration into `world`.
-std::vector<StartCandidate> SpreadCandidates(const CollisionWorld& world,
-                                             const ReplayRobot& robot,
+std::vector<StartCandidate> SpreadCandidates(const CollisionWorld& world, const ReplayRobot& robot,
                                              const std::vector<BodyId>& link_body,
                                              const Eigen::Isometry3d& X_RG,
                                              std::optional<double> finger_opening_m,
@@ -624,17 +623,16 @@ ReplayResult Replay(const Scene& scene, const Trace& trace, const ReplayOptions&
     on_workers([&](ReplayWorld& at, int k) {
       const TraceTask& task = trace.tasks[k];
       spread[k] = SpreadCandidates(at.world, *result.robot, at.link_body,
-                                   TcpPath(task, *result.robot).front().X_RG,
-                                   task.finger_opening_m, {at.part_obstacle[scene_index[k]]},
-                                   sweep);
+                                   TcpPath(task, *result.robot).front().X_RG, task.finger_opening_m,
+                                   {at.part_obstacle[scene_index[k]]}, sweep);
     });
     // Task after task: each starts from the configuration the one before ended in.
     Eigen::VectorXd q_robot = Eigen::VectorXd::Zero(result.robot->chain->num_joints());
     for (int k = 0; k < n; ++k) {
       const int p = scene_index[k];
       SetWorldForTask(world, scene, scene_index, result.tasks, k);
-      FollowWithArm(trace.tasks[k], *result.robot, world, world.part_obstacle[p], sweep,
-                    spread[k], q_robot, result.tasks[k]);
+      FollowWithArm(trace.tasks[k], *result.robot, world, world.part_obstacle[p], sweep, spread[k],
+                    q_robot, result.tasks[k]);
     }
   }
   on_workers([&](ReplayWorld& at, int k) {

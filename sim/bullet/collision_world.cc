@@ -246,9 +246,10 @@ double RotationAngle(const Eigen::Matrix3d& Ra, const Eigen::Matrix3d& Rb) {
 }
 
 // Bullet's pools of manifolds and collision algorithms hold 4096 each by default (6.4 MB of
-// manifolds, written through when a world is made: 5-8% of `asmv plan`'s CPU on the
-// pendulum, which makes a world per sweep worker); the contact tests here hold a few at a
-// time, and Bullet takes more from the heap when a pool runs out.
+// manifolds, written through when a world is made; `asmv plan` on the pendulum makes one for
+// the replay and one per sweep worker, and took 5-10% more CPU with them, two interleaved
+// runs of five); the contact tests here hold a few at a time, and Bullet takes more from the
+// heap when a pool runs out.
 btDefaultCollisionConstructionInfo PoolSizes() {
   constexpr int kPoolSize = 256;
   btDefaultCollisionConstructionInfo info;

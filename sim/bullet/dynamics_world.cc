@@ -92,9 +92,9 @@ constexpr int kSolverModeFlags =
 // two tilts they hold) on a stack of dynamic bodies removes only about 2% of the velocities'
 // error per iteration (docs/physics.md, "Why the solver does not converge"); 500 iterations
 // still end at 1e-7 and cost more than the steps they save, and solving a patch's normal
-// rows as one contact problem left the pendulum's solves at 100 as well. Looser (1e-4 to
-// 1e-1) leaves bodies trembling longer: at 1e-2 the pendulum's settles took 6,209 steps
-// instead of 4,916 and twice the CPU time.
+// rows as one contact problem left the solves of the subassemblies holding the pendulum at
+// 100 as well. Looser (1e-4 to 1e-1) leaves bodies trembling longer: at 1e-2 the pendulum's
+// settles took 6,209 steps instead of 4,916 and twice the CPU time.
 constexpr double kSolverResidualMm2PerS2 = 1e-10;
 // Sleeping: a dynamic body whose centre of mass moves slower than 0.1 mm/s and that turns
 // slower than 0.001 rad/s (0.06 deg/s) for kSleepTime_s falls asleep with the rest of its

@@ -9,6 +9,6 @@ asmv_add_library(render
   PUBLIC_LIBS asmv::sim asmv::robots asmv::parts asmv::base Eigen3::Eigen
   PRIVATE_LIBS PNG::PNG ${CMAKE_DL_LIBS}
 )
-# libOSMesa is opened when the first picture is drawn (osmesa/osmesa_rasterizer.cc), not
+# libOSMesa is opened when the first renderer is made (osmesa/osmesa_rasterizer.cc), not
 # linked: only its headers are used here.
 target_include_directories(asmv_render PRIVATE ${OSMESA_INCLUDE_DIRS})

@@ -57,5 +57,27 @@ TEST(ReplayHashTest, DieSetReplayMatchesTheStoredHash) {
                                      << "; if the change is intended, store it in kDieSetReplayHash";
 }
 
+// The arm's start candidates and the swept paths are checked on worker threads: one thread
+// and three (each task in a world of its own) give the stored hash and the same collisions.
+TEST(ReplayHashTest, DieSetReplayIsTheSameOnOneThreadAndOnThree) {
+  const Scene scene = LoadScene(::asmv::testing::SourceDir() + "/scenes/die-set/scene.yaml");
+  const Trace trace = LoadTrace(scene.trace_path);
+  ReplayOptions one, three;
+  one.threads = 1;
+  three.threads = 3;
+  const ReplayResult a = Replay(scene, trace, one), b = Replay(scene, trace, three);
+  ASSERT_TRUE(a.robot);
+  EXPECT_EQ(ReplayHash(a), kDieSetReplayHash);
+  EXPECT_EQ(ReplayHash(b), kDieSetReplayHash);
+  ASSERT_EQ(a.tasks.size(), b.tasks.size());
+  for (size_t k = 0; k < a.tasks.size(); ++k) {
+    ASSERT_EQ(a.tasks[k].collisions.size(), b.tasks[k].collisions.size());
+    for (size_t c = 0; c < a.tasks[k].collisions.size(); ++c) {
+      EXPECT_EQ(a.tasks[k].collisions[c].point_W, b.tasks[k].collisions[c].point_W);
+      EXPECT_EQ(a.tasks[k].collisions[c].depth_m, b.tasks[k].collisions[c].depth_m);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace asmv::sim

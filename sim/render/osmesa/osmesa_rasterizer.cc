@@ -22,20 +22,23 @@ constexpr const char* kOsmesaLibraries[] = {"libOSMesa.so.8", "libOSMesa.so"};
 
 // The functions of libOSMesa this file calls, each with the type of its declaration.
 struct Osmesa {
-#define ASMV_OSMESA_FUNCTIONS(X)                                                                \
-  X(OSMesaCreateContextAttribs) X(OSMesaDestroyContext) X(OSMesaMakeCurrent)                    \
-  X(OSMesaPixelStore) X(OSMesaGetIntegerv) X(glGetString) X(glViewport) X(glDisable)           \
-  X(glEnable) X(glDepthFunc) X(glClearColor) X(glClearDepth) X(glClear) X(glMatrixMode)         \
-  X(glLoadMatrixf) X(glLoadIdentity) X(glShadeModel) X(glEnableClientState)                    \
-  X(glDisableClientState) X(glPolygonOffset) X(glVertexPointer) X(glColorPointer)              \
+// clang-format off
+#define ASMV_OSMESA_FUNCTIONS(X)                                                              \
+  X(OSMesaCreateContextAttribs) X(OSMesaDestroyContext) X(OSMesaMakeCurrent)                  \
+  X(OSMesaPixelStore) X(OSMesaGetIntegerv) X(glGetString) X(glViewport) X(glDisable)         \
+  X(glEnable) X(glDepthFunc) X(glClearColor) X(glClearDepth) X(glClear) X(glMatrixMode)       \
+  X(glLoadMatrixf) X(glLoadIdentity) X(glShadeModel) X(glEnableClientState)                  \
+  X(glDisableClientState) X(glPolygonOffset) X(glVertexPointer) X(glColorPointer)            \
   X(glDrawArrays) X(glLineWidth) X(glFinish)
+// clang-format on
 #define ASMV_OSMESA_POINTER(name) decltype(&::name) name = nullptr;
   ASMV_OSMESA_FUNCTIONS(ASMV_OSMESA_POINTER)
 #undef ASMV_OSMESA_POINTER
 };
 
-// Opens libOSMesa once per process (never closed: its contexts may live until exit).
-// Throws asmv::Error when it or one of its functions cannot be found.
+// Opens libOSMesa the first time a rasterizer is made (never closed: its contexts may live
+// until exit). Throws asmv::Error when it or one of its functions cannot be found, and tries
+// again at the next call.
 const Osmesa& LoadOsmesa() {
   static const Osmesa loaded = [] {
     void* library = nullptr;
@@ -50,15 +53,25 @@ const Osmesa& LoadOsmesa() {
       throw Error("rendering needs libOSMesa (Debian: libosmesa6), which cannot be opened: " + why);
     }
     Osmesa functions;
-#define ASMV_OSMESA_LOAD(name)                                                           \
-  functions.name = reinterpret_cast<decltype(functions.name)>(dlsym(library, #name));   \
-  if (functions.name == nullptr) throw Error("libOSMesa has no function " #name);
+    const auto find = [library](const char* name) {
+      dlerror();  // clears an earlier error
+      void* function = dlsym(library, name);
+      if (function == nullptr) {
+        const char* error = dlerror();
+        throw Error(std::string("libOSMesa has no function ") + name +
+                    (error != nullptr ? std::string(": ") + error : std::string()));
+      }
+      return function;
+    };
+#define ASMV_OSMESA_LOAD(name) \
+  functions.name = reinterpret_cast<decltype(functions.name)>(find(#name));
     ASMV_OSMESA_FUNCTIONS(ASMV_OSMESA_LOAD)
 #undef ASMV_OSMESA_LOAD
     return functions;
   }();
   return loaded;
 }
+#undef ASMV_OSMESA_FUNCTIONS
 
 class OsmesaRasterizer final : public Rasterizer {
  public:
@@ -111,8 +124,8 @@ class OsmesaRasterizer final : public Rasterizer {
     gl_.glDisable(GL_POLYGON_SMOOTH);
     gl_.glEnable(GL_DEPTH_TEST);
     gl_.glDepthFunc(GL_LEQUAL);
-    gl_.glClearColor(list.background.r / 255.0f, list.background.g / 255.0f, list.background.b / 255.0f,
-                 1.0f);
+    gl_.glClearColor(list.background.r / 255.0f, list.background.g / 255.0f,
+                     list.background.b / 255.0f, 1.0f);
     gl_.glClearDepth(1.0);
     gl_.glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     gl_.glMatrixMode(GL_PROJECTION);
