@@ -128,9 +128,10 @@ std::vector<StartCandidate> SpreadCandidates(const CollisionWorld& world, const 
 
 // The arm's configuration at a task's first sample: of the IK solutions found from the
 // previous configuration and from seeds spread over the joint ranges (`spread`, from
-// SpreadCandidates in the same world), the collision-free one nearest to the previous
-// configuration (else the least penetrating). Following the path from there keeps the branch
-// (an arm folded through the table is a valid IK solution, but not the one a robot would take).
+// SpreadCandidates in a world standing as `world` does), the collision-free one nearest to
+// the previous configuration (else the least penetrating). Following the path from there
+// keeps the branch (an arm folded through the table is a valid IK solution, but not the one
+// a robot would take).
 Eigen::VectorXd StartConfiguration(const CollisionWorld& world, const ReplayRobot& robot,
                                    const std::vector<BodyId>& link_body,
                                    const Eigen::Isometry3d& X_RG, const Eigen::VectorXd& previous,
