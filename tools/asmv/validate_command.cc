@@ -122,8 +122,10 @@ void RunValidateRanks(const ValidateArguments& args) {
   }
   if (!session.AllTrue(error.empty())) {
     if (root) throw Error(error.empty() ? "another rank could not plan " + args.scene : error);
+    // Rank 0 reports, and its exit status is the job's. A rank that ended with a failure
+    // first would have mpiexec kill the job, rank 0 perhaps before it has said why.
     session.Finalize();
-    std::exit(1);  // rank 0 reports
+    std::exit(0);
   }
   if (!root) {
     mpi::ServeSettles(session, *validation);
