@@ -23,9 +23,11 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <string>
 #include <type_traits>
+#include <unordered_map>
 #include <utility>
 #include <variant>
 
@@ -121,16 +123,20 @@ constexpr bool kDeterministicOverlappingPairs = true;
 // body trembling above the sleeping speed. A patch is recomputed only when the pair has moved
 // relative to each other by more than kPatchReuseMm or turned by more than kPatchReuseRad
 // since it was made; until then its points, tracked on both bodies, stand (Bullet refreshes
-// their positions and depths every step). The distance is the linear slop: no point enters
-// the contact unnoticed by more than the penetration the solver leaves alone anyway, and a
-// point that was beyond the breaking threshold (20 times that) cannot reach the surface
-// before the patch is made again; the turn moves a point 10 mm from a piece's centre as far.
-// A tenth of both (0.1 um, 1e-5 rad) recomputed the patches of a body still above the
-// sleeping speed (0.2 um per 2 ms step) at nearly every step, and the pendulum's settles
-// took twice the CPU time for the same verdicts.
+// their positions and depths every step). The distance is twice the linear slop: a body set
+// down at its assembled pose sinks into the slop in its first step (1.0 to 1.7 um for 99% of
+// the pendulum scene's touching pairs of pieces), so at the slop itself every patch was made
+// again at the second step, 7% of all settling time. No point enters the contact unnoticed
+// by more than 2 um, 1/500 of the default drift threshold (1 mm), and a point that
+// was beyond the breaking threshold (10 times that) cannot reach the surface before the patch
+// is made again. The turn moves a point 10 mm from a piece's centre by 1 um. 3 and 5 um saved
+// 3% more wall time, and let points in deeper; a tenth of the slop and of the turn (0.1 um,
+// 1e-5 rad) recomputed the patches of a body still above the sleeping speed (0.2 um per 2 ms
+// step) at nearly every step, and the pendulum's settles took twice the CPU time for the same
+// verdicts (docs/physics.md, Measured).
 constexpr double kPatchHoldSpan = 0.99;
 constexpr double kPatchHoldDepthMm = 1e-4;
-constexpr double kPatchReuseMm = 1e-3;
+constexpr double kPatchReuseMm = 2 * kLinearSlopMm;
 constexpr double kPatchReuseRad = 1e-4;
 // Merged patches (MergingSolver). The contact points of a body pair, over all its pairs of
 // pieces, are grouped by normal and each group of more than kMergedPatchPoints is reduced to
@@ -201,11 +207,18 @@ struct Compound {
 // Polyhedra by the exact coordinates of the points they were made from (mm), and the
 // compounds of whole bodies by their shapes and body frames (CompoundKey). A compound is never
 // changed once made: the worlds sharing it only read it (Bullet's collision algorithms query a
-// compound's shapes and the tree of their bounds, and keep their own state).
+// compound's shapes and the tree of their bounds, and keep their own state). The pieces of
+// those compounds live as long as the cache, so their addresses name them: first_contacts
+// keeps, by a pair of them and their poses, what their pair first made (FirstContacts).
 struct ConvexPieceCache::Impl {
+  struct FirstContacts;
+  ~Impl();
+
   std::mutex mutex;
   std::map<std::vector<std::array<double, 3>>, btConvexPolyhedron> polyhedra;
   std::map<std::vector<std::uint64_t>, std::shared_ptr<Compound>> compounds;
+  std::set<const btCollisionShape*> pieces;  // of the compounds
+  std::unique_ptr<FirstContacts> first_contacts;
 };
 
 ConvexPieceCache::ConvexPieceCache() : impl_(std::make_unique<Impl>()) {}
@@ -374,7 +387,11 @@ std::shared_ptr<Compound> SharedCompound(const std::vector<parts::CollisionShape
   // the same key is the same, and the first one stays.
   auto made = std::make_shared<Compound>(MakeCompound(shapes_P, X_BP, what, cache));
   const std::lock_guard<std::mutex> lock(c.mutex);
-  return c.compounds.try_emplace(std::move(key), std::move(made)).first->second;
+  const auto [at, inserted] = c.compounds.try_emplace(std::move(key), std::move(made));
+  if (inserted) {
+    for (const auto& piece : at->second->children) c.pieces.insert(piece.get());
+  }
+  return at->second;
 }
 
 // Sets what every body in this world shares: no restitution or damping, the sleeping
@@ -410,15 +427,25 @@ struct PatchPoint {
 std::vector<int> HeldPoints(const std::vector<PatchPoint>& points,
                             const std::vector<btVector3>& held_W, double reach2) {
   std::vector<int> held;
-  for (const btVector3& q : held_W) {
-    int best = -1;
-    double best_d2 = reach2;
+  // Up to four held points per pass over `points` (a patch holds four): their searches are
+  // independent, so the processor runs them side by side.
+  constexpr size_t kPerPass = 4;
+  for (size_t first = 0; first < held_W.size(); first += kPerPass) {
+    const size_t count = std::min(kPerPass, held_W.size() - first);
+    std::array<int, kPerPass> best;
+    std::array<double, kPerPass> best_d2;
+    best.fill(-1);
+    best_d2.fill(reach2);
     for (int k = 0; k < static_cast<int>(points.size()); ++k) {
-      const double d2 = (points[k].point_on_b - q).length2();
-      if (d2 < best_d2) best = k, best_d2 = d2;
+      for (size_t h = 0; h < count; ++h) {
+        const double d2 = (points[k].point_on_b - held_W[first + h]).length2();
+        if (d2 < best_d2[h]) best[h] = k, best_d2[h] = d2;
+      }
     }
-    if (best < 0 || std::find(held.begin(), held.end(), best) != held.end()) return {};
-    held.push_back(best);
+    for (size_t h = 0; h < count; ++h) {
+      if (best[h] < 0 || std::find(held.begin(), held.end(), best[h]) != held.end()) return {};
+      held.push_back(best[h]);
+    }
   }
   return held;
 }
@@ -538,13 +565,13 @@ class PatchResult : public btManifoldResult {
     if (points_.empty()) points_.push_back(gjk);
   }
 
-  // Adds the reduced patch to `out` (whose shape identifiers are the caller's).
-  void Flush(btManifoldResult& out) const {
+  // Adds the reduced patch to `out` (whose shape identifiers are the caller's); returns the
+  // points it added, in order.
+  std::vector<PatchPoint> Flush(btManifoldResult& out) const {
     btPersistentManifold& manifold = *m_manifoldPtr;
-    out.setPersistentManifold(&manifold);
     if (points_.size() < 2) {  // one point from GJK: the manifold accumulates them
-      for (const PatchPoint& p : points_) out.addContactPoint(p.normal_on_b, p.point_on_b, p.depth);
-      return;
+      AddPoints(points_, manifold, out);
+      return points_;
     }
     const double reach2 =
         manifold.getContactBreakingThreshold() * manifold.getContactBreakingThreshold();
@@ -575,7 +602,17 @@ class PatchResult : public btManifoldResult {
         if (normal.dot(points_[keep[0]].normal_on_b) < 0) normal = -normal;
       }
     }
-    for (int k : keep) out.addContactPoint(normal, points_[k].point_on_b, points_[k].depth);
+    std::vector<PatchPoint> added;
+    for (int k : keep) added.push_back({normal, points_[k].point_on_b, points_[k].depth});
+    AddPoints(added, manifold, out);
+    return added;
+  }
+
+  // Adds `points` to `manifold` through `out`, as a patch is added.
+  static void AddPoints(const std::vector<PatchPoint>& points, btPersistentManifold& manifold,
+                        btManifoldResult& out) {
+    out.setPersistentManifold(&manifold);
+    for (const PatchPoint& p : points) out.addContactPoint(p.normal_on_b, p.point_on_b, p.depth);
   }
 
  private:
@@ -713,11 +750,64 @@ class Separation {
   int wait_ = 0;
 };
 
+}  // namespace
+
+// What a pair of convex pieces made when PatchAlgorithm first tested it, at a world's first
+// step: the contact points it added, and the gap it measured when it found none. By the pieces
+// (those of the cache's compounds, by address, or boxes, by their size and margin) and the exact
+// bits of their poses and of the distance at which a point is kept: the test (GJK, EPA, clipping;
+// GJK again for the gap of a pair apart) depends on nothing else, but for the world's dispatch
+// settings, which every world leaves at Bullet's defaults. Every settle of a validation run
+// starts from the assembled poses, so the pieces of two parts first meet at the same poses in
+// every subassembly that holds both; with this they are tested once per run instead of once
+// per settle, and the contacts are the same bits. It grows by the pairs of pieces that touch or
+// nearly do at the assembled poses (636 for the pendulum scene).
+struct ConvexPieceCache::Impl::FirstContacts {
+  struct Key {
+    // Two poses (a basis and an origin each), two thresholds and two shapes' sizes.
+    static constexpr size_t kWords = 2 * 12 + 2 + 2 * 5;
+    std::array<std::uintptr_t, 2> pieces;  // 0 for a box
+    std::array<std::uint64_t, kWords> bits;
+    bool operator==(const Key&) const = default;
+  };
+  struct KeyHash {
+    size_t operator()(const Key& key) const {
+      std::uint64_t h = 0;
+      const auto mix = [&h](std::uint64_t word) {
+        h = (h ^ word) * 0x9e3779b97f4a7c15ull;
+        h ^= h >> 29;
+      };
+      for (std::uintptr_t piece : key.pieces) mix(piece);
+      for (std::uint64_t word : key.bits) mix(word);
+      return static_cast<size_t>(h);
+    }
+  };
+  struct Made {
+    std::vector<PatchPoint> added;
+    Separation separation;
+  };
+  std::unordered_map<Key, Made, KeyHash> made;  // guarded by Impl::mutex
+};
+
+ConvexPieceCache::Impl::~Impl() = default;
+
+std::size_t ConvexPieceCache::FirstContactCount() const {
+  const std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->first_contacts ? impl_->first_contacts->made.size() : 0;
+}
+
+namespace {
+
 class PatchAlgorithm : public btCollisionAlgorithm {
  public:
-  PatchAlgorithm(const btCollisionAlgorithmConstructionInfo& ci, const btCollisionObjectWrapper* b0,
-                 const btCollisionObjectWrapper* b1, btConvexPenetrationDepthSolver* depth_solver)
-      : btCollisionAlgorithm(ci), inner_(ci.m_manifold, ci, b0, b1, depth_solver, 0, 3) {}
+  struct CreateFunc;
+  PatchAlgorithm(const btCollisionAlgorithmConstructionInfo& ci, const CreateFunc& shared)
+      : btCollisionAlgorithm(ci), shared_(shared) {
+    ASMV_CHECK(ci.m_manifold == nullptr);  // the manifold is this algorithm's own
+  }
+  ~PatchAlgorithm() override {
+    if (manifold_ != nullptr) m_dispatcher->releaseManifold(manifold_);
+  }
 
   void processCollision(const btCollisionObjectWrapper* b0, const btCollisionObjectWrapper* b1,
                         const btDispatcherInfo& info, btManifoldResult* out) override {
@@ -731,15 +821,28 @@ class PatchAlgorithm : public btCollisionAlgorithm {
              s0.getMargin() + s1.getMargin() + kRoundingMm;
     };
     reuse_ = {};
-    if (manifold_ && manifold_->getNumContacts() == 0 &&
+    const btTransform X_01 = b0->getWorldTransform().inverseTimes(b1->getWorldTransform());
+    std::optional<ConvexPieceCache::Impl::FirstContacts::Key> first;
+    if (manifold_ == nullptr) {
+      // The manifold is made where Bullet's algorithm (inner_) would make it, at its first
+      // test; it is this algorithm's, so that a test that is not run still leaves one.
+      manifold_ = m_dispatcher->getNewManifold(b0->getCollisionObject(), b1->getCollisionObject());
+      inner_.emplace(manifold_, btCollisionAlgorithmConstructionInfo(m_dispatcher, 0), b0, b1,
+                     shared_.depth_solver, 0, 3);
+      first = FirstKey(b0, b1, *out);
+      if (first && TakeFirst(first, *out)) {
+        PatchMade(X_01);
+        return;
+      }
+    }
+    if (manifold_->getNumContacts() == 0 &&
         separation_.Apart(s0, b0->getWorldTransform(), s1, b1->getWorldTransform(),
                           sphere1_.For(s1), reach())) {
       return;
     }
-    const btTransform X_01 = b0->getWorldTransform().inverseTimes(b1->getWorldTransform());
     // A patch the pair has barely moved from stands (kPatchReuseMm): its points are only
     // refreshed. One that lost a point to the refresh is recomputed.
-    if (manifold_ && patch_points_ > 0 && manifold_->getNumContacts() == patch_points_) {
+    if (patch_points_ > 0 && manifold_->getNumContacts() == patch_points_) {
       const Motion motion = MotionBetween(patch_X_01_, X_01, sphere1_.For(s1));
       if (motion.distance_mm < kPatchReuseMm && motion.turn < kPatchReuseRad) {
         reuse_ = {kPatchReuseMm - motion.distance_mm, kPatchReuseRad - motion.turn};
@@ -759,23 +862,27 @@ class PatchAlgorithm : public btCollisionAlgorithm {
       }
     }
     PatchResult patch(b0, b1, out->m_closestPointDistanceThreshold);
-    inner_.processCollision(b0, b1, info, &patch);
-    manifold_ = patch.getPersistentManifold();
-    if (manifold_ == nullptr) return;
+    inner_->processCollision(b0, b1, info, &patch);
+    patch.refreshContactPoints();  // as inner_ does when the manifold is its own
     patch.ClipIfTouching(b0, b1);
-    patch.Flush(*out);
-    patch_points_ = manifold_->getNumContacts();
-    patch_X_01_ = X_01;
-    if (patch_points_ > 0) reuse_ = {kPatchReuseMm, kPatchReuseRad};
+    std::vector<PatchPoint> added = patch.Flush(*out);
     if (manifold_->getNumContacts() == 0) {
       separation_.Update(s0, b0->getWorldTransform(), s1, b1->getWorldTransform(), reach());
     } else {
       separation_.Forget();
     }
+    PatchMade(X_01);
+    if (first) {
+      ConvexPieceCache::Impl& c = shared_.cache->impl();
+      const std::lock_guard<std::mutex> lock(c.mutex);
+      c.first_contacts->made.try_emplace(*first, std::move(added), separation_);
+    }
   }
+  // Only for Bullet's continuous dispatch, which btDiscreteDynamicsWorld never uses (its CCD
+  // sweeps spheres): 1, no impact, before the first test.
   btScalar calculateTimeOfImpact(btCollisionObject* b0, btCollisionObject* b1,
                                  const btDispatcherInfo& info, btManifoldResult* out) override {
-    return inner_.calculateTimeOfImpact(b0, b1, info, out);
+    return inner_ ? inner_->calculateTimeOfImpact(b0, b1, info, out) : btScalar(1);
   }
 
   // What the last processCollision left, as room for motion (shape 1 seen from shape 0, as
@@ -792,23 +899,100 @@ class PatchAlgorithm : public btCollisionAlgorithm {
            manifold_->getNumContacts() == patch_points_;
   }
   void getAllContactManifolds(btManifoldArray& manifolds) override {
-    inner_.getAllContactManifolds(manifolds);
+    if (manifold_ != nullptr) manifolds.push_back(manifold_);
   }
 
+  // What the world's pairs share: the depth solver, the cache of first contacts and whether
+  // the world is at its start (before its first step is done).
   struct CreateFunc : btCollisionAlgorithmCreateFunc {
-    explicit CreateFunc(btConvexPenetrationDepthSolver* solver) : depth_solver(solver) {}
+    CreateFunc(btConvexPenetrationDepthSolver* solver, ConvexPieceCache* cache)
+        : depth_solver(solver), cache(cache) {}
     btCollisionAlgorithm* CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& ci,
-                                                   const btCollisionObjectWrapper* b0,
-                                                   const btCollisionObjectWrapper* b1) override {
+                                                   const btCollisionObjectWrapper*,
+                                                   const btCollisionObjectWrapper*) override {
       void* memory = ci.m_dispatcher1->allocateCollisionAlgorithm(sizeof(PatchAlgorithm));
-      return new (memory) PatchAlgorithm(ci, b0, b1, depth_solver);
+      return new (memory) PatchAlgorithm(ci, *this);
     }
     btConvexPenetrationDepthSolver* depth_solver;
+    ConvexPieceCache* cache;  // null: none
+    bool at_start = true;
   };
 
  private:
-  btConvexConvexAlgorithm inner_;
-  btPersistentManifold* manifold_ = nullptr;  // inner_'s, once it has made it
+  using FirstKeyType = ConvexPieceCache::Impl::FirstContacts::Key;
+
+  // The key of this pair's first test in the cache: none without a cache, or after the
+  // world's first step (where its bodies are rarely again, in this world or another: the
+  // cache would only grow).
+  std::optional<FirstKeyType> FirstKey(const btCollisionObjectWrapper* b0,
+                                       const btCollisionObjectWrapper* b1,
+                                       const btManifoldResult& out) const {
+    if (shared_.cache == nullptr || !shared_.at_start) return std::nullopt;
+    FirstKeyType key;
+    size_t k = 0;
+    const auto add = [&key, &k](double v) { key.bits[k++] = std::bit_cast<std::uint64_t>(v); };
+    for (const btCollisionObjectWrapper* b : {b0, b1}) {
+      const btTransform& X = b->getWorldTransform();
+      for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) add(X.getBasis()[r][c]);
+        add(X.getOrigin()[r]);
+      }
+    }
+    add(out.m_closestPointDistanceThreshold);
+    add(manifold_->getContactBreakingThreshold());
+    const btCollisionShape* shapes[2] = {b0->getCollisionShape(), b1->getCollisionShape()};
+    for (int i = 0; i < 2; ++i) {
+      if (shapes[i]->getShapeType() == BOX_SHAPE_PROXYTYPE) {
+        const auto& box = *static_cast<const btBoxShape*>(shapes[i]);
+        const btVector3 half = box.getHalfExtentsWithoutMargin();
+        add(half.x()), add(half.y()), add(half.z()), add(box.getMargin());
+        add(box.getConvexPolyhedron() != nullptr);
+        key.pieces[i] = 0;
+      } else {
+        for (int j = 0; j < 5; ++j) add(0);
+        key.pieces[i] = reinterpret_cast<std::uintptr_t>(shapes[i]);
+      }
+    }
+    ASMV_CHECK(k == FirstKeyType::kWords);
+    return key;
+  }
+
+  // Adds what the pair made at its first test in another world when the cache holds it
+  // (true). Resets `key` when a piece is neither one of the cache's compounds' (whose
+  // addresses stay theirs while the cache lives) nor a box: such a test is not kept.
+  bool TakeFirst(std::optional<FirstKeyType>& key, btManifoldResult& out) {
+    ConvexPieceCache::Impl& c = shared_.cache->impl();
+    std::vector<PatchPoint> added;
+    {
+      const std::lock_guard<std::mutex> lock(c.mutex);
+      for (std::uintptr_t piece : key->pieces) {
+        if (piece != 0 && !c.pieces.count(reinterpret_cast<const btCollisionShape*>(piece))) {
+          key.reset();
+          return false;
+        }
+      }
+      if (!c.first_contacts) {
+        c.first_contacts = std::make_unique<ConvexPieceCache::Impl::FirstContacts>();
+      }
+      const auto found = c.first_contacts->made.find(*key);
+      if (found == c.first_contacts->made.end()) return false;
+      added = found->second.added;
+      separation_ = found->second.separation;
+    }
+    PatchResult::AddPoints(added, *manifold_, out);
+    return true;
+  }
+
+  // After a test: the patch made at X_01.
+  void PatchMade(const btTransform& X_01) {
+    patch_points_ = manifold_->getNumContacts();
+    patch_X_01_ = X_01;
+    if (patch_points_ > 0) reuse_ = {kPatchReuseMm, kPatchReuseRad};
+  }
+
+  const CreateFunc& shared_;
+  std::optional<btConvexConvexAlgorithm> inner_;  // made with manifold_, at the first test
+  btPersistentManifold* manifold_ = nullptr;      // from the first test on
   int patch_points_ = 0;                      // points of the last patch computed
   btTransform patch_X_01_;                    // the relative pose it was computed at
   Separation separation_;
@@ -1161,7 +1345,9 @@ class Dispatcher : public btCollisionDispatcher {
 
 // Bullet's scalar solver rows (btSequentialImpulseConstraintSolver.cpp, the ones it uses in
 // double precision), for the solver below to run without an indirect call per row and
-// iteration: the same operations in the same order, so the same bits. Each applies the change
+// iteration: the same operations in the same order, so the same bits, but for the bodies'
+// linear and angular factors, which are left out: they are 1 in this world (no axis is locked;
+// the solver checks), and a product with 1 changes no bit. Each applies the change
 // of impulse that row `c` needs between bodies `a` and `b`, within the row's limits (the lower
 // one only for a contact's normal, kUpperLimit false), and returns it as a change of velocity
 // (mm/s or rad/s). kPush: the split impulse's row, the push that removes the contact's
@@ -1196,11 +1382,13 @@ btScalar SolveRow(btSolverBody& a, btSolverBody& b, const btSolverConstraint& c)
     }
     const auto apply = [delta](btSolverBody& body, const btVector3& normal,
                                const btVector3& angular) {
-      if (kPush) {
-        body.internalApplyPushImpulse(normal * body.internalGetInvMass(), angular, delta);
-      } else {
-        body.internalApplyImpulse(normal * body.internalGetInvMass(), angular, delta);
-      }
+      if (body.m_originalBody == nullptr) return;  // a static body, as Bullet's rows
+      btVector3& linear =
+          kPush ? body.internalGetPushVelocity() : body.internalGetDeltaLinearVelocity();
+      btVector3& turn =
+          kPush ? body.internalGetTurnVelocity() : body.internalGetDeltaAngularVelocity();
+      linear += normal * body.internalGetInvMass() * delta;
+      turn += angular * delta;
     };
     apply(a, c.m_contactNormal1, c.m_angularComponentA);
     apply(b, c.m_contactNormal2, c.m_angularComponentB);
@@ -1247,7 +1435,7 @@ class MergingSolver : public btSequentialImpulseConstraintSolver {
       btCollisionObject** bodies, int num_bodies, btPersistentManifold** manifolds,
       int num_manifolds, btTypedConstraint** constraints, int num_constraints,
       const btContactSolverInfo& info, btIDebugDraw* debug) override {
-    if (!ScalarRows()) {
+    if (!inline_rows_) {
       btSequentialImpulseConstraintSolver::solveGroupCacheFriendlySplitImpulseIterations(
           bodies, num_bodies, manifolds, num_manifolds, constraints, num_constraints, info, debug);
       return;
@@ -1273,7 +1461,7 @@ class MergingSolver : public btSequentialImpulseConstraintSolver {
                                 btPersistentManifold** manifolds, int num_manifolds,
                                 btTypedConstraint** constraints, int num_constraints,
                                 const btContactSolverInfo& info, btIDebugDraw* debug) override {
-    if (!ScalarRows() ||
+    if (!inline_rows_ ||
         (info.m_solverMode &
          (SOLVER_RANDMIZE_ORDER | SOLVER_INTERLEAVE_CONTACT_AND_FRICTION_CONSTRAINTS))) {
       return btSequentialImpulseConstraintSolver::solveSingleIteration(
@@ -1336,6 +1524,9 @@ class MergingSolver : public btSequentialImpulseConstraintSolver {
     for (int i = 0; i < dispatcher.getNumManifolds(); ++i) {
       const btPersistentManifold* m = dispatcher.getManifoldByIndexInternal(i);
       const std::pair<int, int> pair{m->getBody0()->getUserIndex(), m->getBody1()->getUserIndex()};
+      // A body pair's manifolds are mostly next to each other: one found touching is not
+      // looked up again for the next.
+      if (!touching.empty() && touching.back() == pair) continue;
       if (!held_.count(pair)) continue;
       for (int k = 0; k < m->getNumContacts(); ++k) {
         if (m->getContactPoint(k).getDistance() <= m->getContactProcessingThreshold()) {
@@ -1352,11 +1543,26 @@ class MergingSolver : public btSequentialImpulseConstraintSolver {
   }
 
  private:
-  // True when Bullet solves its rows with the scalar functions SolveRow copies
-  // (always in double precision; SIMD rows are single precision only).
-  bool ScalarRows() {
-    return m_resolveSingleConstraintRowGeneric == getScalarConstraintRowSolverGeneric() &&
-           m_resolveSingleConstraintRowLowerLimit == getScalarConstraintRowSolverLowerLimit();
+  // Bullet's setup of a solve (its bodies and rows), then whether SolveRow may solve its rows:
+  // when Bullet solves them with the scalar functions SolveRow copies (always in double
+  // precision; SIMD rows are single precision only) and no body has an axis locked.
+  btScalar solveGroupCacheFriendlySetup(btCollisionObject** bodies, int num_bodies,
+                                        btPersistentManifold** manifolds, int num_manifolds,
+                                        btTypedConstraint** constraints, int num_constraints,
+                                        const btContactSolverInfo& info,
+                                        btIDebugDraw* debug) override {
+    const btScalar result = btSequentialImpulseConstraintSolver::solveGroupCacheFriendlySetup(
+        bodies, num_bodies, manifolds, num_manifolds, constraints, num_constraints, info, debug);
+    inline_rows_ =
+        m_resolveSingleConstraintRowGeneric == getScalarConstraintRowSolverGeneric() &&
+        m_resolveSingleConstraintRowLowerLimit == getScalarConstraintRowSolverLowerLimit();
+    const btVector3 one(1, 1, 1);
+    for (int i = 0; i < m_tmpSolverBodyPool.size() && inline_rows_; ++i) {
+      const btSolverBody& b = m_tmpSolverBodyPool[i];
+      inline_rows_ =
+          b.m_originalBody == nullptr || (b.m_linearFactor == one && b.m_angularFactor == one);
+    }
+    return result;
   }
 
   // A point a merged patch keeps, on body 1 (its Bullet frame, mm; the normal as a unit
@@ -1502,6 +1708,7 @@ class MergingSolver : public btSequentialImpulseConstraintSolver {
   std::vector<std::unique_ptr<btPersistentManifold>> pool_;            // merged patches, reused
   std::vector<std::pair<btManifoldPoint*, btManifoldPoint*>> copies_;  // source, merged
   std::vector<btManifoldPoint*> left_out_;
+  bool inline_rows_ = false;  // for this solve (solveGroupCacheFriendlySetup)
   // Scratch of MergePair and ForgetApart, kept for its capacity.
   std::vector<Kept> before_;
   std::vector<char> chosen_;
@@ -1563,7 +1770,7 @@ const char* DivergenceKindName(DivergenceKind kind) {
 struct DynamicsWorld::Impl {
   DynamicsSettings settings;
   btGjkEpaPenetrationDepthSolver depth_solver;
-  PatchAlgorithm::CreateFunc patch_algorithm{&depth_solver};
+  PatchAlgorithm::CreateFunc patch_algorithm{&depth_solver, settings.piece_cache.get()};
   CompoundPairAlgorithm::CreateFunc compound_pair_algorithm;
   btDefaultCollisionConfiguration configuration{CollisionConfigurationInfo()};
   Dispatcher dispatcher{&configuration};
@@ -1830,6 +2037,7 @@ void DynamicsWorld::Step() {
   // maxSubSteps 0: exactly one step of exactly time_step_s (no accumulator, no
   // interpolation of motion states).
   impl_->world.stepSimulation(impl_->settings.time_step_s, 0);
+  impl_->patch_algorithm.at_start = false;
   impl_->solver.ForgetApart(impl_->dispatcher);
   ++impl_->steps;
   impl_->UpdateSleeping();

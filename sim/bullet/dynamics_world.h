@@ -36,9 +36,11 @@ using RigidBodyId = int;
 using GraspId = int;
 
 /// The contact features of convex pieces (the faces Bullet clips contacts with), made once
-/// per distinct piece, and the compounds of whole bodies (all their shapes in their body
-/// frame), made once per distinct body: handed to every world given the same cache, which
-/// only reads them. A validation run builds the same parts in one world per subassembly.
+/// per distinct piece, the compounds of whole bodies (all their shapes in their body frame),
+/// made once per distinct body, and the contacts that pairs of those pieces make at a world's
+/// first step, once per pair and pair of poses: handed to every world given the same cache. A
+/// validation run builds the same parts at the same poses in one world per subassembly. It
+/// grows with the distinct pieces, bodies, and pairs of pieces and their poses it is given.
 /// Thread-safe (worlds on several threads may share one); a world gives the same results, bit
 /// for bit, with or without one.
 class ConvexPieceCache {
@@ -47,6 +49,9 @@ class ConvexPieceCache {
   ~ConvexPieceCache();
   ConvexPieceCache(const ConvexPieceCache&) = delete;
   ConvexPieceCache& operator=(const ConvexPieceCache&) = delete;
+
+  /// Pairs of pieces at given poses whose contacts at a world's first step it holds.
+  std::size_t FirstContactCount() const;
 
   struct Impl;
   /// Bullet's side, for dynamics_world.cc only.
@@ -66,8 +71,8 @@ struct DynamicsSettings {
   /// Let dynamic bodies that have stayed slow for a while sleep (Bullet then stops moving
   /// them until something active touches them). Thresholds: dynamics_world.cc.
   bool allow_sleeping = true;
-  /// Where the world takes convex pieces' contact features from and leaves those it makes;
-  /// none: the world makes every piece's own.
+  /// Where the world takes convex pieces' contact features, bodies' compounds and its pairs'
+  /// first contacts from, and leaves those it makes; none: the world makes all of them itself.
   std::shared_ptr<ConvexPieceCache> piece_cache;
 };
 

@@ -375,19 +375,25 @@ TEST(DynamicsWorldTest, SameScenarioGivesBitIdenticalPoses) {
 }
 
 // Worlds sharing a piece cache take the faces of pieces seen before from it (the stack's
-// equal boxes already within the first world): the poses are those of worlds that make
-// every piece's faces themselves.
+// equal boxes already within the first world), and the second world the contacts its pairs
+// of pieces make at the start, where the first world's made them: the poses are those of
+// worlds that make every piece's faces and test every pair themselves.
 TEST(DynamicsWorldTest, PieceCacheGivesBitIdenticalPoses) {
   const auto own = BusyScenario();
   DynamicsSettings shared;
   shared.piece_cache = std::make_shared<ConvexPieceCache>();
+  std::vector<size_t> first_contacts;
   for (int run = 0; run < 2; ++run) {
     const auto cached = BusyScenario(shared);
+    first_contacts.push_back(shared.piece_cache->FirstContactCount());
     ASSERT_EQ(cached.size(), own.size());
     for (size_t k = 0; k < own.size(); ++k) {
       EXPECT_EQ(cached[k].matrix(), own[k].matrix()) << "run " << run << ", body " << k;
     }
   }
+  // The first world left its pairs' first contacts; the second found all of them there.
+  EXPECT_GT(first_contacts[0], 0u);
+  EXPECT_EQ(first_contacts[1], first_contacts[0]) << "the second world tested a pair afresh";
 }
 
 // The compounds a piece cache hands out are shared by the worlds built from it, also by worlds
