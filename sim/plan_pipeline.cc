@@ -1,6 +1,7 @@
 #include "sim/plan_pipeline.h"
 
 #include <chrono>
+#include <optional>
 #include <utility>
 
 #include "planner/assembly_tree.h"
@@ -78,10 +79,21 @@ PlanResult RunPlanPipeline(const PlanRequest& request) {
   RequireUsableReplay(result.replay, scene, scene.trace_path);
   clock.Done("replay");
 
-  SweepOracleOptions oracle_options;
-  oracle_options.robot_sweeps = request.options.robot_sweeps;
-  oracle_options.threads = request.options.threads;
-  SweepOracle oracle(scene, result.replay, oracle_options);
+  std::optional<SweepOracle> made;
+  if (request.options.sweep_all_pairs) {
+    PairSweepOptions all;
+    all.robot = true;
+    all.later_parts_only = false;
+    all.threads = request.options.threads;
+    result.pair_sweeps = std::make_shared<const PairSweeps>(SweepPairs(scene, result.replay, all));
+    made.emplace(result.replay, *result.pair_sweeps, request.options.robot_sweeps);
+  } else {
+    SweepOracleOptions oracle_options;
+    oracle_options.robot_sweeps = request.options.robot_sweeps;
+    oracle_options.threads = request.options.threads;
+    made.emplace(scene, result.replay, oracle_options);
+  }
+  SweepOracle& oracle = *made;
   result.sweeps = oracle.sweeps();
   result.casts = oracle.casts();
   clock.Done("sweeps");

@@ -16,6 +16,7 @@
 #include "planner/sequence_count.h"
 #include "robots/robot_model.h"
 #include "sim/alignment.h"
+#include "sim/pair_sweeps.h"
 #include "sim/replay.h"
 #include "sim/scene.h"
 #include "sim/trace.h"
@@ -27,6 +28,10 @@ struct PlanOptions {
   bool check_all = false;
   /// Also derive constraints from the arm and gripper sweeping a later part's final pose.
   bool robot_sweeps = false;
+  /// Sweep every task's part and the robot's links against every other part, what validation
+  /// judges placements with (PlanResult::pair_sweeps), and take the oracle's answers from
+  /// those sweeps (the same answers) instead of sweeping against the later parts only.
+  bool sweep_all_pairs = false;
   /// Sweep worker threads (0: one per core); the result does not depend on it.
   int threads = 0;
   /// How many sequences of the assembly tree to list, first in tree order (0: all of them).
@@ -100,8 +105,10 @@ struct PlanResult {
   std::vector<PlanMate> mates;
   /// What the replay met that did not stop it (ReplayFindings), for reports to word.
   std::vector<ReplayFinding> warnings;
-  int sweeps = 0;  ///< sweeps the oracle made
-  long casts = 0;  ///< convex casts the oracle made
+  int sweeps = 0;  ///< sweeps the oracle made (with sweep_all_pairs: all of them)
+  long casts = 0;  ///< convex casts the oracle made (likewise)
+  /// With PlanOptions::sweep_all_pairs: every task against every other part, robot too.
+  std::shared_ptr<const PairSweeps> pair_sweeps;
   /// Wall time per phase, in the order run.
   std::vector<PlanPhase> timings;
 };

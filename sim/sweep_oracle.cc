@@ -13,17 +13,33 @@ int TaskOfPart(planner::PartIndex part) { return part.value() - 1; }
 
 }  // namespace
 
-SweepOracle::SweepOracle(const Scene& scene, const ReplayResult& replay,
-                         const SweepOracleOptions& options)
-    : robot_sweeps_(options.robot_sweeps) {
-  for (const TaskReplay& task : replay.tasks) tasks_.push_back({task.part, task.mates});
+namespace {
+
+PairSweeps LaterPartSweeps(const Scene& scene, const ReplayResult& replay,
+                           const SweepOracleOptions& options) {
   PairSweepOptions sweep_options;
   sweep_options.robot = options.robot_sweeps;
   sweep_options.later_parts_only = true;  // only PC(Pi, Pj), j > i, is asked
   sweep_options.threads = options.threads;
-  const PairSweeps sweeps = SweepPairs(scene, replay, sweep_options);
-  for (const auto& [pair, hit] : sweeps.part) part_hits_[{PartOfTask(pair.first), PartOfTask(pair.second)}] = hit;
-  for (const auto& [pair, hit] : sweeps.robot) robot_hits_[{PartOfTask(pair.first), PartOfTask(pair.second)}] = hit;
+  return SweepPairs(scene, replay, sweep_options);
+}
+
+}  // namespace
+
+SweepOracle::SweepOracle(const Scene& scene, const ReplayResult& replay,
+                         const SweepOracleOptions& options)
+    : SweepOracle(replay, LaterPartSweeps(scene, replay, options), options.robot_sweeps) {}
+
+SweepOracle::SweepOracle(const ReplayResult& replay, const PairSweeps& sweeps, bool robot_sweeps)
+    : robot_sweeps_(robot_sweeps) {
+  for (const TaskReplay& task : replay.tasks) tasks_.push_back({task.part, task.mates});
+  const auto later = [](const auto& hits, auto& kept) {
+    for (const auto& [pair, hit] : hits) {
+      if (pair.second > pair.first) kept[{PartOfTask(pair.first), PartOfTask(pair.second)}] = hit;
+    }
+  };
+  later(sweeps.part, part_hits_);
+  if (robot_sweeps_) later(sweeps.robot, robot_hits_);
   casts_ = sweeps.casts;
   sweeps_ = sweeps.sweeps;
 }

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "planner/oracle.h"
+#include "sim/pair_sweeps.h"
 #include "sim/replay.h"
 #include "sim/scene.h"
 
@@ -38,6 +39,11 @@ struct SweepOracleOptions {
 class SweepOracle : public planner::GeometricOracle {
  public:
   SweepOracle(const Scene& scene, const ReplayResult& replay, const SweepOracleOptions& options = {});
+  /// The oracle over sweeps made already (SweepPairs), of every task against at least every
+  /// later part, with the robot's links when `robot_sweeps`. The first hit of a part does not
+  /// depend on which other parts a path was swept against: the answers are those of the
+  /// oracle's own sweeps. casts() and sweeps() count those of `sweeps`.
+  SweepOracle(const ReplayResult& replay, const PairSweeps& sweeps, bool robot_sweeps);
 
   planner::DirectAnswer Check(planner::PartIndex i, planner::PartIndex j) override;
 

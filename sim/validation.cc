@@ -137,11 +137,16 @@ SequenceValidator::SequenceValidator(std::shared_ptr<const Scene> scene,
   if (!stability_.dynamics.piece_cache) {
     stability_.dynamics.piece_cache = std::make_shared<ConvexPieceCache>();
   }
-  PairSweepOptions sweep_options;
-  sweep_options.robot = options_.robot;
-  sweep_options.later_parts_only = false;
-  sweep_options.threads = std::max(1, options_.jobs);
-  hits_ = SweepPairs(*scene_, *replay_, sweep_options);
+  if (options_.pair_sweeps) {
+    hits_ = *options_.pair_sweeps;
+    if (!options_.robot) hits_.robot.clear();
+  } else {
+    PairSweepOptions sweep_options;
+    sweep_options.robot = options_.robot;
+    sweep_options.later_parts_only = false;
+    sweep_options.threads = std::max(1, options_.jobs);
+    hits_ = SweepPairs(*scene_, *replay_, sweep_options);
+  }
   stats_.casts = hits_.casts;
   stats_.sweeps = hits_.sweeps;
 }

@@ -79,6 +79,10 @@ struct ValidationOptions {
   /// Worker threads for the sweeps and the settles (each with worlds of its own); results
   /// do not depend on it.
   int jobs = 1;
+  /// The sweeps of every task against every other part, the robot's links too, made already
+  /// (PlanResult::pair_sweeps with PlanOptions::sweep_all_pairs); none: the validator makes
+  /// them.
+  std::shared_ptr<const PairSweeps> pair_sweeps;
   /// Called after each settle finishes, with the number done and the number to do, from
   /// the thread that called Settle() or Prepare() (never from a worker).
   std::function<void(size_t done, size_t total)> progress;
@@ -141,13 +145,14 @@ struct SequenceVerdict {
 /// Counters of the work this validator did (settles adopted from earlier runs excluded).
 struct ValidationStats {
   size_t subassemblies_settled = 0;
-  long casts = 0;  ///< convex casts of the pair sweeps
-  int sweeps = 0;  ///< paths swept
+  long casts = 0;                ///< convex casts of the pair sweeps (made here or given)
+  int sweeps = 0;                ///< paths swept in them
   size_t placements_judged = 0;  ///< placements judged here (not adopted)
 };
 
 /// Judges placements and sequences of a replayed scene. Sweeps every task against every
-/// other part once on construction; settles each subassembly at most once.
+/// other part once on construction (unless given those sweeps); settles each subassembly at
+/// most once.
 class SequenceValidator {
  public:
   /// `replay` must be a usable replay of `scene` (every task reached and mated);

@@ -69,6 +69,43 @@ TEST(PlanPipelineTest, DieSetGivesTable1AndKeepsWhatLaterStagesNeed) {
                                               "sweeps", "deduction", "sequences"}));
 }
 
+// Sweeping every part against every other part (as validation does), the oracle answers
+// every cell as it does from its own sweeps against the later parts: the first hit of a part
+// does not depend on which others a path is swept against. Every cell asked, robot sweeps on,
+// on the pendulum, whose part sweeps and robot sweeps both find constraints.
+TEST(PlanPipelineTest, OracleOverAllPairSweepsAnswersAsOverItsOwn) {
+  PlanRequest request;
+  request.scene_path = SourceDir() + "/scenes/pendulum/scene.yaml";
+  request.options.threads = 2;
+  request.options.check_all = true;
+  request.options.robot_sweeps = true;
+  const PlanResult own = RunPlanPipeline(request);
+  request.options.sweep_all_pairs = true;
+  const PlanResult shared = RunPlanPipeline(request);
+  EXPECT_EQ(own.pair_sweeps, nullptr);
+  ASSERT_NE(shared.pair_sweeps, nullptr);
+  const int n = static_cast<int>(shared.replay.tasks.size());
+  EXPECT_EQ(shared.pair_sweeps->sweeps,
+            n * (1 + static_cast<int>(shared.replay.robot->links.size())));
+  EXPECT_EQ(shared.deduction.cells, own.deduction.cells);
+  ASSERT_EQ(shared.deduction.answers.size(), own.deduction.answers.size());
+  int sweep_answers = 0;
+  for (const auto& [cell, answer] : own.deduction.answers) {
+    const planner::DirectAnswer& other = shared.deduction.answers.at(cell);
+    EXPECT_EQ(other.holds, answer.holds);
+    EXPECT_EQ(other.reason, answer.reason);
+    EXPECT_EQ(other.detail, answer.detail);
+    ASSERT_EQ(other.hit.has_value(), answer.hit.has_value());
+    if (!answer.hit) continue;
+    ++sweep_answers;
+    EXPECT_EQ(other.hit->sample, answer.hit->sample);
+    EXPECT_EQ(other.hit->point_W, answer.hit->point_W);
+    EXPECT_EQ(other.hit->depth_m, answer.hit->depth_m);
+    EXPECT_EQ(other.hit->moving_body, answer.hit->moving_body);
+  }
+  EXPECT_GT(sweep_answers, 0);
+}
+
 TEST(PlanPipelineTest, ALoadedSceneIsUsedAsItIs) {
   PlanRequest request = DieSet();
   request.scene = std::make_shared<const Scene>(LoadScene(request.scene_path));

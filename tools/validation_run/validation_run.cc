@@ -129,6 +129,7 @@ sim::PlanRequest ValidationPlanRequest(const ValidationRequest& request) {
   plan_request.scene_path = request.scene_path;
   plan_request.options.threads = request.jobs;
   plan_request.options.sequence_limit = 1;
+  plan_request.options.sweep_all_pairs = true;  // the validator's sweeps, made once
   plan_request.options.decomposition.cache_dir = request.cache_dir;
   return plan_request;
 }
@@ -188,6 +189,7 @@ ValidationRun::ValidationRun(ValidationRequest request) : request_(std::move(req
   }
   sim::ValidationOptions options;
   options.jobs = request_.jobs;
+  options.pair_sweeps = plan_->pair_sweeps;
   options.progress = request_.progress;
   if (journal_) {
     options.on_settled = [this](const PartSet& parts, const sim::StabilityResult& result) {
@@ -208,6 +210,15 @@ ValidationRun::ValidationRun(ValidationRequest request) : request_(std::move(req
     }
   }
   phases.Done("sweeps");
+  // The pair sweeps were made with the plan (PlanOptions::sweep_all_pairs): their time is
+  // the sweeps', not the plan's.
+  for (const sim::PlanPhase& made : plan_->timings) {
+    if (made.name != "sweeps") continue;
+    for (sim::PlanPhase& phase : timings_) {
+      if (phase.name == "plan") phase.wall_s -= made.wall_s;
+      if (phase.name == "sweeps") phase.wall_s += made.wall_s;
+    }
+  }
 }
 
 std::vector<PartSet> ValidationRun::Unsettled() const {
