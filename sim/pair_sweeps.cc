@@ -118,7 +118,10 @@ PairSweeps SweepPairs(const Scene& scene, const ReplayResult& replay,
       SweepTask(world, scene, replay, k, ignore, link_body, results[k]);
     }
   });
-  return Collect(results);
+  PairSweeps sweeps = Collect(results);
+  sweeps.with_robot = options.robot;
+  sweeps.later_parts_only = options.later_parts_only;
+  return sweeps;
 }
 
 PairSweeps SweepTaskAgainst(const Scene& scene, const ReplayResult& replay, int task,
@@ -136,7 +139,9 @@ PairSweeps SweepTaskAgainst(const Scene& scene, const ReplayResult& replay, int 
   FillWorld(scene, replay, X_WP, robot, world, link_body);
   std::vector<TaskSweeps> results(n);
   SweepTask(world, scene, replay, task, ignore, link_body, results[task]);
-  return Collect(results);
+  PairSweeps sweeps = Collect(results);
+  sweeps.with_robot = robot;
+  return sweeps;
 }
 
 }  // namespace asmv::sim

@@ -34,6 +34,8 @@ struct PairSweeps {
   std::map<std::pair<int, int>, planner::SweepHit> robot;  ///< the earliest over the links
   long casts = 0;  ///< convex casts made
   int sweeps = 0;  ///< paths swept
+  bool with_robot = false;        ///< made with PairSweepOptions::robot
+  bool later_parts_only = false;  ///< made with PairSweepOptions::later_parts_only
 };
 
 /// Sweeps every task of `replay` (taught order) against the other parts of `scene` at their

@@ -32,6 +32,7 @@ SweepOracle::SweepOracle(const Scene& scene, const ReplayResult& replay,
 
 SweepOracle::SweepOracle(const ReplayResult& replay, const PairSweeps& sweeps, bool robot_sweeps)
     : robot_sweeps_(robot_sweeps) {
+  ASMV_CHECK(sweeps.with_robot || !robot_sweeps);
   for (const TaskReplay& task : replay.tasks) tasks_.push_back({task.part, task.mates});
   const auto later = [](const auto& hits, auto& kept) {
     for (const auto& [pair, hit] : hits) {

@@ -138,6 +138,8 @@ SequenceValidator::SequenceValidator(std::shared_ptr<const Scene> scene,
     stability_.dynamics.piece_cache = std::make_shared<ConvexPieceCache>();
   }
   if (options_.pair_sweeps) {
+    ASMV_CHECK(!options_.pair_sweeps->later_parts_only &&
+               (options_.pair_sweeps->with_robot || !options_.robot));
     hits_ = *options_.pair_sweeps;
     if (!options_.robot) hits_.robot.clear();
   } else {

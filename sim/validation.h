@@ -79,9 +79,9 @@ struct ValidationOptions {
   /// Worker threads for the sweeps and the settles (each with worlds of its own); results
   /// do not depend on it.
   int jobs = 1;
-  /// The sweeps of every task against every other part, the robot's links too, made already
-  /// (PlanResult::pair_sweeps with PlanOptions::sweep_all_pairs); none: the validator makes
-  /// them.
+  /// The sweeps of every task against every other part (not later parts only), the robot's
+  /// links too when `robot`, made already (PlanResult::pair_sweeps with
+  /// PlanOptions::sweep_all_pairs); none: the validator makes them.
   std::shared_ptr<const PairSweeps> pair_sweeps;
   /// Called after each settle finishes, with the number done and the number to do, from
   /// the thread that called Settle() or Prepare() (never from a worker).
@@ -145,7 +145,7 @@ struct SequenceVerdict {
 /// Counters of the work this validator did (settles adopted from earlier runs excluded).
 struct ValidationStats {
   size_t subassemblies_settled = 0;
-  long casts = 0;                ///< convex casts of the pair sweeps (made here or given)
+  long casts = 0;  ///< convex casts of the pair sweeps (made here or given, robot's included)
   int sweeps = 0;                ///< paths swept in them
   size_t placements_judged = 0;  ///< placements judged here (not adopted)
 };

@@ -99,6 +99,7 @@ TEST(PlanPipelineTest, OracleOverAllPairSweepsAnswersAsOverItsOwn) {
     if (!answer.hit) continue;
     ++sweep_answers;
     EXPECT_EQ(other.hit->sample, answer.hit->sample);
+    EXPECT_EQ(other.hit->time_s, answer.hit->time_s);
     EXPECT_EQ(other.hit->point_W, answer.hit->point_W);
     EXPECT_EQ(other.hit->depth_m, answer.hit->depth_m);
     EXPECT_EQ(other.hit->moving_body, answer.hit->moving_body);

@@ -85,6 +85,23 @@ TEST(RunCommand, DieSetFolderLayoutSameBytesForAnyJobsAndReportRebuildsIt) {
   ASSERT_EQ(rebuilt.exit_code, 0) << rebuilt.err;
   EXPECT_THAT(rebuilt.out, HasSubstr("report: " + a + "/index.html"));
   EXPECT_TRUE(FolderFiles(a) == files) << "asmv report made other bytes";
+
+  // Counted otherwise (as by a version that swept fewer pairs), the sweeps and casts do not
+  // make the plan another; a constraint of its own does.
+  const std::string plan_path = a + "/plan.json";
+  const std::string plan = ReadFile(plan_path);
+  WriteFile(plan_path, std::regex_replace(std::regex_replace(plan, std::regex("\"sweeps\": [0-9]+"),
+                                                             "\"sweeps\": 5"),
+                                          std::regex("\"casts\": [0-9]+"), "\"casts\": 7"));
+  ASSERT_NE(ReadFile(plan_path), plan);
+  const CommandResult recounted = RunAsmv({"report", a});
+  EXPECT_EQ(recounted.exit_code, 0) << recounted.err;
+  WriteFile(plan_path, std::regex_replace(plan, std::regex("\"sequence_count\": \"[0-9]+\""),
+                                          "\"sequence_count\": \"11\""));
+  ASSERT_NE(ReadFile(plan_path), plan);
+  const CommandResult changed = RunAsmv({"report", a});
+  EXPECT_EQ(changed.exit_code, 1);
+  EXPECT_THAT(changed.err, HasSubstr("no longer gives this plan"));
 }
 
 TEST(RunCommand, AFailedRunLeavesNoIndexBehind) {

@@ -105,7 +105,14 @@ void RunReport(const std::string& run_dir, int jobs) {
   }
   std::cerr << "asmv: replaying and planning " << request.scene_path << " for the pictures\n";
   const sim::PlanResult plan = sim::RunPlanPipeline(run::ValidationPlanRequest(request));
-  if (report::PlanJson(plan, false).dump() != data.plan.dump()) {
+  // The plan without the counts of the work that made it (sweeps and casts), which versions
+  // may count otherwise.
+  const auto without_counts = [](report::Json plan_json) {
+    plan_json.erase("sweeps");
+    plan_json.erase("casts");
+    return plan_json.dump();
+  };
+  if (without_counts(report::PlanJson(plan, false)) != without_counts(data.plan)) {
     throw Error((fs::path(run_dir) / run_report::kPlanFile).string() + ": " + request.scene_path +
                 " no longer gives this plan (the scene changed since the run); make the run "
                 "again with asmv run");
