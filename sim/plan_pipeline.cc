@@ -1,7 +1,6 @@
 #include "sim/plan_pipeline.h"
 
 #include <chrono>
-#include <optional>
 #include <utility>
 
 #include "planner/assembly_tree.h"
@@ -79,21 +78,15 @@ PlanResult RunPlanPipeline(const PlanRequest& request) {
   RequireUsableReplay(result.replay, scene, scene.trace_path);
   clock.Done("replay");
 
-  std::optional<SweepOracle> made;
-  if (request.options.sweep_all_pairs) {
-    PairSweepOptions all;
-    all.robot = true;
-    all.later_parts_only = false;
-    all.threads = request.options.threads;
-    result.pair_sweeps = std::make_shared<const PairSweeps>(SweepPairs(scene, result.replay, all));
-    made.emplace(result.replay, *result.pair_sweeps, request.options.robot_sweeps);
-  } else {
-    SweepOracleOptions oracle_options;
-    oracle_options.robot_sweeps = request.options.robot_sweeps;
-    oracle_options.threads = request.options.threads;
-    made.emplace(scene, result.replay, oracle_options);
-  }
-  SweepOracle& oracle = *made;
+  // The oracle asks about later parts only; validation judges placements against every other
+  // part, the robot's links too, and has the plan make those sweeps once for both.
+  PairSweepOptions sweep_options;
+  sweep_options.robot = request.options.sweep_all_pairs || request.options.robot_sweeps;
+  sweep_options.later_parts_only = !request.options.sweep_all_pairs;
+  sweep_options.threads = request.options.threads;
+  auto sweeps = std::make_shared<const PairSweeps>(SweepPairs(scene, result.replay, sweep_options));
+  SweepOracle oracle(result.replay, *sweeps, request.options.robot_sweeps);
+  if (request.options.sweep_all_pairs) result.pair_sweeps = std::move(sweeps);
   result.sweeps = oracle.sweeps();
   result.casts = oracle.casts();
   clock.Done("sweeps");

@@ -393,7 +393,7 @@ TEST(DynamicsWorldTest, PieceCacheGivesBitIdenticalPoses) {
   }
   // The first world left its pairs' first contacts; the second found all of them there.
   EXPECT_GT(first_contacts[0], 0u);
-  EXPECT_EQ(first_contacts[1], first_contacts[0]) << "the second world tested a pair afresh";
+  EXPECT_EQ(first_contacts[1], first_contacts[0]) << "the second world's pairs met at other poses";
 }
 
 // The compounds a piece cache hands out are shared by the worlds built from it, also by worlds
